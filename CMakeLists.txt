@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(pacstudio VERSION 0.1.0 LANGUAGES CXX)
+
+# Release with debug info unless the user picks a build type.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PACSTUDIO_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PACSTUDIO_BUILD_UI "Build the desktop studio (GLFW + Dear ImGui)" ON)
+
+include(cmake/PacstudioWarnings.cmake)
+
+# Every dependency comes from a Debian package, through find_package or pkg-config.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+if(PACSTUDIO_BUILD_UI)
+  find_package(glfw3 3.3 REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+endif()
+
+# Where the binaries find shaders, scene configs and robots at run time.
+set(PACSTUDIO_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+
+add_subdirectory(core)
+add_subdirectory(datasets)
+add_subdirectory(devices)
+if(PACSTUDIO_BUILD_UI)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+if(PACSTUDIO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

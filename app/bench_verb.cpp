@@ -1,0 +1,88 @@
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "app/verbs.h"
+#include "core/render/renderer.h"
+#include "core/sim/world.h"
+#include "core/util/error.h"
+
+namespace pac {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Runs `body` (one unit of work) repeatedly for about `seconds`, after a short
+// warm-up; returns units per second.
+template <typename F>
+double Rate(double seconds, F&& body) {
+  for (int i = 0; i < 5; ++i) body();
+  std::int64_t n = 0;
+  const auto start = Clock::now();
+  double elapsed = 0.0;
+  while (elapsed < seconds) {
+    body();
+    ++n;
+    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  return static_cast<double>(n) / elapsed;
+}
+
+std::string CpuModel() {
+  std::ifstream f("/proc/cpuinfo");
+  for (std::string line; std::getline(f, line);) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown";
+}
+
+nlohmann::json BenchRender(double seconds) {
+  EglContext context;
+  SceneDesc scene = LoadScene("tabletop");
+  World world(scene);
+  const auto poses = world.BodyPoses();
+  Renderer renderer;
+  renderer.SetScene(scene);
+  RenderTarget target;
+  DepthImage depth;
+  nlohmann::json j{{"gfx", "egl"}, {"gl", context.description()}};
+  for (const auto& [w, h] : {std::pair{150, 150}, std::pair{640, 480}}) {
+    Camera camera = scene.GetCamera(kTaskCamera);
+    camera.width = w;
+    camera.height = h;
+    // One frame: draw, then read the depth back to the CPU in metres.
+    const double fps = Rate(seconds, [&] {
+      renderer.Render(camera, poses, RenderOptions{}, target);
+      target.ReadDepth(camera.near_m, camera.far_m, depth);
+    });
+    j["depth_fps_" + std::to_string(w) + "x" + std::to_string(h)] = fps;
+  }
+  return j;
+}
+
+nlohmann::json BenchPhysics(double seconds) {
+  SceneDesc scene = LoadScene("tabletop");
+  World world(scene);
+  const double rate = Rate(seconds, [&] { world.Step(); });
+  return {{"scene", "tabletop"}, {"bodies", world.num_bodies()},
+          {"solver_iterations", scene.world.solver_iterations}, {"steps_per_second", rate},
+          {"real_time_factor", rate * scene.world.time_step_s}};
+}
+
+}  // namespace
+
+int RunBenchVerb(const BenchVerbOptions& o) {
+  if (o.which != "all" && o.which != "render" && o.which != "physics") {
+    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, or none for all)");
+  }
+  nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
+                   {"seconds_per_figure", o.seconds}};
+  if (o.which == "all" || o.which == "render") j["render"] = BenchRender(o.seconds);
+  if (o.which == "all" || o.which == "physics") j["physics"] = BenchPhysics(o.seconds);
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace pac

@@ -1,0 +1,99 @@
+// pacstudio: the studio (no verb, or `gui`) and the headless verbs.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "app/verbs.h"
+#include "core/render/gl_context.h"
+#include "core/util/error.h"
+#include "core/util/log.h"
+#include "ui/studio.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: pacstudio [--gfx window|egl] [VERB] [options]\n"
+    "verbs:\n"
+    "  gui                     the desktop studio (the default without a verb)\n"
+    "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
+    "  bench [render|physics]  benchmarks, printed as JSON\n"
+    "run 'pacstudio VERB --help' for a verb's options";
+
+int UsageFailure(const std::string& message) {
+  std::fprintf(stderr, "pacstudio: error: %s\n%s\n", message.c_str(), kUsage);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pacstudio: imitation learning with PAC-Bayes guarantees", "pacstudio"};
+  app.set_help_all_flag("--help-all", "all verbs' options");
+  std::string gfx_name;
+  app.add_option("--gfx", gfx_name, "graphics context: window (needs a display) or egl (headless); "
+                                    "default: window when a display exists, else egl")
+      ->check(CLI::IsMember({"window", "egl"}));
+
+  pac::StudioOptions studio;
+  auto* gui = app.add_subcommand("gui", "the desktop studio");
+  gui->add_option("--scene", studio.scene, "scene name or .json file")->capture_default_str();
+  gui->add_option("--width", studio.width, "window width in pixels")->capture_default_str()->check(CLI::Range(320, 8192));
+  gui->add_option("--height", studio.height, "window height in pixels")->capture_default_str()->check(CLI::Range(240, 8192));
+  gui->add_option("--frames", studio.frames, "quit after this many frames (tests)")->check(CLI::PositiveNumber);
+  gui->add_option("--screenshot", studio.screenshot, "save the whole window to this PNG before quitting");
+  gui->add_flag("--paused", studio.start_paused, "start with the simulation paused");
+
+  pac::RenderVerbOptions render;
+  auto* render_cmd = app.add_subcommand("render", "render a scene's camera headless");
+  render_cmd->add_option("--scene", render.scene, "scene name or .json file")->capture_default_str();
+  render_cmd->add_option("--camera", render.camera, "camera name in the scene")->capture_default_str();
+  render_cmd->add_option("--out", render.out_dir, "output folder (created if missing)")->required();
+  render_cmd->add_option("--steps", render.steps, "physics steps before rendering")->check(CLI::NonNegativeNumber);
+  render_cmd->add_option("--width", render.width, "override the camera's width")->check(CLI::Range(1, 16384));
+  render_cmd->add_option("--height", render.height, "override the camera's height")->check(CLI::Range(1, 16384));
+
+  pac::BenchVerbOptions bench;
+  auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
+  bench_cmd->add_option("which", bench.which, "render, physics (default: all)");
+  bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
+
+  app.require_subcommand(0, 1);
+
+  // An unknown verb gets its own message rather than CLI11's "not expected".
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string verb = argv[1];
+    bool known = false;
+    for (const auto* sub : app.get_subcommands({})) known = known || sub->get_name() == verb;
+    if (!known) return UsageFailure("unknown verb '" + verb + "'");
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return UsageFailure(e.what());
+  }
+
+  try {
+    const pac::GraphicsMode gfx = gfx_name.empty() ? pac::DefaultGraphicsMode() : pac::ParseGraphicsMode(gfx_name);
+    if (gfx == pac::GraphicsMode::kWindow && !pac::DisplayAvailable()) {
+      return UsageFailure("--gfx window needs a display, but neither DISPLAY nor WAYLAND_DISPLAY is set; "
+                          "use --gfx egl to render without one");
+    }
+    if (*render_cmd) {
+      render.gfx = gfx;
+      return pac::RunRenderVerb(render);
+    }
+    if (*bench_cmd) return pac::RunBenchVerb(bench);
+    studio.gfx = gfx;
+    return pac::RunStudio(studio);
+  } catch (const pac::UsageError& e) {
+    return UsageFailure(e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pacstudio: error: %s\n", e.what());
+    return 1;
+  }
+}

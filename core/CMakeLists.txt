@@ -1,0 +1,22 @@
+# Simulation, scenes, rendering and (later) learning and PAC-Bayes maths.
+# No GLFW, no ImGui, no device library.
+add_library(pacstudio_core
+  util/log.cpp
+  util/assets.cpp
+  scene/geometry.cpp
+  scene/camera.cpp
+  scene/scene.cpp
+  sim/world.cpp
+  sim/sim_runner.cpp
+  render/gl_context.cpp
+  render/renderer.cpp
+  render/colormap.cpp)
+add_library(pacstudio::core ALIAS pacstudio_core)
+target_include_directories(pacstudio_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(pacstudio_core PRIVATE PACSTUDIO_ASSET_DIR="${PACSTUDIO_ASSET_DIR}")
+target_link_libraries(pacstudio_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE PkgConfig::BULLET PkgConfig::EPOXY PkgConfig::EGL)
+# Headers that name Bullet types (world.h's forward declarations are enough for most users).
+target_include_directories(pacstudio_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
+pacstudio_target_warnings(pacstudio_core)

@@ -1,0 +1,49 @@
+#pragma once
+// Shapes as plain data, and their triangle meshes for rendering.
+// Lengths are metres; every shape is expressed in its body's frame B.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pac {
+
+// An indexed triangle mesh with per-vertex normals, in metres.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<Eigen::Vector3f> normals;   // Same size as vertices, unit length.
+  std::vector<std::uint32_t> indices;     // Three per triangle, counter-clockwise seen from outside.
+
+  std::size_t num_triangles() const { return indices.size() / 3; }
+  void Append(const TriangleMesh& other);
+};
+
+enum class ShapeType { kBox, kSphere, kCylinder, kCapsule, kPlane, kMesh };
+
+// A collision and render shape. Cylinders and capsules run along the body's z
+// axis; a plane is z = 0 of the body frame with its normal along +z.
+struct Shape {
+  ShapeType type = ShapeType::kBox;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: full extents; sphere: (r, -, -);
+                                                   // cylinder/capsule: (r, -, length of the straight part)
+  std::shared_ptr<const TriangleMesh> mesh;        // kMesh only, already in metres.
+  std::string mesh_source;                         // kMesh: where it came from (a file path), for JSON.
+
+  static Shape Box(double sx, double sy, double sz);
+  static Shape Sphere(double radius);
+  static Shape Cylinder(double radius, double length);
+  static Shape Capsule(double radius, double length);
+  static Shape Plane();
+  static Shape Mesh(std::shared_ptr<const TriangleMesh> mesh, std::string source = {});
+};
+
+const char* ShapeTypeName(ShapeType type);
+ShapeType ParseShapeType(const std::string& name);  // Throws UsageError.
+
+// The triangles that draw `shape` in its body frame. A plane is drawn as a
+// square of side `plane_extent_m` centred on the body origin.
+TriangleMesh Tessellate(const Shape& shape, double plane_extent_m = 40.0);
+
+}  // namespace pac

@@ -1,0 +1,68 @@
+#pragma once
+// A scene as plain data: physics settings, bodies and named cameras. Any
+// thread can build its own World and renderer state from a copy of it.
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/scene/camera.h"
+#include "core/scene/geometry.h"
+
+namespace pac {
+
+// Physics settings. SPEC.md: 240 Hz, 150 solver iterations, lateral friction
+// 0.3 and spinning friction 0.01 on fingers, table and objects.
+struct WorldConfig {
+  double time_step_s = 1.0 / 240.0;
+  int solver_iterations = 150;
+  double gravity_mps2 = -9.81;        // along world z
+  double lateral_friction = 0.3;      // default per-body coefficient
+  double spinning_friction = 0.01;    // default per-body coefficient (torsional), metres
+  double rolling_friction = 0.0;      // default per-body coefficient, metres
+  double restitution = 0.0;
+};
+
+struct BodyDesc {
+  std::string name;
+  Shape shape;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // initial pose
+  double mass_kg = 0.0;                                    // 0: static (fixed) body
+  Eigen::Vector3f color = Eigen::Vector3f(0.7f, 0.7f, 0.7f);  // linear RGB in [0, 1]
+  std::optional<double> lateral_friction;   // overrides WorldConfig's default
+  std::optional<double> spinning_friction;  // overrides WorldConfig's default
+};
+
+struct SceneDesc {
+  std::string name;
+  WorldConfig world;
+  std::vector<BodyDesc> bodies;  // Body i is drawn with mask id i + 1; 0 is "nothing".
+  std::map<std::string, Camera> cameras;
+  double grid_z_m = 0.0;  // height of the viewport's ground grid
+
+  // The index of the body called `name`; throws UsageError if there is none.
+  int BodyIndex(const std::string& name) const;
+  // The camera called `name`; throws UsageError listing the cameras if absent.
+  const Camera& GetCamera(const std::string& name) const;
+  void Validate() const;  // Throws UsageError on bad values, naming the body.
+};
+
+// JSON form, for config files. Poses are {"xyz": [x, y, z], "rpy": [r, p, y]}
+// (metres, radians, URDF's fixed-axis roll-pitch-yaw); a camera may give
+// "look_at": {"eye", "target", "up"} instead of "X_WC".
+SceneDesc SceneFromJson(const nlohmann::json& j);
+nlohmann::json SceneToJson(const SceneDesc& scene);
+
+// The scenes shipped in assets/scenes/ by name ("tabletop"), or a path to a
+// scene JSON file. Errors name the scene or file and list the known names.
+SceneDesc LoadScene(const std::string& name_or_path);
+std::vector<std::string> BuiltinSceneNames();
+
+// The task camera every scene offers under this name.
+inline constexpr const char* kTaskCamera = "task";
+
+}  // namespace pac

@@ -1,0 +1,54 @@
+#pragma once
+// The physics world: Bullet's multibody dynamics world (so that articulated
+// robots join it as btMultiBody later) stepped at a fixed rate. One thread
+// owns a World; build one per thread from the same SceneDesc.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/scene/scene.h"
+
+class btMultiBodyDynamicsWorld;
+class btRigidBody;
+
+namespace pac {
+
+class World {
+ public:
+  // Builds the bodies of `scene` in their initial poses. Throws UsageError on
+  // an invalid scene.
+  explicit World(const SceneDesc& scene);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // One fixed step of scene.world.time_step_s (no sub-stepping, no interpolation).
+  void Step();
+  void Step(int n);
+
+  double time_s() const { return static_cast<double>(steps_) * scene_.world.time_step_s; }
+  std::int64_t steps() const { return steps_; }
+  int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  const SceneDesc& scene() const { return scene_; }
+
+  // Pose of body i in the world frame (X_WB).
+  Eigen::Isometry3d BodyPose(int i) const;
+  std::vector<Eigen::Isometry3d> BodyPoses() const;
+  void BodyPoses(std::vector<Eigen::Isometry3d>& out) const;  // Reuses out's storage.
+  Eigen::Vector3d BodyLinearVelocity(int i) const;  // m/s
+  // Number of contact points in the last step's manifolds.
+  int NumContacts() const;
+
+  // For later layers (robots, tasks) that add multibodies and constraints.
+  btMultiBodyDynamicsWorld& bullet();
+
+ private:
+  struct Impl;
+  SceneDesc scene_;
+  std::unique_ptr<Impl> impl_;
+  std::vector<btRigidBody*> bodies_;  // owned by impl_, in scene order
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace pac

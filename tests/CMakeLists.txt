@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests that need a real window run under Xvfb through this wrapper.
+set(PACSTUDIO_XVFB_RUN "${CMAKE_CURRENT_SOURCE_DIR}/with_xvfb.sh")
+
+# pacstudio_test(NAME SOURCES... [XVFB] [LIBS libs...])
+function(pacstudio_test name)
+  cmake_parse_arguments(T "XVFB" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PACSTUDIO_TEST_ASSET_DIR="${PACSTUDIO_ASSET_DIR}"
+    PACSTUDIO_BINARY="$<TARGET_FILE:pacstudio>"
+    PACSTUDIO_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  pacstudio_target_warnings(${name})
+  if(T_XVFB)
+    set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${PACSTUDIO_XVFB_RUN}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK xvfb LABELS gui TIMEOUT 300)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
+endfunction()
+
+pacstudio_test(core_tests
+  SOURCES core/scene/camera_test.cpp core/scene/scene_test.cpp core/sim/world_test.cpp
+          core/sim/sim_runner_test.cpp core/render/depth_test.cpp core/util/log_test.cpp
+  LIBS pacstudio::core)
+pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp LIBS pacstudio::datasets)
+pacstudio_test(devices_tests SOURCES devices/keyboard_jog_test.cpp LIBS pacstudio::devices)
+pacstudio_test(app_tests SOURCES app/cli_test.cpp LIBS pacstudio::datasets)
+add_dependencies(app_tests pacstudio)
+if(PACSTUDIO_BUILD_UI)
+  pacstudio_test(ui_tests XVFB
+    SOURCES ui/window_depth_test.cpp ui/studio_test.cpp
+    LIBS pacstudio::ui pacstudio::datasets opencv_core opencv_imgcodecs)
+  add_dependencies(ui_tests pacstudio)
+  target_link_libraries(ui_tests PRIVATE glfw)
+endif()

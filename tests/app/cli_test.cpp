@@ -1,0 +1,108 @@
+// The command line as a user meets it: the real binary, real files.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "datasets/image_io.h"
+#include "tests/support/test_paths.h"
+
+namespace pac {
+namespace {
+
+using test::RunPacstudio;
+
+// One line "pacstudio: error: ..." then the usage.
+void ExpectUsageError(const test::CommandResult& r, const std::string& needle) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const std::string first = r.err.substr(0, r.err.find('\n'));
+  EXPECT_EQ(first.rfind("pacstudio: error: ", 0), 0u) << r.err;
+  EXPECT_NE(first.find(needle), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("usage: pacstudio"), std::string::npos) << r.err;
+}
+
+TEST(CliTest, UnknownVerbSceneOrOptionIsAUsageError) {
+  ExpectUsageError(RunPacstudio("frobnicate"), "unknown verb 'frobnicate'");
+  ExpectUsageError(RunPacstudio("render --scene kitchen --out /tmp/x"), "unknown scene 'kitchen'");
+  ExpectUsageError(RunPacstudio("render --out /tmp/x --bogus 3"), "--bogus");
+  ExpectUsageError(RunPacstudio("render --steps -4 --out /tmp/x"), "--steps");
+  ExpectUsageError(RunPacstudio("--gfx vulkan render --out /tmp/x"), "--gfx");
+  ExpectUsageError(RunPacstudio("bench sideways"), "unknown benchmark 'sideways'");
+}
+
+TEST(CliTest, WindowWithoutDisplaySuggestsEgl) {
+  const auto r = RunPacstudio("--gfx window gui --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ExpectUsageError(r, "--gfx egl");
+  EXPECT_NE(r.err.find("display"), std::string::npos);
+}
+
+TEST(CliTest, StudioWithoutDisplayExplainsTheHeadlessWays) {
+  const auto r = RunPacstudio("", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ExpectUsageError(r, "no display");
+  EXPECT_NE(r.err.find("pacstudio render"), std::string::npos);
+}
+
+TEST(CliTest, RenderCreatesMissingFoldersAndNamesUnwritableOnes) {
+  const auto dir = test::OutputDir("cli_render") / "deep" / "er";
+  const auto r = RunPacstudio("render --scene tabletop --out '" + dir.string() + "'", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"rgb.png", "depth.tiff", "depth_mm.png", "mask.png", "camera.json"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / f)) << f;
+    EXPECT_NE(r.out.find((dir / f).string()), std::string::npos) << "output does not say where " << f << " went";
+  }
+  const auto file = test::OutputDir("cli_render_bad") / "a_file";
+  std::ofstream(file) << "x";
+  const auto bad = RunPacstudio("render --out '" + (file / "out").string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find((file / "out").string()), std::string::npos) << bad.err;
+}
+
+TEST(CliTest, RenderedFilesAgreeWithTheirCalibration) {
+  const auto dir = test::OutputDir("cli_render_check");
+  ASSERT_EQ(RunPacstudio("render --out '" + dir.string() + "'", "env -u DISPLAY").exit_code, 0);
+  std::ifstream f(dir / "camera.json");
+  const auto j = nlohmann::json::parse(f);
+  for (const char* k : {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "X_WC"}) EXPECT_TRUE(j.contains(k)) << k;
+  // The pinhole model from the file alone: the cube's centre and its top face.
+  Eigen::Matrix4d X_WC;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) X_WC(r, c) = j["X_WC"][r][c].get<double>();
+  auto project = [&](const Eigen::Vector3d& p_W) {
+    const Eigen::Vector4d p_C = X_WC.inverse() * p_W.homogeneous();
+    return Eigen::Vector2d(j["fx"].get<double>() * p_C.x() / p_C.z() + j["cx"].get<double>(),
+                           j["fy"].get<double>() * p_C.y() / p_C.z() + j["cy"].get<double>());
+  };
+  const DepthImage depth = ReadDepthTiff(dir / "depth.tiff");
+  const MaskImage mask = ReadMaskPng(dir / "mask.png");
+  ASSERT_EQ(depth.width, j["width"].get<int>());
+  std::uint32_t cube_id = 0, table_id = 0;
+  for (const auto& [id, name] : j["mask_ids"].items()) {
+    if (name == "cube") cube_id = static_cast<std::uint32_t>(std::stoul(id));
+    if (name == "table_top") table_id = static_cast<std::uint32_t>(std::stoul(id));
+  }
+  ASSERT_GT(cube_id, 0u);
+  const Eigen::Vector2d c = project({0.5, 0.1, 0.025});
+  const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
+  EXPECT_EQ(mask.at(u, v), cube_id);
+  double su = 0, sv = 0;
+  int n = 0;
+  for (int y = 0; y < depth.height; ++y) {
+    for (int x = 0; x < depth.width; ++x) {
+      if (mask.at(x, y) == table_id) {
+        ASSERT_NEAR(depth.at(x, y), 0.700, 1e-3);
+      }
+      if (mask.at(x, y) == cube_id && std::abs(depth.at(x, y) - 0.65) < 1e-3) {
+        su += x;
+        sv += y;
+        ++n;
+      }
+    }
+  }
+  ASSERT_GT(n, 0);
+  const Eigen::Vector2d top = project({0.5, 0.1, 0.05});
+  EXPECT_NEAR(su / n, top.x(), 1.0);
+  EXPECT_NEAR(sv / n, top.y(), 1.0);
+}
+
+}  // namespace
+}  // namespace pac

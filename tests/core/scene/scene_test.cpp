@@ -1,0 +1,79 @@
+#include "core/scene/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/util/error.h"
+#include "tests/support/test_paths.h"
+
+namespace pac {
+namespace {
+
+TEST(SceneTest, TabletopHasTheIssuesLayout) {
+  const SceneDesc s = LoadScene("tabletop");
+  const BodyDesc& cube = s.bodies[static_cast<std::size_t>(s.BodyIndex("cube"))];
+  EXPECT_EQ(cube.shape.type, ShapeType::kBox);
+  EXPECT_TRUE(cube.shape.size.isApprox(Eigen::Vector3d::Constant(0.05)));
+  EXPECT_TRUE(cube.X_WB.translation().isApprox(Eigen::Vector3d(0.5, 0.1, 0.025)));
+  EXPECT_GT(cube.mass_kg, 0.0);
+  const BodyDesc& top = s.bodies[static_cast<std::size_t>(s.BodyIndex("table_top"))];
+  EXPECT_NEAR(top.X_WB.translation().z() + 0.5 * top.shape.size.z(), 0.0, 1e-12);  // table top at z = 0
+  const Camera& cam = s.GetCamera(kTaskCamera);
+  EXPECT_EQ(cam.width, 150);
+  EXPECT_EQ(cam.height, 150);
+  EXPECT_NEAR(cam.fov_y_rad, M_PI / 2, 1e-12);
+  EXPECT_TRUE(cam.X_WC.translation().isApprox(Eigen::Vector3d(0.5, 0.0, 0.7)));
+  EXPECT_NEAR(s.world.time_step_s, 1.0 / 240.0, 1e-15);
+  EXPECT_EQ(s.world.solver_iterations, 150);
+  EXPECT_DOUBLE_EQ(s.world.gravity_mps2, -9.81);
+}
+
+TEST(SceneTest, JsonRoundTripKeepsEverything) {
+  const SceneDesc a = LoadScene("tabletop");
+  const SceneDesc b = SceneFromJson(SceneToJson(a));
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (std::size_t i = 0; i < a.bodies.size(); ++i) {
+    EXPECT_EQ(a.bodies[i].name, b.bodies[i].name);
+    EXPECT_TRUE(a.bodies[i].X_WB.isApprox(b.bodies[i].X_WB, 1e-12)) << a.bodies[i].name;
+    EXPECT_EQ(a.bodies[i].shape.size, b.bodies[i].shape.size);
+    EXPECT_EQ(a.bodies[i].mass_kg, b.bodies[i].mass_kg);
+  }
+  EXPECT_TRUE(a.GetCamera("task").X_WC.isApprox(b.GetCamera("task").X_WC, 1e-12));
+  EXPECT_NEAR(a.world.time_step_s, b.world.time_step_s, 1e-15);
+}
+
+TEST(SceneTest, UnknownSceneListsTheKnownOnes) {
+  try {
+    LoadScene("kitchen");
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("kitchen"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("tabletop"), std::string::npos);
+  }
+}
+
+TEST(SceneTest, BadFilesAreNamedInTheError) {
+  const auto dir = test::OutputDir("scene_test");
+  const auto broken = dir / "broken.json";
+  std::ofstream(broken) << "{ \"bodies\": [ {\"name\": ";
+  try {
+    LoadScene(broken.string());
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find(broken.string()), std::string::npos) << e.what();
+  }
+  const auto negative = dir / "negative.json";
+  std::ofstream(negative) << R"({"bodies": [{"name": "b", "shape": {"type": "box", "size": [1, 1, 1]}, "mass": -1}]})";
+  try {
+    LoadScene(negative.string());
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("negative mass"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pac

@@ -1,0 +1,76 @@
+// The studio as a user starts it: the real binary in a real window under Xvfb.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/support/test_paths.h"
+
+namespace pac {
+namespace {
+
+struct PixelCounts {
+  int cube = 0;       // saturated red: the cube
+  int table = 0;      // brown: the table top
+  int title_bar = 0;  // ImGui's dark-style active/inactive title bar blues
+  int depth_map = 0;  // the colour map's yellow-green (near) in the Camera panel
+};
+
+PixelCounts Count(const cv::Mat& bgr, cv::Rect roi) {
+  PixelCounts c;
+  for (int y = roi.y; y < roi.y + roi.height; ++y) {
+    for (int x = roi.x; x < roi.x + roi.width; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      const int b = p[0], g = p[1], r = p[2];
+      if (r > 150 && g < 90 && b < 80) ++c.cube;
+      if (r > 120 && r < 230 && g > 80 && g < 170 && b > 50 && b < 120 && r - g > 20 && g - b > 15) ++c.table;
+      if (b > 90 && b < 140 && g > 40 && g < 80 && r > 20 && r < 55) ++c.title_bar;
+      if (r > 150 && g > 180 && b < 80) ++c.depth_map;
+    }
+  }
+  return c;
+}
+
+void CheckScreenshot(const std::string& path, int w, int h) {
+  const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty()) << path;
+  ASSERT_EQ(img.cols, w);
+  ASSERT_EQ(img.rows, h);
+  // The layout: Simulation 250 px on the left, Camera 330 px on the right, Log
+  // 160 px and the status bar 26 px at the bottom, the viewport in between.
+  const int top_h = h - 160 - 26;
+  const cv::Rect viewport(250, 20, w - 580, top_h - 20);
+  const cv::Rect camera(w - 330, 0, 330, top_h);
+  const PixelCounts v = Count(img, viewport);
+  EXPECT_GT(v.table, viewport.area() / 20) << "the viewport does not show the table";
+  EXPECT_GT(v.cube, 20) << "the viewport does not show the cube";
+  const PixelCounts cam = Count(img, camera);
+  EXPECT_GT(cam.table, 150 * 150 / 2) << "the Camera panel does not show the task camera's RGB";
+  EXPECT_GT(cam.cube, 10) << "the Camera panel's RGB does not show the cube";
+  EXPECT_GT(cam.depth_map, 10) << "the Camera panel's depth does not show the cube nearer than the table";
+  // Title bars of the panels, across the top and above the Log.
+  const PixelCounts titles = Count(img, cv::Rect(0, 0, w, 20));
+  EXPECT_GT(titles.title_bar, w / 2) << "no panel title bars";
+  const PixelCounts log_title = Count(img, cv::Rect(0, top_h, w, 20));
+  EXPECT_GT(log_title.title_bar, w / 2) << "no Log panel";
+}
+
+TEST(StudioTest, StartsRendersThePanelsAndExits) {
+  const auto dir = test::OutputDir("studio");
+  const std::string shot = (dir / "studio.png").string();
+  const auto r = test::RunPacstudio("gui --frames 40 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  CheckScreenshot(shot, 1280, 800);
+  EXPECT_NE(r.err.find("screenshot saved"), std::string::npos);
+}
+
+TEST(StudioTest, OffscreenStudioDrawsTheSameLayoutWithoutADisplay) {
+  const auto dir = test::OutputDir("studio_egl");
+  const std::string shot = (dir / "studio.png").string();
+  const auto r = test::RunPacstudio("--gfx egl gui --frames 10 --width 1100 --height 700 --screenshot '" + shot + "'",
+                                    "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  CheckScreenshot(shot, 1100, 700);
+}
+
+}  // namespace
+}  // namespace pac

@@ -1,0 +1,449 @@
+#include "ui/studio.h"
+
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <thread>
+
+#include "core/render/colormap.h"
+#include "core/render/renderer.h"
+#include "core/sim/sim_runner.h"
+#include "core/util/error.h"
+#include "core/util/log.h"
+#include "datasets/image_io.h"
+#include "ui/orbit_camera.h"
+#include "ui/window.h"
+
+namespace pac {
+namespace {
+
+ImTextureID ToImTexture(unsigned texture) { return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture)); }
+
+// An RGBA texture the GUI uploads CPU images into.
+class GlTexture {
+ public:
+  GlTexture() { glGenTextures(1, &id_); }
+  ~GlTexture() { glDeleteTextures(1, &id_); }
+  GlTexture(const GlTexture&) = delete;
+  GlTexture& operator=(const GlTexture&) = delete;
+
+  void Upload(const RgbaImage& image) {
+    glBindTexture(GL_TEXTURE_2D, id_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 image.data.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
+  unsigned id() const { return id_; }
+
+ private:
+  GLuint id_ = 0;
+};
+
+// Reads the bound framebuffer (colour attachment 0 or the back buffer) into a PNG, row 0 at the top.
+void SaveFramebufferPng(int width, int height, const std::string& path) {
+  RgbaImage image;
+  image.Resize(width, height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.data.data());
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  for (int v = 0; v < height / 2; ++v) {
+    std::swap_ranges(image.data.begin() + static_cast<std::ptrdiff_t>(v * row),
+                     image.data.begin() + static_cast<std::ptrdiff_t>((v + 1) * row),
+                     image.data.begin() + static_cast<std::ptrdiff_t>((height - 1 - v) * row));
+  }
+  for (std::size_t i = 3; i < image.data.size(); i += 4) image.data[i] = 255;
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) EnsureWritableDir(p.parent_path());
+  WritePng(p, image);
+  LogInfo("screenshot saved to " + p.string());
+}
+
+// Panel rectangles for a window of the given size: a fixed studio layout.
+struct Layout {
+  ImVec2 sim_pos, sim_size, view_pos, view_size, cam_pos, cam_size, log_pos, log_size, status_pos, status_size;
+
+  static Layout For(float w, float h) {
+    constexpr float kLeft = 250.0f, kRight = 330.0f, kLog = 160.0f, kStatus = 26.0f;
+    const float top_h = std::max(100.0f, h - kLog - kStatus);
+    Layout l;
+    l.sim_pos = {0, 0};
+    l.sim_size = {kLeft, top_h};
+    l.view_pos = {kLeft, 0};
+    l.view_size = {std::max(100.0f, w - kLeft - kRight), top_h};
+    l.cam_pos = {w - kRight, 0};
+    l.cam_size = {kRight, top_h};
+    l.log_pos = {0, top_h};
+    l.log_size = {w, kLog};
+    l.status_pos = {0, h - kStatus};
+    l.status_size = {w, kStatus};
+    return l;
+  }
+};
+
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
+
+void BeginPanel(const char* name, ImVec2 pos, ImVec2 size, ImGuiWindowFlags extra = 0) {
+  ImGui::SetNextWindowPos(pos, ImGuiCond_Always);
+  ImGui::SetNextWindowSize(size, ImGuiCond_Always);
+  ImGui::Begin(name, nullptr, kPanelFlags | extra);
+}
+
+}  // namespace
+
+// The studio's state and panels. GUI thread only; the simulation runs on
+// SimRunner's thread and is read through snapshots and driven by intents.
+class Studio {
+ public:
+  Studio(const StudioOptions& options, std::string gl_description)
+      : scene_(LoadScene(options.scene)),
+        task_camera_(scene_.GetCamera(kTaskCamera)),
+        sim_(scene_, !options.start_paused),
+        gl_description_(std::move(gl_description)) {
+    renderer_.SetScene(scene_);
+    orbit_.target = task_camera_.X_WC.translation();
+    orbit_.target.z() = 0.0;
+    home_ = orbit_;
+    LogInfo("studio: scene '" + scene_.name + "' with " + std::to_string(scene_.bodies.size()) + " bodies; " +
+            gl_description_);
+  }
+
+  // Builds one frame's panels (between ImGui::NewFrame and ImGui::Render) and
+  // renders the 3D views they show into their offscreen targets.
+  void Frame(float width, float height) {
+    sim_.Sync(snap_);
+    const Layout l = Layout::For(width, height);
+    SimulationPanel(l);
+    ViewportPanel(l);
+    CameraPanel(l);
+    LogPanel(l);
+    StatusBar(l);
+    Shortcuts();
+  }
+
+  bool quit_requested() const { return quit_; }
+
+ private:
+  // Keys are GLFW key codes (ImGui 1.86's user key indices); none arrive offscreen.
+  void Shortcuts() {
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) {
+      sim_.Post({snap_.playing ? SimIntent::Type::kPause : SimIntent::Type::kPlay, 0.0});
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_PERIOD, true)) sim_.Post({SimIntent::Type::kStep, 1.0});
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Backspace), false)) sim_.Post({SimIntent::Type::kReset, 0.0});
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home), false)) orbit_ = home_;
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit_ = true;
+  }
+
+  void SimulationPanel(const Layout& l) {
+    BeginPanel("Simulation", l.sim_pos, l.sim_size);
+    ImGui::Text("Scene: %s", scene_.name.c_str());
+    ImGui::Separator();
+    if (ImGui::Button(snap_.playing ? "Pause" : "Play", ImVec2(70, 0))) {
+      sim_.Post({snap_.playing ? SimIntent::Type::kPause : SimIntent::Type::kPlay, 0.0});
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Step", ImVec2(60, 0))) sim_.Post({SimIntent::Type::kStep, 1.0});
+    ImGui::SameLine();
+    if (ImGui::Button("Reset", ImVec2(60, 0))) sim_.Post({SimIntent::Type::kReset, 0.0});
+    ImGui::Spacing();
+    ImGui::TextUnformatted("Real-time factor");
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::SliderFloat("##rtf", &rtf_, 0.05f, 10.0f, "x %.2f", ImGuiSliderFlags_Logarithmic)) {
+      sim_.Post({SimIntent::Type::kSetRealTimeFactor, rtf_});
+    }
+    ImGui::Spacing();
+    if (ImGui::BeginTable("simstats", 2, ImGuiTableFlags_SizingStretchProp)) {
+      auto row = [](const char* k, const char* fmt, double v) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(k);
+        ImGui::TableNextColumn();
+        ImGui::Text(fmt, v);
+      };
+      row("sim time", "%.3f s", snap_.time_s);
+      row("steps", "%.0f", static_cast<double>(snap_.steps));
+      row("step", "%.2f ms", 1000.0 * scene_.world.time_step_s);
+      row("physics", "%.0f Hz", snap_.physics_rate_hz);
+      row("real time", "x %.2f", snap_.real_time_factor);
+      row("contacts", "%.0f", static_cast<double>(snap_.contacts));
+      row("solver iters", "%.0f", static_cast<double>(scene_.world.solver_iterations));
+      ImGui::EndTable();
+    }
+    ImGui::Separator();
+    ImGui::TextUnformatted("Bodies");
+    if (ImGui::BeginTable("bodies", 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) {
+      for (std::size_t i = 0; i < scene_.bodies.size() && i < snap_.poses.size(); ++i) {
+        if (scene_.bodies[i].mass_kg == 0.0) continue;  // static bodies do not move
+        const Eigen::Vector3d p = snap_.poses[i].translation();
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(scene_.bodies[i].name.c_str());
+        ImGui::TableNextColumn();
+        ImGui::Text("%.3f %.3f %.3f", p.x(), p.y(), p.z());
+      }
+      ImGui::EndTable();
+    }
+    ImGui::Spacing();
+    ImGui::TextDisabled("Space play/pause  . step");
+    ImGui::TextDisabled("Backspace reset  Home view");
+    ImGui::End();
+  }
+
+  void ViewportPanel(const Layout& l) {
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+    BeginPanel("Viewport", l.view_pos, l.view_size, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+    ImGui::PopStyleVar();
+    const ImVec2 avail = ImGui::GetContentRegionAvail();
+    const int w = std::max(16, static_cast<int>(avail.x));
+    const int h = std::max(16, static_cast<int>(avail.y));
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+
+    // Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
+    ImGui::InvisibleButton("##viewport", ImVec2(static_cast<float>(w), static_cast<float>(h)),
+                           ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                               ImGuiButtonFlags_MouseButtonMiddle);
+    const ImGuiIO& io = ImGui::GetIO();
+    if (ImGui::IsItemActive()) {
+      if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) orbit_.Orbit(io.MouseDelta.x, io.MouseDelta.y);
+      if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
+        orbit_.Pan(io.MouseDelta.x, io.MouseDelta.y, h);
+      }
+    }
+    if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f) orbit_.Zoom(io.MouseWheel);
+
+    RenderOptions opts;
+    opts.draw_grid = true;
+    opts.grid_z_m = scene_.grid_z_m;
+    renderer_.Render(orbit_.ToCamera(w, h), snap_.poses, opts, viewport_target_);
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->AddImage(ToImTexture(viewport_target_.color_texture()), origin,
+                   ImVec2(origin.x + static_cast<float>(w), origin.y + static_cast<float>(h)), ImVec2(0, 1),
+                   ImVec2(1, 0));
+    // Overlay: reset button and a hint.
+    ImGui::SetCursorScreenPos(ImVec2(origin.x + 8, origin.y + 8));
+    if (ImGui::Button("Reset view")) orbit_ = home_;
+    draw->AddText(ImVec2(origin.x + 8, origin.y + static_cast<float>(h) - 20), IM_COL32(220, 220, 220, 200),
+                  "left drag: orbit   right drag: pan   wheel: zoom");
+    ImGui::End();
+  }
+
+  void CameraPanel(const Layout& l) {
+    BeginPanel("Camera", l.cam_pos, l.cam_size);
+    // What the network sees: the task camera's images from this snapshot.
+    RenderCameraImages(renderer_, task_target_, task_camera_, snap_.poses, task_images_);
+    depth_min_ = depth_max_ = 0.0;
+    ColorizeDepth(task_images_.depth, depth_min_, depth_max_, depth_rgba_);
+    depth_texture_.Upload(depth_rgba_);
+
+    ImGui::Text("task camera %d x %d, fov %.0f deg", task_camera_.width, task_camera_.height,
+                task_camera_.fov_y_rad * 180.0 / 3.14159265358979);
+    const float avail_w = ImGui::GetContentRegionAvail().x;
+    const float avail_h = ImGui::GetContentRegionAvail().y - 4.0f * ImGui::GetTextLineHeightWithSpacing();
+    const float side = std::max(32.0f, std::min(avail_w, 0.5f * avail_h));
+    const float scale_y = side / static_cast<float>(task_camera_.height);
+    const ImVec2 size(static_cast<float>(task_camera_.width) * scale_y, side);
+    ImGui::TextUnformatted("RGB");
+    ImGui::Image(ToImTexture(task_target_.color_texture()), size, ImVec2(0, 1), ImVec2(1, 0));
+    ImGui::Text("Depth %.3f m (bright) to %.3f m (dark)", depth_min_, depth_max_);
+    const ImVec2 depth_origin = ImGui::GetCursorScreenPos();
+    ImGui::Image(ToImTexture(depth_texture_.id()), size);
+    if (ImGui::IsItemHovered()) {
+      const ImVec2 m = ImGui::GetIO().MousePos;
+      const int u = std::clamp(static_cast<int>((m.x - depth_origin.x) / scale_y), 0, task_camera_.width - 1);
+      const int v = std::clamp(static_cast<int>((m.y - depth_origin.y) / scale_y), 0, task_camera_.height - 1);
+      hover_u_ = u;
+      hover_v_ = v;
+    }
+    if (hover_u_ >= 0) {
+      const float d = task_images_.depth.at(hover_u_, hover_v_);
+      const std::uint32_t id = task_images_.mask.at(hover_u_, hover_v_);
+      const char* body = id == 0 ? "(none)" : scene_.bodies[id - 1].name.c_str();
+      ImGui::Text("pixel (%d, %d): %.4f m, %s", hover_u_, hover_v_, d, body);
+    } else {
+      ImGui::TextDisabled("hover the depth image for values");
+    }
+    ImGui::End();
+  }
+
+  void LogPanel(const Layout& l) {
+    for (auto& e : Log::Get().Since(last_log_seq_)) {
+      last_log_seq_ = e.seq;
+      log_.push_back(std::move(e));
+      scroll_log_ = true;
+    }
+    if (log_.size() > 1000) log_.erase(log_.begin(), log_.begin() + static_cast<std::ptrdiff_t>(log_.size() - 1000));
+    BeginPanel("Log", l.log_pos, l.log_size);
+    for (const auto& e : log_) {
+      const ImVec4 color = e.level == LogLevel::kError     ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f)
+                           : e.level == LogLevel::kWarning ? ImVec4(1.0f, 0.8f, 0.35f, 1.0f)
+                                                           : ImVec4(0.85f, 0.85f, 0.85f, 1.0f);
+      ImGui::TextColored(color, "[%8.3f] %-7s %s", e.time_s, LogLevelName(e.level), e.message.c_str());
+    }
+    if (scroll_log_) {
+      ImGui::SetScrollHereY(1.0f);
+      scroll_log_ = false;
+    }
+    ImGui::End();
+  }
+
+  void StatusBar(const Layout& l) {
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
+    BeginPanel("##status", l.status_pos, l.status_size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+    ImGui::PopStyleVar();
+    ImGui::Text("GUI %.1f fps | physics %.0f Hz (x %.2f real time) | %s | t = %.2f s | %s",
+                ImGui::GetIO().Framerate, snap_.physics_rate_hz, snap_.real_time_factor,
+                snap_.playing ? "playing" : "paused", snap_.time_s, gl_description_.c_str());
+    ImGui::End();
+  }
+
+  SceneDesc scene_;
+  Camera task_camera_;
+  SimRunner sim_;
+  SimSnapshot snap_;
+  std::string gl_description_;
+  Renderer renderer_;
+  RenderTarget viewport_target_;
+  RenderTarget task_target_;
+  CameraImages task_images_;
+  RgbaImage depth_rgba_;
+  GlTexture depth_texture_;
+  double depth_min_ = 0.0, depth_max_ = 0.0;
+  int hover_u_ = -1, hover_v_ = -1;
+  OrbitCamera orbit_, home_;
+  float rtf_ = 1.0f;
+  std::vector<LogEntry> log_;
+  std::uint64_t last_log_seq_ = 0;
+  bool scroll_log_ = false;
+  bool quit_ = false;
+};
+
+namespace {
+
+void SetupImGuiStyle() {
+  ImGui::StyleColorsDark();
+  ImGuiStyle& s = ImGui::GetStyle();
+  s.WindowRounding = 0.0f;
+  s.FrameRounding = 3.0f;
+  s.WindowBorderSize = 1.0f;
+  // One title colour for every panel, focused or not: the studio is tiled.
+  const ImVec4 title(0.16f, 0.29f, 0.48f, 1.0f);
+  s.Colors[ImGuiCol_TitleBg] = title;
+  s.Colors[ImGuiCol_TitleBgActive] = title;
+  s.Colors[ImGuiCol_TitleBgCollapsed] = title;
+}
+
+int RunWindowed(const StudioOptions& o) {
+  GlfwWindow window(o.width, o.height, "pacstudio", /*visible=*/true);
+  glfwSwapInterval(1);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  SetupImGuiStyle();
+  ImGui_ImplGlfw_InitForOpenGL(window.get(), true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  int frame = 0;
+  {
+    Studio studio(o, "GLFW window: " + CurrentGlDescription());
+    while (!window.ShouldClose() && !studio.quit_requested()) {
+      glfwPollEvents();
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      const ImVec2 display = ImGui::GetIO().DisplaySize;
+      studio.Frame(display.x, display.y);
+      ImGui::Render();
+      int fb_w = 0, fb_h = 0;
+      window.FramebufferSize(fb_w, fb_h);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glViewport(0, 0, fb_w, fb_h);
+      glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      ++frame;
+      const bool last = o.frames > 0 && frame >= o.frames;
+      if (last && !o.screenshot.empty()) {
+        glReadBuffer(GL_BACK);
+        SaveFramebufferPng(fb_w, fb_h, o.screenshot);
+      }
+      glfwSwapBuffers(window.get());
+      if (last) break;
+    }
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  return 0;
+}
+
+// The same frames drawn into an offscreen framebuffer of an EGL context,
+// with no input: for screenshots on machines without a display.
+int RunOffscreen(const StudioOptions& o) {
+  if (o.frames <= 0) {
+    throw UsageError(
+        "no display for the studio (DISPLAY is not set): run it where a display exists, or headless use "
+        "'pacstudio render --out DIR', or 'pacstudio gui --gfx egl --frames N --screenshot FILE.png'");
+  }
+  EglContext context;
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.DisplaySize = ImVec2(static_cast<float>(o.width), static_cast<float>(o.height));
+  SetupImGuiStyle();
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  {
+    RenderTarget screen;
+    screen.Resize(o.width, o.height);
+    Studio studio(o, context.description());
+    for (int frame = 1; frame <= o.frames; ++frame) {
+      io.DeltaTime = 1.0f / 60.0f;
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui::NewFrame();
+      studio.Frame(io.DisplaySize.x, io.DisplaySize.y);
+      ImGui::Render();
+      glBindFramebuffer(GL_FRAMEBUFFER, screen.framebuffer());
+      const GLenum color_only = GL_COLOR_ATTACHMENT0;
+      glDrawBuffers(1, &color_only);
+      glViewport(0, 0, o.width, o.height);
+      glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      if (frame == o.frames && !o.screenshot.empty()) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, screen.framebuffer());
+        glReadBuffer(GL_COLOR_ATTACHMENT0);
+        SaveFramebufferPng(o.width, o.height, o.screenshot);
+      }
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      // Let the simulation thread advance between frames as it would at 60 Hz.
+      std::this_thread::sleep_for(std::chrono::milliseconds(16));
+    }
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext();
+  return 0;
+}
+
+}  // namespace
+
+int RunStudio(const StudioOptions& options) {
+  return options.gfx == GraphicsMode::kWindow ? RunWindowed(options) : RunOffscreen(options);
+}
+
+}  // namespace pac

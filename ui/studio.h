@@ -1,0 +1,23 @@
+#pragma once
+// The desktop studio: a GLFW window with Dear ImGui panels over the core.
+// With --gfx egl it draws the same frames offscreen (for screenshots in CI).
+#include <string>
+
+#include "core/render/gl_context.h"
+
+namespace pac {
+
+struct StudioOptions {
+  std::string scene = "tabletop";
+  int width = 1280;          // window size in screen pixels
+  int height = 800;
+  int frames = 0;            // > 0: quit after this many frames
+  std::string screenshot;    // non-empty: save the last frame (whole window) as PNG
+  bool start_paused = false;
+  GraphicsMode gfx = GraphicsMode::kWindow;
+};
+
+// Runs until the window closes (or `frames` frames); returns the exit code.
+int RunStudio(const StudioOptions& options);
+
+}  // namespace pac
