@@ -7,7 +7,7 @@ namespace pac {
 
 void OrbitCamera::Orbit(double dx_px, double dy_px) {
   yaw_rad -= 0.008 * dx_px;
-  pitch_rad = std::clamp(pitch_rad + 0.008 * dy_px, -1.55, 1.55);
+  pitch_rad = std::clamp(pitch_rad + 0.008 * dy_px, -0.5, 1.55);
 }
 
 void OrbitCamera::Pan(double dx_px, double dy_px, int viewport_height_px) {

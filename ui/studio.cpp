@@ -220,7 +220,8 @@ class Studio {
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                ImGuiButtonFlags_MouseButtonMiddle);
     const ImGuiIO& io = ImGui::GetIO();
-    if (ImGui::IsItemActive()) {
+    // Skip the press frame: its delta is wherever the mouse came from.
+    if (ImGui::IsItemActive() && !ImGui::IsItemActivated()) {
       if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) orbit_.Orbit(io.MouseDelta.x, io.MouseDelta.y);
       if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
         orbit_.Pan(io.MouseDelta.x, io.MouseDelta.y, h);

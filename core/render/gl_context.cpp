@@ -103,7 +103,8 @@ SharedDisplay OpenDisplay() {
     open_device(0);
   } else {
     out.error = "EGL offers neither Mesa's surfaceless platform nor a device (client extensions: " +
-                std::string(client_ext != nullptr ? client_ext : "none") + ")";
+                std::string(client_ext != nullptr ? client_ext : "none") +
+                "); install libegl-mesa0 and libgl1-mesa-dri for software rendering";
   }
   if (out.display == EGL_NO_DISPLAY) {
     if (out.error.empty()) out.error = "eglGetPlatformDisplay failed for " + out.platform;
@@ -136,8 +137,7 @@ struct EglContext::Impl {
 EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
   const SharedDisplay& d = Display();
   if (d.display == EGL_NO_DISPLAY) {
-    throw GraphicsError("cannot open an EGL display: " + d.error +
-                        " (install libegl-mesa0 and libgl1-mesa-dri for software rendering)");
+    throw GraphicsError("cannot open an EGL display: " + d.error);
   }
   impl_->display = d.display;
   if (!eglBindAPI(EGL_OPENGL_API)) throw GraphicsError("EGL cannot bind the desktop OpenGL API");

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/util/log.h"
+
 namespace pac {
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -84,7 +86,10 @@ void SimRunner::Run(std::stop_token stop) {
         case SimIntent::Type::kPlay: playing_ = true; break;
         case SimIntent::Type::kPause: playing_ = false; break;
         case SimIntent::Type::kStep: playing_ = false; single_steps += std::max(1, static_cast<int>(in.value)); break;
-        case SimIntent::Type::kReset: world = std::make_unique<World>(scene_); break;
+        case SimIntent::Type::kReset:
+          world = std::make_unique<World>(scene_);
+          LogInfo("simulation reset to the scene's initial state");
+          break;
         case SimIntent::Type::kSetRealTimeFactor: rtf_ = std::clamp(in.value, 0.01, 100.0); break;
       }
       changed = true;

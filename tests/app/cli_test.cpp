@@ -104,5 +104,19 @@ TEST(CliTest, RenderedFilesAgreeWithTheirCalibration) {
   EXPECT_NEAR(sv / n, top.y(), 1.0);
 }
 
+TEST(CliTest, EglDevicePlatformGivesTheSameImagesAsSurfaceless) {
+  // Mesa lists its software rasteriser as EGL device 0; a GPU machine lists its GPUs.
+  const auto a = test::OutputDir("cli_egl_surfaceless");
+  const auto b = test::OutputDir("cli_egl_device");
+  ASSERT_EQ(RunPacstudio("render --out '" + a.string() + "'", "env -u DISPLAY -u PACSTUDIO_EGL_DEVICE").exit_code, 0);
+  const auto r = RunPacstudio("render --out '" + b.string() + "'", "env -u DISPLAY PACSTUDIO_EGL_DEVICE=0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("EGL device 0"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadDepthTiff(a / "depth.tiff").data, ReadDepthTiff(b / "depth.tiff").data);
+  const auto bad = RunPacstudio("render --out '" + b.string() + "'", "env -u DISPLAY PACSTUDIO_EGL_DEVICE=99");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("PACSTUDIO_EGL_DEVICE=99"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace pac

@@ -1,0 +1,56 @@
+# Shared by scripts/run and scripts/test: install what is missing, then build.
+# Sourced, not run.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${PACSTUDIO_BUILD_DIR:-$ROOT/build}"
+
+# Debian 12 packages the build, the tests and the headless mode need.
+PACKAGES=(
+  cmake g++ make pkg-config
+  libbullet-dev libbullet-extras-dev libeigen3-dev
+  libopencv-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libglfw3-dev libimgui-dev libstb-dev libfreetype-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  xvfb xauth
+)
+
+# Installs the packages that are not installed yet; silent when none is missing.
+ensure_packages() {
+  local missing=()
+  local p
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "pacstudio: installing ${#missing[@]} Debian package(s): ${missing[*]}"
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "pacstudio: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  local log
+  log="$(mktemp)"
+  if ! { "${sudo[@]}" apt-get update -qq && \
+         "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"; } \
+       >"$log" 2>&1; then
+    cat "$log" >&2
+    echo "pacstudio: package installation failed (log above)" >&2
+    exit 1
+  fi
+  rm -f "$log"
+}
+
+# Configures (once) and builds everything with all cores.
+build() {
+  if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+    echo "pacstudio: configuring $BUILD_DIR"
+    local log="$BUILD_DIR.configure.log"
+    if ! cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$log" 2>&1; then
+      cat "$log" >&2
+      echo "pacstudio: cmake configuration failed (log above)" >&2
+      exit 1
+    fi
+  fi
+  cmake --build "$BUILD_DIR" -j"$(nproc)"
+}
