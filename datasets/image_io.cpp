@@ -86,24 +86,25 @@ RgbImage ReadRgbPng(const std::filesystem::path& path) {
   return out;
 }
 
-DepthImage ReadDepthTiff(const std::filesystem::path& path) {
-  const cv::Mat m = Read(path, CV_32FC1, "a float32 depth image");
-  DepthImage out;
+namespace {
+// A one-channel image from a matrix of element type M, converted to T.
+template <typename T, typename M>
+Image<T, 1> FromMat(const cv::Mat& m) {
+  Image<T, 1> out;
   out.Resize(m.cols, m.rows);
   for (int v = 0; v < m.rows; ++v) {
-    for (int u = 0; u < m.cols; ++u) out.at(u, v) = m.at<float>(v, u);
+    for (int u = 0; u < m.cols; ++u) out.at(u, v) = static_cast<T>(m.at<M>(v, u));
   }
   return out;
 }
+}  // namespace
+
+DepthImage ReadDepthTiff(const std::filesystem::path& path) {
+  return FromMat<float, float>(Read(path, CV_32FC1, "a float32 depth image"));
+}
 
 MaskImage ReadMaskPng(const std::filesystem::path& path) {
-  const cv::Mat m = Read(path, CV_16UC1, "a 16-bit mask image");
-  MaskImage out;
-  out.Resize(m.cols, m.rows);
-  for (int v = 0; v < m.rows; ++v) {
-    for (int u = 0; u < m.cols; ++u) out.at(u, v) = m.at<std::uint16_t>(v, u);
-  }
-  return out;
+  return FromMat<std::uint32_t, std::uint16_t>(Read(path, CV_16UC1, "a 16-bit mask image"));
 }
 
 nlohmann::json CameraToCalibrationJson(const Camera& c, const SceneDesc* scene) {

@@ -59,12 +59,7 @@ void SaveFramebufferPng(int width, int height, const std::string& path) {
   image.Resize(width, height);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.data.data());
-  const std::size_t row = static_cast<std::size_t>(width) * 4;
-  for (int v = 0; v < height / 2; ++v) {
-    std::swap_ranges(image.data.begin() + static_cast<std::ptrdiff_t>(v * row),
-                     image.data.begin() + static_cast<std::ptrdiff_t>((v + 1) * row),
-                     image.data.begin() + static_cast<std::ptrdiff_t>((height - 1 - v) * row));
-  }
+  FlipRows(image.data, static_cast<std::size_t>(width) * 4, height);
   for (std::size_t i = 3; i < image.data.size(); i += 4) image.data[i] = 255;
   const std::filesystem::path p(path);
   if (p.has_parent_path()) EnsureWritableDir(p.parent_path());

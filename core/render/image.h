@@ -1,5 +1,6 @@
 #pragma once
 // Images as plain data: row-major, row 0 at the top, channels interleaved.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,17 @@ struct Image {
     return data[(static_cast<std::size_t>(v) * width + u) * kChannels + c];
   }
 };
+
+// Reverses the order of the rows of a row-major buffer (OpenGL reads images
+// bottom row first; ours have row 0 at the top).
+template <typename T>
+void FlipRows(std::vector<T>& data, std::size_t row_values, int height) {
+  for (int v = 0; v < height / 2; ++v) {
+    auto top = data.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(v) * row_values);
+    auto bottom = data.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(height - 1 - v) * row_values);
+    std::swap_ranges(top, top + static_cast<std::ptrdiff_t>(row_values), bottom);
+  }
+}
 
 using RgbImage = Image<std::uint8_t, 3>;
 using RgbaImage = Image<std::uint8_t, 4>;

@@ -279,12 +279,7 @@ void ReadFlipped(GLuint fbo, GLenum attachment, GLenum format, GLenum type, int 
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w, h, format, type, data.data());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  const std::size_t row = static_cast<std::size_t>(w) * channels;
-  for (int v = 0; v < h / 2; ++v) {
-    std::swap_ranges(data.begin() + static_cast<std::ptrdiff_t>(v * row),
-                     data.begin() + static_cast<std::ptrdiff_t>((v + 1) * row),
-                     data.begin() + static_cast<std::ptrdiff_t>((h - 1 - v) * row));
-  }
+  FlipRows(data, static_cast<std::size_t>(w) * static_cast<std::size_t>(channels), h);
 }
 }  // namespace
 
