@@ -14,7 +14,13 @@ constexpr double kMaxCatchUpS = 0.1;
 }  // namespace
 
 SimRunner::SimRunner(const SceneDesc& scene, bool play)
-    : scene_(scene), playing_(play), thread_([this](std::stop_token st) { Run(st); }) {}
+    : scene_(scene), world_(std::make_unique<World>(scene_)), playing_(play) {
+  {
+    std::lock_guard lock(mu_);
+    PublishLocked(*world_);
+  }
+  thread_ = std::jthread([this](std::stop_token st) { Run(st); });
+}
 
 SimRunner::~SimRunner() {
   thread_.request_stop();
@@ -55,12 +61,8 @@ void SimRunner::PublishLocked(const World& world) {
 }
 
 void SimRunner::Run(std::stop_token stop) {
-  auto world = std::make_unique<World>(scene_);
+  std::unique_ptr<World>& world = world_;
   const double dt = scene_.world.time_step_s;
-  {
-    std::lock_guard lock(mu_);
-    PublishLocked(*world);
-  }
   // Real-time anchor: at wall time anchor_wall the world was at anchor_sim.
   auto anchor_wall = Clock::now();
   double anchor_sim = world->time_s();

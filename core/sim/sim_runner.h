@@ -40,7 +40,8 @@ struct SimSnapshot {
 
 class SimRunner {
  public:
-  // Builds the world and starts the thread, paused unless `play`.
+  // Builds the world, publishes its initial snapshot (so Sync never sees an
+  // empty one), then starts the thread, paused unless `play`.
   explicit SimRunner(const SceneDesc& scene, bool play = true);
   ~SimRunner();  // Stops and joins the thread.
   SimRunner(const SimRunner&) = delete;
@@ -56,6 +57,7 @@ class SimRunner {
   void PublishLocked(const World& world);
 
   const SceneDesc scene_;
+  std::unique_ptr<World> world_;        // simulation thread only, once it has started
   mutable std::mutex mu_;
   std::condition_variable_any cv_;      // wakes a paused thread on new intents
   std::deque<SimIntent> intents_;       // guarded by mu_
@@ -64,7 +66,7 @@ class SimRunner {
   double rtf_ = 1.0;                    // simulation thread only
   double measured_rate_hz_ = 0.0;       // simulation thread only
   double measured_rtf_ = 0.0;           // simulation thread only
-  std::jthread thread_;                 // last: starts after everything above exists
+  std::jthread thread_;                 // started last in the constructor
 };
 
 }  // namespace pac

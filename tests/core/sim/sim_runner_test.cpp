@@ -21,6 +21,17 @@ SimSnapshot WaitFor(const SimRunner& sim, Pred done) {
   return s;
 }
 
+TEST(SimRunnerTest, TheFirstSnapshotIsThereAtOnce) {
+  // A GUI may Sync before the simulation thread has run at all.
+  for (int i = 0; i < 20; ++i) {
+    SimRunner sim(LoadScene("tabletop"), /*play=*/true);
+    SimSnapshot s;
+    sim.Sync(s);
+    ASSERT_EQ(s.poses.size(), sim.scene().bodies.size());
+    EXPECT_GE(s.version, 1u);
+  }
+}
+
 TEST(SimRunnerTest, StepsExactlyWhenPausedAndStepped) {
   SimRunner sim(LoadScene("tabletop"), /*play=*/false);
   sim.Post({SimIntent::Type::kStep, 10});
