@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   gui->add_option("--scene", studio.scene, "scene name or .json file")->capture_default_str();
   gui->add_option("--width", studio.width, "window width in pixels")->capture_default_str()->check(CLI::Range(320, 8192));
   gui->add_option("--height", studio.height, "window height in pixels")->capture_default_str()->check(CLI::Range(240, 8192));
-  gui->add_option("--frames", studio.frames, "quit after this many frames (tests)")->check(CLI::PositiveNumber);
+  gui->add_option("--frames", studio.frames, "quit after this many frames (tests)")->check(CLI::Range(1, 100000000));
   gui->add_option("--screenshot", studio.screenshot, "save the whole window to this PNG before quitting");
   gui->add_flag("--paused", studio.start_paused, "start with the simulation paused");
 
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--scene", render.scene, "scene name or .json file")->capture_default_str();
   render_cmd->add_option("--camera", render.camera, "camera name in the scene")->capture_default_str();
   render_cmd->add_option("--out", render.out_dir, "output folder (created if missing)")->required();
-  render_cmd->add_option("--steps", render.steps, "physics steps before rendering")->check(CLI::NonNegativeNumber);
+  render_cmd->add_option("--steps", render.steps, "physics steps before rendering")->check(CLI::Range(0, 100000000));
   render_cmd->add_option("--width", render.width, "override the camera's width")->check(CLI::Range(1, 16384));
   render_cmd->add_option("--height", render.height, "override the camera's height")->check(CLI::Range(1, 16384));
 
