@@ -42,7 +42,7 @@ nlohmann::json BenchRender(double seconds) {
   EglContext context;
   SceneDesc scene = LoadScene("tabletop");
   World world(scene);
-  const auto poses = world.BodyPoses();
+  const auto poses = world.VisualPoses();
   Renderer renderer;
   renderer.SetScene(scene);
   RenderTarget target;

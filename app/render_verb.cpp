@@ -21,7 +21,7 @@ int RunRenderVerb(const RenderVerbOptions& o) {
 
   World world(scene);
   world.Step(o.steps);
-  const auto poses = world.BodyPoses();
+  const auto poses = world.VisualPoses();
 
   // The context lives for the whole render; the window one stays hidden.
   std::unique_ptr<EglContext> egl;

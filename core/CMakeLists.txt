@@ -6,6 +6,9 @@ add_library(pacstudio_core
   scene/geometry.cpp
   scene/camera.cpp
   scene/scene.cpp
+  scene/mesh_io.cpp
+  robot/robot_model.cpp
+  robot/kinematics.cpp
   sim/world.cpp
   sim/sim_runner.cpp
   render/gl_context.cpp
@@ -16,7 +19,7 @@ target_include_directories(pacstudio_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pacstudio_core PRIVATE PACSTUDIO_ASSET_DIR="${PACSTUDIO_ASSET_DIR}")
 target_link_libraries(pacstudio_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::BULLET PkgConfig::EPOXY PkgConfig::EGL)
+  PRIVATE PkgConfig::BULLET PkgConfig::EPOXY PkgConfig::EGL PkgConfig::URDFDOM assimp::assimp)
 # Headers that name Bullet types (world.h's forward declarations are enough for most users).
 target_include_directories(pacstudio_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 pacstudio_target_warnings(pacstudio_core)

@@ -119,7 +119,8 @@ nlohmann::json CameraToCalibrationJson(const Camera& c, const SceneDesc* scene) 
   if (scene != nullptr) {
     nlohmann::json ids = nlohmann::json::object();
     ids["0"] = "(none)";
-    for (std::size_t i = 0; i < scene->bodies.size(); ++i) ids[std::to_string(i + 1)] = scene->bodies[i].name;
+    const auto bodies = SceneVisualBodies(*scene);
+    for (std::size_t i = 0; i < bodies.size(); ++i) ids[std::to_string(i + 1)] = bodies[i].name;
     j["mask_ids"] = ids;
   }
   return j;

@@ -8,7 +8,7 @@ BUILD_DIR="${PACSTUDIO_BUILD_DIR:-$ROOT/build}"
 # Debian 12 packages the build, the tests and the headless mode need.
 PACKAGES=(
   cmake g++ make pkg-config
-  libbullet-dev libbullet-extras-dev libeigen3-dev
+  libbullet-dev libbullet-extras-dev libeigen3-dev liburdfdom-dev libassimp-dev
   libopencv-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev libimgui-dev libstb-dev libfreetype-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev

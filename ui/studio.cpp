@@ -106,10 +106,11 @@ class Studio {
  public:
   Studio(const StudioOptions& options, std::string gl_description)
       : scene_(LoadScene(options.scene)),
+        visual_bodies_(SceneVisualBodies(scene_)),
         task_camera_(scene_.GetCamera(kTaskCamera)),
         sim_(scene_, !options.start_paused),
         gl_description_(std::move(gl_description)) {
-    renderer_.SetScene(scene_);
+    renderer_.SetBodies(visual_bodies_);
     orbit_.target = task_camera_.X_WC.translation();
     orbit_.target.z() = 0.0;
     home_ = orbit_;
@@ -270,7 +271,7 @@ class Studio {
     if (hover_u_ >= 0) {
       const float d = task_images_.depth.at(hover_u_, hover_v_);
       const std::uint32_t id = task_images_.mask.at(hover_u_, hover_v_);
-      const char* body = id == 0 ? "(none)" : scene_.bodies[id - 1].name.c_str();
+      const char* body = id == 0 || id > visual_bodies_.size() ? "(none)" : visual_bodies_[id - 1].name.c_str();
       ImGui::Text("pixel (%d, %d): %.4f m, %s", hover_u_, hover_v_, d, body);
     } else {
       ImGui::TextDisabled("hover the depth image for values");
@@ -310,6 +311,7 @@ class Studio {
   }
 
   SceneDesc scene_;
+  std::vector<VisualBody> visual_bodies_;
   Camera task_camera_;
   SimRunner sim_;
   SimSnapshot snap_;

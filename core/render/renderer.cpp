@@ -87,9 +87,14 @@ struct GpuMesh {
   GpuMesh& operator=(const GpuMesh&) = delete;
 };
 
-struct DrawBody {
+struct DrawVisual {
   std::unique_ptr<GpuMesh> mesh;
+  Eigen::Matrix4f X_BV;
   Eigen::Vector3f color;
+};
+
+struct DrawBody {
+  std::vector<DrawVisual> visuals;
   GLuint id = 0;
 };
 
@@ -148,13 +153,19 @@ Renderer::~Renderer() {
   glDeleteProgram(impl_->lines_program);
 }
 
-void Renderer::SetScene(const SceneDesc& scene) {
+void Renderer::SetBodies(const std::vector<VisualBody>& bodies) {
   impl_->bodies.clear();
-  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-    const BodyDesc& b = scene.bodies[i];
-    impl_->bodies.push_back({std::make_unique<GpuMesh>(Tessellate(b.shape)), b.color, static_cast<GLuint>(i + 1)});
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    DrawBody body;
+    body.id = static_cast<GLuint>(i + 1);
+    for (const Visual& v : bodies[i].visuals) {
+      body.visuals.push_back({std::make_unique<GpuMesh>(Tessellate(v.shape)), v.X_BV.matrix().cast<float>(), v.color});
+    }
+    impl_->bodies.push_back(std::move(body));
   }
 }
+
+void Renderer::SetScene(const SceneDesc& scene) { SetBodies(SceneVisualBodies(scene)); }
 
 void Renderer::Render(const Camera& camera, const std::vector<Eigen::Isometry3d>& poses, const RenderOptions& o,
                       RenderTarget& target) {
@@ -194,14 +205,17 @@ void Renderer::Render(const Camera& camera, const std::vector<Eigen::Isometry3d>
   const GLint loc_id = glGetUniformLocation(p, "u_body_id");
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
     const DrawBody& b = impl_->bodies[i];
-    const Eigen::Matrix4f model = poses[i].matrix().cast<float>();
-    const Eigen::Matrix3f normal = model.topLeftCorner<3, 3>().inverse().transpose();
-    glUniformMatrix4fv(loc_model, 1, GL_FALSE, model.data());
-    glUniformMatrix3fv(loc_normal, 1, GL_FALSE, normal.data());
-    glUniform3fv(loc_color, 1, b.color.data());
     glUniform1ui(loc_id, b.id);
-    glBindVertexArray(b.mesh->vao);
-    glDrawElements(GL_TRIANGLES, b.mesh->count, GL_UNSIGNED_INT, nullptr);
+    const Eigen::Matrix4f X_WB = poses[i].matrix().cast<float>();
+    for (const DrawVisual& v : b.visuals) {
+      const Eigen::Matrix4f model = X_WB * v.X_BV;
+      const Eigen::Matrix3f normal = model.topLeftCorner<3, 3>().inverse().transpose();
+      glUniformMatrix4fv(loc_model, 1, GL_FALSE, model.data());
+      glUniformMatrix3fv(loc_normal, 1, GL_FALSE, normal.data());
+      glUniform3fv(loc_color, 1, v.color.data());
+      glBindVertexArray(v.mesh->vao);
+      glDrawElements(GL_TRIANGLES, v.mesh->count, GL_UNSIGNED_INT, nullptr);
+    }
   }
 
   if (o.draw_grid) {

@@ -61,10 +61,13 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Uploads the meshes of the scene's bodies, replacing the previous scene.
+  // Uploads the meshes of what is drawn, replacing what was there; body i
+  // gets mask id i + 1.
+  void SetBodies(const std::vector<VisualBody>& bodies);
+  // SetBodies(SceneVisualBodies(scene)): the bodies, then the robots' links.
   void SetScene(const SceneDesc& scene);
-  // Draws the scene with body poses X_WB (scene order) as seen by `camera`
-  // into `target`, which is resized to the camera's size.
+  // Draws the bodies at poses X_WB (one per body, as World::VisualPoses gives
+  // them) as seen by `camera` into `target`, resized to the camera's size.
   void Render(const Camera& camera, const std::vector<Eigen::Isometry3d>& poses, const RenderOptions& options,
               RenderTarget& target);
 

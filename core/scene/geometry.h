@@ -42,6 +42,19 @@ struct Shape {
 const char* ShapeTypeName(ShapeType type);
 ShapeType ParseShapeType(const std::string& name);  // Throws UsageError.
 
+// One drawn shape of a body, in the body's frame B.
+struct Visual {
+  Shape shape;
+  Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
+  Eigen::Vector3f color = Eigen::Vector3f(0.75f, 0.75f, 0.78f);  // RGB in [0, 1]
+};
+
+// What the renderer draws as one body (one mask id): its visuals, posed together.
+struct VisualBody {
+  std::string name;
+  std::vector<Visual> visuals;
+};
+
 // The triangles that draw `shape` in its body frame. A plane is drawn as a
 // square of side `plane_extent_m` centred on the body origin.
 TriangleMesh Tessellate(const Shape& shape, double plane_extent_m = 40.0);

@@ -174,9 +174,37 @@ SceneDesc SceneFromJson(const json& j) {
       throw UsageError("camera '" + k + "': " + e.what());
     }
   }
+  for (const auto& jr : j.value("robots", json::array())) {
+    RobotDesc r;
+    r.name = jr.value("name", std::string("robot"));
+    try {
+      std::filesystem::path urdf = jr.at("urdf").get<std::string>();
+      if (urdf.is_relative()) urdf = AssetDir() / urdf;
+      r.model = std::make_shared<RobotModel>(LoadUrdf(urdf));
+      if (jr.contains("pose")) r.X_WB = PoseFromJson(jr["pose"]);
+      r.fixed_base = jr.value("fixed_base", true);
+      const json joints = jr.value("joints", json::object());
+      for (const auto& [joint, q] : joints.items()) {
+        r.model->JointIndex(joint);  // must exist
+        r.initial_q[joint] = q.get<double>();
+      }
+    } catch (const json::exception& e) {
+      throw UsageError("robot '" + r.name + "': " + e.what());
+    }
+    s.robots.push_back(std::move(r));
+  }
   s.grid_z_m = j.value("grid_z", 0.0);
   s.Validate();
   return s;
+}
+
+std::vector<VisualBody> SceneVisualBodies(const SceneDesc& scene) {
+  std::vector<VisualBody> out;
+  for (const auto& b : scene.bodies) out.push_back({b.name, {Visual{b.shape, Eigen::Isometry3d::Identity(), b.color}}});
+  for (const auto& r : scene.robots) {
+    for (const auto& l : r.model->links) out.push_back({r.name + "/" + l.name, l.visuals});
+  }
+  return out;
 }
 
 json SceneToJson(const SceneDesc& s) {
@@ -198,6 +226,11 @@ json SceneToJson(const SceneDesc& s) {
   }
   j["cameras"] = json::object();
   for (const auto& [k, c] : s.cameras) j["cameras"][k] = CameraToJson(c);
+  j["robots"] = json::array();
+  for (const auto& r : s.robots) {
+    j["robots"].push_back({{"name", r.name}, {"urdf", r.model->source.string()}, {"pose", PoseToJson(r.X_WB)},
+                           {"fixed_base", r.fixed_base}, {"joints", r.initial_q}});
+  }
   return j;
 }
 

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "core/robot/robot_model.h"
 #include "core/scene/camera.h"
 #include "core/scene/geometry.h"
 
@@ -37,10 +38,21 @@ struct BodyDesc {
   std::optional<double> spinning_friction;  // overrides WorldConfig's default
 };
 
+// A robot placed in the scene. The model is shared: copies of the scene (one
+// per worker) do not parse the URDF again.
+struct RobotDesc {
+  std::string name;                                        // instance name, e.g. "arm"
+  std::shared_ptr<const RobotModel> model;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // pose of the root link
+  bool fixed_base = true;
+  std::map<std::string, double> initial_q;                 // joint name -> rad or m; others 0
+};
+
 struct SceneDesc {
   std::string name;
   WorldConfig world;
   std::vector<BodyDesc> bodies;  // Body i is drawn with mask id i + 1; 0 is "nothing".
+  std::vector<RobotDesc> robots; // their links follow the bodies in the mask ids
   std::map<std::string, Camera> cameras;
   double grid_z_m = 0.0;  // height of the viewport's ground grid
 
@@ -51,9 +63,15 @@ struct SceneDesc {
   void Validate() const;  // Throws UsageError on bad values, naming the body.
 };
 
+// What the renderer draws, in mask-id order: the bodies, then every link of
+// every robot ("arm/panda_link3").
+std::vector<VisualBody> SceneVisualBodies(const SceneDesc& scene);
+
 // JSON form, for config files. Poses are {"xyz": [x, y, z], "rpy": [r, p, y]}
 // (metres, radians, URDF's fixed-axis roll-pitch-yaw); a camera may give
-// "look_at": {"eye", "target", "up"} instead of "X_WC".
+// "look_at": {"eye", "target", "up"} instead of "X_WC". Robots are
+// {"name", "urdf" (relative to the assets folder, or absolute), "pose",
+// "fixed_base", "joints": {"name": q}}.
 SceneDesc SceneFromJson(const nlohmann::json& j);
 nlohmann::json SceneToJson(const SceneDesc& scene);
 

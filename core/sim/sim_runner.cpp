@@ -46,6 +46,7 @@ void SimRunner::Sync(SimSnapshot& out) const {
   out.physics_rate_hz = snapshot_.physics_rate_hz;
   out.contacts = snapshot_.contacts;
   out.poses.assign(snapshot_.poses.begin(), snapshot_.poses.end());
+  out.joint_positions = snapshot_.joint_positions;
 }
 
 void SimRunner::PublishLocked(const World& world) {
@@ -57,7 +58,9 @@ void SimRunner::PublishLocked(const World& world) {
   snapshot_.real_time_factor = playing_ ? measured_rtf_ : 0.0;
   snapshot_.physics_rate_hz = playing_ ? measured_rate_hz_ : 0.0;
   snapshot_.contacts = world.NumContacts();
-  world.BodyPoses(snapshot_.poses);
+  world.VisualPoses(snapshot_.poses);
+  snapshot_.joint_positions.resize(static_cast<std::size_t>(world.num_robots()));
+  for (int r = 0; r < world.num_robots(); ++r) snapshot_.joint_positions[static_cast<std::size_t>(r)] = world.JointPositions(r);
 }
 
 void SimRunner::Run(std::stop_token stop) {

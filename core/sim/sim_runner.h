@@ -35,7 +35,8 @@ struct SimSnapshot {
   double real_time_factor = 0.0;      // measured: simulated seconds per wall second
   double physics_rate_hz = 0.0;       // measured: steps per wall second
   int contacts = 0;
-  std::vector<Eigen::Isometry3d> poses;  // X_WB per body, in scene order
+  std::vector<Eigen::Isometry3d> poses;  // per visual body (SceneVisualBodies order)
+  std::vector<Eigen::VectorXd> joint_positions;  // per robot, its coordinates
 };
 
 class SimRunner {

@@ -2,9 +2,18 @@
 
 #include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
 
 #include "core/sim/bullet_convert.h"
 #include "core/util/error.h"
@@ -15,7 +24,57 @@ namespace {
 // Bullet's default 4 cm margin around convex hulls would float meshes visibly
 // above what they rest on; 1 mm keeps contacts stable at 240 Hz.
 constexpr btScalar kHullMargin = 0.001f;
+// Links without an inertial (URDF frames such as a flange or a tool point)
+// get a token 1 g and 1e-6 kg m^2 so Featherstone's inertia stays regular.
+constexpr double kMinMass = 1e-3;
+constexpr double kMinInertia = 1e-6;
+// Effort for joints whose URDF gives none (N m or N).
+constexpr double kDefaultEffort = 1000.0;
+
+btQuaternion ToBtQuat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return {static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()), static_cast<btScalar>(q.z()),
+          static_cast<btScalar>(q.w())};
+}
+
+// The frame Bullet uses for a link (its COM, principal axes of inertia) in the
+// link frame, with the principal moments and the mass.
+Eigen::Isometry3d PrincipalFrame(const LinkDesc& l, Eigen::Vector3d& moments, double& mass) {
+  Eigen::Isometry3d X_LF = l.X_LI;
+  if (l.mass_kg <= 0.0 || l.inertia_I.isZero()) {
+    mass = std::max(l.mass_kg, kMinMass);
+    moments = Eigen::Vector3d::Constant(kMinInertia);
+    return X_LF;
+  }
+  mass = l.mass_kg;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(l.inertia_I);
+  Eigen::Matrix3d R = es.eigenvectors();
+  if (R.determinant() < 0) R.col(2) *= -1.0;
+  moments = es.eigenvalues().cwiseMax(kMinInertia);
+  X_LF.linear() = l.X_LI.linear() * R;
+  return X_LF;
+}
+
+// The motion of a joint at coordinate q, in the joint frame.
+Eigen::Isometry3d JointMotion(const JointDesc& j, double q) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (j.type == JointType::kPrismatic) {
+    X.translation() = q * j.axis_J;
+  } else if (j.movable()) {
+    X.linear() = Eigen::AngleAxisd(q, j.axis_J).toRotationMatrix();
+  }
+  return X;
+}
 }  // namespace
+
+struct World::RobotState {
+  RobotDesc desc;
+  btMultiBody* mb = nullptr;
+  std::vector<Eigen::Isometry3d> X_LF;          // per URDF link: its Bullet frame in the link frame
+  std::vector<int> actuated;                    // model joint index per coordinate
+  std::vector<btMultiBodyJointMotor*> motors;   // per coordinate
+  std::vector<double> effort;                   // per coordinate, N m or N
+};
 
 struct World::Impl {
   btDefaultCollisionConfiguration config;
@@ -26,13 +85,22 @@ struct World::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btTriangleIndexVertexArray>> mesh_arrays;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<std::unique_ptr<btMultiBody>> multibodies;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
 
   ~Impl() {
+    for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
+    for (auto& c : colliders) world.removeCollisionObject(c.get());
+    for (auto& m : multibodies) world.removeMultiBody(m.get());
     for (auto& b : bodies) world.removeRigidBody(b.get());
   }
 
-  btCollisionShape* MakeShape(const BodyDesc& b) {
-    const Shape& s = b.shape;
+  btCollisionShape* MakeShape(const BodyDesc& b) { return MakeShape(b.shape, b.mass_kg == 0.0, b.name); }
+
+  // A collision shape owned by this world; static meshes keep their triangles,
+  // moving ones collide as their convex hull.
+  btCollisionShape* MakeShape(const Shape& s, bool is_static, const std::string& name) {
     std::unique_ptr<btCollisionShape> shape;
     switch (s.type) {
       case ShapeType::kBox:
@@ -52,8 +120,8 @@ struct World::Impl {
         shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
         break;
       case ShapeType::kMesh: {
-        if (s.mesh == nullptr || s.mesh->indices.empty()) throw UsageError("body '" + b.name + "' has an empty mesh");
-        if (b.mass_kg == 0.0) {
+        if (s.mesh == nullptr || s.mesh->indices.empty()) throw UsageError("body '" + name + "' has an empty mesh");
+        if (is_static) {
           // Static meshes collide with their exact triangles.
           auto array = std::make_unique<btTriangleIndexVertexArray>(
               static_cast<int>(s.mesh->num_triangles()),
@@ -105,6 +173,223 @@ World::World(const SceneDesc& scene) : scene_(scene), impl_(std::make_unique<Imp
     bodies_.push_back(body.get());
     impl_->bodies.push_back(std::move(body));
   }
+  for (const RobotDesc& rd : scene_.robots) AddRobot(rd);
+}
+
+void World::AddRobot(const RobotDesc& rd) {
+  if (rd.model == nullptr) throw UsageError("robot '" + rd.name + "' has no model");
+  const RobotModel& m = *rd.model;
+  const WorldConfig& wc = scene_.world;
+  auto state = std::make_unique<RobotState>();
+  state->desc = rd;
+  const std::size_t n = m.links.size();
+  std::vector<Eigen::Vector3d> moments(n);
+  std::vector<double> mass(n);
+  state->X_LF.resize(n);
+  for (std::size_t i = 0; i < n; ++i) state->X_LF[i] = PrincipalFrame(m.links[i], moments[i], mass[i]);
+
+  // Links: URDF link i > 0 is Bullet link i - 1; the root is the base.
+  auto mb = std::make_unique<btMultiBody>(static_cast<int>(n - 1), static_cast<btScalar>(mass[0]), ToBt(moments[0]),
+                                          rd.fixed_base, /*canSleep=*/false);
+  mb->setBaseWorldTransform(ToBt(rd.X_WB * state->X_LF[0]));
+  for (std::size_t i = 1; i < n; ++i) {
+    const JointDesc& j = m.joints[static_cast<std::size_t>(m.links[i].parent_joint)];
+    const auto parent = static_cast<std::size_t>(j.parent_link);
+    const Eigen::Isometry3d X_FpJ = state->X_LF[parent].inverse() * j.X_PJ;  // joint in the parent's Bullet frame
+    const Eigen::Isometry3d& X_CF = state->X_LF[i];                           // child Bullet frame in its link frame
+    const btQuaternion rot_parent_to_this = ToBtQuat((X_FpJ.linear() * X_CF.linear()).transpose());
+    const btVector3 parent_to_pivot = ToBt(Eigen::Vector3d(X_FpJ.translation()));
+    const btVector3 pivot_to_com = ToBt(Eigen::Vector3d(X_CF.linear().transpose() * X_CF.translation()));
+    const btVector3 axis = ToBt(Eigen::Vector3d(X_CF.linear().transpose() * j.axis_J));
+    const int link = static_cast<int>(i) - 1, mb_parent = static_cast<int>(parent) - 1;
+    const auto mi = static_cast<btScalar>(mass[i]);
+    switch (j.type) {
+      case JointType::kFixed:
+        mb->setupFixed(link, mi, ToBt(moments[i]), mb_parent, rot_parent_to_this, parent_to_pivot, pivot_to_com, true);
+        break;
+      case JointType::kRevolute:
+      case JointType::kContinuous:
+        mb->setupRevolute(link, mi, ToBt(moments[i]), mb_parent, rot_parent_to_this, axis, parent_to_pivot,
+                          pivot_to_com, true);
+        break;
+      case JointType::kPrismatic:
+        mb->setupPrismatic(link, mi, ToBt(moments[i]), mb_parent, rot_parent_to_this, axis, parent_to_pivot,
+                           pivot_to_com, true);
+        break;
+    }
+  }
+  mb->setHasSelfCollision(false);
+  mb->finalizeMultiDof();
+  auto& w = impl_->world;
+  w.addMultiBody(mb.get());
+  state->mb = mb.get();
+
+  // Collision shapes: each link's collisions in one compound, in its Bullet frame.
+  for (std::size_t i = 0; i < n; ++i) {
+    const LinkDesc& l = m.links[i];
+    if (l.collisions.empty()) continue;
+    auto compound = std::make_unique<btCompoundShape>();
+    for (const LinkCollision& c : l.collisions) {
+      btCollisionShape* child = impl_->MakeShape(c.shape, /*is_static=*/false, rd.name + "/" + l.name);
+      compound->addChildShape(ToBt(state->X_LF[i].inverse() * c.X_LC), child);
+    }
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(mb.get(), static_cast<int>(i) - 1);
+    collider->setCollisionShape(compound.get());
+    collider->setFriction(static_cast<btScalar>(wc.lateral_friction));
+    collider->setSpinningFriction(static_cast<btScalar>(wc.spinning_friction));
+    collider->setRollingFriction(static_cast<btScalar>(wc.rolling_friction));
+    w.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    if (i == 0) {
+      mb->setBaseCollider(collider.get());
+    } else {
+      mb->getLink(static_cast<int>(i) - 1).m_collider = collider.get();
+    }
+    impl_->shapes.push_back(std::move(compound));
+    impl_->colliders.push_back(std::move(collider));
+  }
+
+  // Limits, motors on the coordinates, gears on the mimic joints.
+  const double dt = wc.time_step_s;
+  for (std::size_t ji = 0; ji < m.joints.size(); ++ji) {
+    const JointDesc& j = m.joints[ji];
+    if (!j.movable()) continue;
+    const int link = j.child_link - 1;
+    if (j.limited()) {
+      impl_->constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
+          mb.get(), link, static_cast<btScalar>(j.lower), static_cast<btScalar>(j.upper)));
+      w.addMultiBodyConstraint(impl_->constraints.back().get());
+    }
+    if (j.mimic) {
+      // velocity_leader + ratio * velocity_follower = 0 with ratio = -1 / multiplier.
+      const JointMimic& mim = *j.mimic;
+      const int leader = m.joints[static_cast<std::size_t>(mim.joint)].child_link - 1;
+      auto gear = std::make_unique<btMultiBodyGearConstraint>(mb.get(), leader, mb.get(), link, btVector3(0, 0, 0),
+                                                              btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
+                                                              btMatrix3x3::getIdentity());
+      gear->setGearRatio(static_cast<btScalar>(-1.0 / mim.multiplier));
+      gear->setRelativePositionTarget(static_cast<btScalar>(-mim.offset / mim.multiplier));
+      gear->setErp(0.1f);
+      gear->setMaxAppliedImpulse(static_cast<btScalar>(kDefaultEffort * dt));
+      w.addMultiBodyConstraint(gear.get());
+      impl_->constraints.push_back(std::move(gear));
+      continue;
+    }
+    const double effort = j.effort_limit > 0 ? j.effort_limit : kDefaultEffort;
+    auto motor = std::make_unique<btMultiBodyJointMotor>(mb.get(), link, 0, static_cast<btScalar>(effort * dt));
+    w.addMultiBodyConstraint(motor.get());
+    state->actuated.push_back(static_cast<int>(ji));
+    state->motors.push_back(motor.get());
+    state->effort.push_back(effort);
+    impl_->constraints.push_back(std::move(motor));
+  }
+  impl_->multibodies.push_back(std::move(mb));
+
+  // Initial configuration: the scene's joint values, 0 elsewhere.
+  const int r = static_cast<int>(robots_.size());
+  robots_.push_back(std::move(state));
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robots_.back()->actuated.size()));
+  for (std::size_t c = 0; c < robots_.back()->actuated.size(); ++c) {
+    const std::string& name = m.joints[static_cast<std::size_t>(robots_.back()->actuated[c])].name;
+    if (auto it = rd.initial_q.find(name); it != rd.initial_q.end()) q[static_cast<Eigen::Index>(c)] = it->second;
+  }
+  ResetJointPositions(r, q);
+}
+
+const RobotDesc& World::robot(int r) const { return robots_.at(static_cast<std::size_t>(r))->desc; }
+
+Eigen::VectorXd World::JointPositions(int r) const {
+  const RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  Eigen::VectorXd q(static_cast<Eigen::Index>(s.actuated.size()));
+  for (std::size_t c = 0; c < s.actuated.size(); ++c) {
+    q[static_cast<Eigen::Index>(c)] = s.mb->getJointPos(s.desc.model->joints[static_cast<std::size_t>(s.actuated[c])].child_link - 1);
+  }
+  return q;
+}
+
+Eigen::VectorXd World::JointVelocities(int r) const {
+  const RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  Eigen::VectorXd v(static_cast<Eigen::Index>(s.actuated.size()));
+  for (std::size_t c = 0; c < s.actuated.size(); ++c) {
+    v[static_cast<Eigen::Index>(c)] = s.mb->getJointVel(s.desc.model->joints[static_cast<std::size_t>(s.actuated[c])].child_link - 1);
+  }
+  return v;
+}
+
+void World::ResetJointPositions(int r, const Eigen::VectorXd& q) {
+  RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  const RobotModel& m = *s.desc.model;
+  if (q.size() != static_cast<Eigen::Index>(s.actuated.size())) {
+    throw std::invalid_argument("ResetJointPositions: " + std::to_string(q.size()) + " values for " +
+                                std::to_string(s.actuated.size()) + " coordinates of '" + s.desc.name + "'");
+  }
+  std::vector<double> by_joint(m.joints.size(), 0.0);
+  for (std::size_t c = 0; c < s.actuated.size(); ++c) by_joint[static_cast<std::size_t>(s.actuated[c])] = q[static_cast<Eigen::Index>(c)];
+  for (std::size_t ji = 0; ji < m.joints.size(); ++ji) {
+    const JointDesc& j = m.joints[ji];
+    if (!j.movable()) continue;
+    double qi = by_joint[ji];
+    if (j.mimic) qi = j.mimic->multiplier * by_joint[static_cast<std::size_t>(j.mimic->joint)] + j.mimic->offset;
+    s.mb->setJointPos(j.child_link - 1, static_cast<btScalar>(qi));
+    s.mb->setJointVel(j.child_link - 1, 0);
+  }
+  for (auto* motor : s.motors) motor->setVelocityTarget(0);
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_v;
+  s.mb->forwardKinematics(scratch_q, scratch_v);
+  s.mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_v);
+}
+
+void World::SetJointVelocityTargets(int r, const Eigen::VectorXd& qdot) {
+  RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  if (qdot.size() != static_cast<Eigen::Index>(s.motors.size())) {
+    throw std::invalid_argument("SetJointVelocityTargets: wrong number of values for '" + s.desc.name + "'");
+  }
+  for (std::size_t c = 0; c < s.motors.size(); ++c) s.motors[c]->setVelocityTarget(static_cast<btScalar>(qdot[static_cast<Eigen::Index>(c)]));
+}
+
+void World::SetJointMaxEffort(int r, int coordinate, double max_effort) {
+  RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  const auto c = static_cast<std::size_t>(coordinate);
+  const double effort = max_effort > 0 ? max_effort : s.effort.at(c);
+  s.motors.at(c)->setMaxAppliedImpulse(static_cast<btScalar>(effort * scene_.world.time_step_s));
+}
+
+Eigen::Isometry3d World::LinkPose(int r, int link) const {
+  const RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  const RobotModel& m = *s.desc.model;
+  // The model's kinematics from the base's pose and the joint positions.
+  std::vector<int> chain;
+  for (int l = link; l > 0; l = m.joints[static_cast<std::size_t>(m.links[static_cast<std::size_t>(l)].parent_joint)].parent_link) {
+    chain.push_back(l);
+  }
+  Eigen::Isometry3d X = FromBt(s.mb->getBaseWorldTransform()) * s.X_LF[0].inverse();
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    const JointDesc& j = m.joints[static_cast<std::size_t>(m.links[static_cast<std::size_t>(*it)].parent_joint)];
+    X = X * j.X_PJ * JointMotion(j, j.movable() ? s.mb->getJointPos(*it - 1) : 0.0);
+  }
+  return X;
+}
+
+void World::VisualPoses(std::vector<Eigen::Isometry3d>& out) const {
+  out.clear();
+  for (const auto* b : bodies_) out.push_back(FromBt(b->getWorldTransform()));
+  for (const auto& s : robots_) {
+    const RobotModel& m = *s->desc.model;
+    const std::size_t first = out.size();
+    out.push_back(FromBt(s->mb->getBaseWorldTransform()) * s->X_LF[0].inverse());
+    // Parents come before children: each link from its parent's pose.
+    for (std::size_t i = 1; i < m.links.size(); ++i) {
+      const JointDesc& j = m.joints[static_cast<std::size_t>(m.links[i].parent_joint)];
+      const double q = j.movable() ? s->mb->getJointPos(static_cast<int>(i) - 1) : 0.0;
+      out.push_back(out[first + static_cast<std::size_t>(j.parent_link)] * j.X_PJ * JointMotion(j, q));
+    }
+  }
+}
+
+std::vector<Eigen::Isometry3d> World::VisualPoses() const {
+  std::vector<Eigen::Isometry3d> out;
+  VisualPoses(out);
+  return out;
 }
 
 World::~World() = default;

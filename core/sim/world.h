@@ -2,6 +2,7 @@
 // The physics world: Bullet's multibody dynamics world (so that articulated
 // robots join it as btMultiBody later) stepped at a fixed rate. One thread
 // owns a World; build one per thread from the same SceneDesc.
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
@@ -11,6 +12,7 @@
 
 class btMultiBodyDynamicsWorld;
 class btRigidBody;
+class btMultiBody;
 
 namespace pac {
 
@@ -40,14 +42,37 @@ class World {
   // Number of contact points in the last step's manifolds.
   int NumContacts() const;
 
+  // Poses of everything the renderer draws, in SceneVisualBodies order: the
+  // bodies, then every link of every robot (the URDF link frames).
+  void VisualPoses(std::vector<Eigen::Isometry3d>& out) const;
+  std::vector<Eigen::Isometry3d> VisualPoses() const;
+
+  // Robots: their coordinates are the model's ActuatedJoints() (movable, not
+  // mimics), in that order; mimic joints follow through gear constraints.
+  int num_robots() const { return static_cast<int>(robots_.size()); }
+  const RobotDesc& robot(int r) const;
+  Eigen::VectorXd JointPositions(int r) const;   // rad or m
+  Eigen::VectorXd JointVelocities(int r) const;  // rad/s or m/s
+  // Puts the robot at q with zero velocity (and its mimic joints where they follow).
+  void ResetJointPositions(int r, const Eigen::VectorXd& q);
+  // Velocity motors, each limited to its joint's URDF effort (N m or N);
+  // `max_effort` overrides where positive (e.g. a gripper's grasp force).
+  void SetJointVelocityTargets(int r, const Eigen::VectorXd& qdot);
+  void SetJointMaxEffort(int r, int coordinate, double max_effort);
+  // Pose of URDF link `link` of robot r in the world.
+  Eigen::Isometry3d LinkPose(int r, int link) const;
+
   // For later layers (robots, tasks) that add multibodies and constraints.
   btMultiBodyDynamicsWorld& bullet();
 
  private:
   struct Impl;
+  void AddRobot(const RobotDesc& robot);
   SceneDesc scene_;
   std::unique_ptr<Impl> impl_;
+  struct RobotState;
   std::vector<btRigidBody*> bodies_;  // owned by impl_, in scene order
+  std::vector<std::unique_ptr<RobotState>> robots_;
   std::int64_t steps_ = 0;
 };
 

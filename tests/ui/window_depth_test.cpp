@@ -25,7 +25,7 @@ TEST(WindowDepthTest, WindowAndEglContextsGiveTheSameDepth) {
   SceneDesc scene = LoadScene("tabletop");
   World world(scene);
   world.Step(60);
-  const auto poses = world.BodyPoses();
+  const auto poses = world.VisualPoses();
   for (const auto& [w, h] : {std::pair{150, 150}, std::pair{640, 480}}) {
     Camera cam = scene.GetCamera(kTaskCamera);
     cam.width = w;

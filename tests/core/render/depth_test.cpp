@@ -36,7 +36,7 @@ class DepthTest : public ::testing::Test {
  protected:
   void SetUp() override {
     scene_ = LoadScene("tabletop");
-    poses_ = World(scene_).BodyPoses();  // initial poses: the cube's centre is exactly at z = 0.025
+    poses_ = World(scene_).VisualPoses();  // initial poses: the cube's centre is exactly at z = 0.025
     renderer_ = std::make_unique<Renderer>();
     renderer_->SetScene(scene_);
     table_id_ = static_cast<std::uint32_t>(scene_.BodyIndex("table_top") + 1);
@@ -202,7 +202,7 @@ TEST_F(DepthTest, RgbShowsTheBodiesColours) {
 TEST(EglContextTest, EachThreadMakesItsOwnContext) {
   // Two worker threads render the same scene in their own contexts at once.
   const SceneDesc scene = LoadScene("tabletop");
-  const auto poses = World(scene).BodyPoses();
+  const auto poses = World(scene).VisualPoses();
   std::vector<DepthImage> depths(2);
   std::vector<std::thread> threads;
   for (int i = 0; i < 2; ++i) {
