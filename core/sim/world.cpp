@@ -370,6 +370,16 @@ Eigen::Isometry3d World::LinkPose(int r, int link) const {
   return X;
 }
 
+Eigen::Isometry3d World::BulletLinkPose(int r, int link) const {
+  const RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  const auto l = static_cast<std::size_t>(link);
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_v;
+  s.mb->forwardKinematics(scratch_q, scratch_v);
+  const btTransform X_WF = link == 0 ? s.mb->getBaseWorldTransform() : s.mb->getLink(link - 1).m_cachedWorldTransform;
+  return FromBt(X_WF) * s.X_LF.at(l).inverse();
+}
+
 void World::VisualPoses(std::vector<Eigen::Isometry3d>& out) const {
   out.clear();
   for (const auto* b : bodies_) out.push_back(FromBt(b->getWorldTransform()));

@@ -59,8 +59,12 @@ class World {
   // `max_effort` overrides where positive (e.g. a gripper's grasp force).
   void SetJointVelocityTargets(int r, const Eigen::VectorXd& qdot);
   void SetJointMaxEffort(int r, int coordinate, double max_effort);
-  // Pose of URDF link `link` of robot r in the world.
+  // Pose of URDF link `link` of robot r in the world (the model's kinematics
+  // from the base pose and the joint positions).
   Eigen::Isometry3d LinkPose(int r, int link) const;
+  // The same as Bullet's multibody has it (its link transform, back in the
+  // URDF link frame): for checking that the two agree.
+  Eigen::Isometry3d BulletLinkPose(int r, int link) const;
 
   // For later layers (robots, tasks) that add multibodies and constraints.
   btMultiBodyDynamicsWorld& bullet();
