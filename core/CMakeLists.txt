@@ -9,6 +9,7 @@ add_library(pacstudio_core
   scene/mesh_io.cpp
   robot/robot_model.cpp
   robot/kinematics.cpp
+  robot/arm_controller.cpp
   sim/world.cpp
   sim/sim_runner.cpp
   render/gl_context.cpp

@@ -25,7 +25,7 @@ endfunction()
 pacstudio_test(core_tests
   SOURCES core/scene/camera_test.cpp core/scene/scene_test.cpp core/sim/world_test.cpp
           core/sim/sim_runner_test.cpp core/render/depth_test.cpp core/util/log_test.cpp
-          core/robot/robot_test.cpp
+          core/robot/robot_test.cpp core/robot/arm_controller_test.cpp
   LIBS pacstudio::core)
 pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp LIBS pacstudio::datasets)
 pacstudio_test(devices_tests SOURCES devices/keyboard_jog_test.cpp LIBS pacstudio::devices)
