@@ -18,6 +18,7 @@ constexpr const char* kUsage =
     "  gui                     the desktop studio (the default without a verb)\n"
     "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
     "  bench [render|physics]  benchmarks, printed as JSON\n"
+    "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -58,6 +59,12 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("which", bench.which, "render, physics (default: all)");
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
 
+  pac::InspectVerbOptions inspect;
+  auto* inspect_cmd = app.add_subcommand("inspect", "a URDF robot's links, joints, mass and a hold-still check");
+  inspect_cmd->add_option("urdf", inspect.urdf, "the URDF file")->required();
+  inspect_cmd->add_option("--search-path", inspect.search_paths, "folders to find package:// and relative meshes in");
+  inspect_cmd->add_flag("--json", inspect.json, "print JSON");
+
   app.require_subcommand(0, 1);
 
   // An unknown verb gets its own message rather than CLI11's "not expected".
@@ -88,6 +95,7 @@ int main(int argc, char** argv) {
       return pac::RunRenderVerb(render);
     }
     if (*bench_cmd) return pac::RunBenchVerb(bench);
+    if (*inspect_cmd) return pac::RunInspectVerb(inspect);
     studio.gfx = gfx;
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {

@@ -3,6 +3,7 @@
 // thrown as UsageError (exit 2), other failures as std::exception (exit 1).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/render/gl_context.h"
 
@@ -23,5 +24,12 @@ struct BenchVerbOptions {
   double seconds = 2.0;       // measuring time per figure
 };
 int RunBenchVerb(const BenchVerbOptions& options);
+
+struct InspectVerbOptions {
+  std::string urdf;
+  std::vector<std::string> search_paths;  // folders for package:// and relative meshes
+  bool json = false;
+};
+int RunInspectVerb(const InspectVerbOptions& options);
 
 }  // namespace pac

@@ -196,6 +196,22 @@ class Studio {
       }
       ImGui::EndTable();
     }
+    for (std::size_t r = 0; r < scene_.robots.size() && r < snap_.joint_positions.size(); ++r) {
+      const RobotModel& m = *scene_.robots[r].model;
+      const auto actuated = m.ActuatedJoints();
+      ImGui::Separator();
+      ImGui::Text("Robot %s", scene_.robots[r].name.c_str());
+      if (ImGui::BeginTable(("joints" + std::to_string(r)).c_str(), 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) {
+        for (std::size_t c = 0; c < actuated.size(); ++c) {
+          ImGui::TableNextRow();
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted(m.joints[static_cast<std::size_t>(actuated[c])].name.c_str());
+          ImGui::TableNextColumn();
+          ImGui::Text("%.3f", snap_.joint_positions[r][static_cast<Eigen::Index>(c)]);
+        }
+        ImGui::EndTable();
+      }
+    }
     ImGui::Spacing();
     ImGui::TextDisabled("Space play/pause  . step");
     ImGui::TextDisabled("Backspace reset  Home view");

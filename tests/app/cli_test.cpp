@@ -104,6 +104,28 @@ TEST(CliTest, RenderedFilesAgreeWithTheirCalibration) {
   EXPECT_NEAR(sv / n, top.y(), 1.0);
 }
 
+TEST(CliTest, InspectDescribesARobotAndHoldsItStill) {
+  const std::string urdf = std::string(PACSTUDIO_TEST_ASSET_DIR) + "/robots/panda_like/panda_like.urdf";
+  const auto r = RunPacstudio("inspect '" + urdf + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"], "panda_like");
+  EXPECT_EQ(j["dof"], 8);
+  EXPECT_NEAR(j["total_mass_kg"].get<double>(), 18.77, 1e-6);
+  EXPECT_LT(j["hold_still_1s_max_joint_drift"].get<double>(), 1e-3);
+  bool saw_mimic = false;
+  for (const auto& joint : j["joints"]) saw_mimic = saw_mimic || joint.contains("mimic");
+  EXPECT_TRUE(saw_mimic);
+  const auto text = RunPacstudio("inspect '" + urdf + "'");
+  EXPECT_NE(text.out.find("panda_joint4             revolute"), std::string::npos) << text.out;
+  // A malformed file is a usage error naming the file.
+  const auto dir = test::OutputDir("cli_inspect");
+  std::ofstream(dir / "bad.urdf") << "<robot name='x'><link name='a'></robot>";
+  const auto bad = RunPacstudio("inspect '" + (dir / "bad.urdf").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find((dir / "bad.urdf").string()), std::string::npos) << bad.err;
+}
+
 TEST(CliTest, EglDevicePlatformGivesTheSameImagesAsSurfaceless) {
   // Mesa lists its software rasteriser as EGL device 0; a GPU machine lists its GPUs.
   const auto a = test::OutputDir("cli_egl_surfaceless");
