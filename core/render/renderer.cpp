@@ -204,6 +204,7 @@ void Renderer::Render(const Camera& camera, const std::vector<Eigen::Isometry3d>
   const GLint loc_color = glGetUniformLocation(p, "u_color");
   const GLint loc_id = glGetUniformLocation(p, "u_body_id");
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+    if (i < o.hidden.size() && o.hidden[i]) continue;
     const DrawBody& b = impl_->bodies[i];
     glUniform1ui(loc_id, b.id);
     const Eigen::Matrix4f X_WB = poses[i].matrix().cast<float>();
@@ -324,8 +325,8 @@ void RenderTarget::ReadDepth(double near_m, double far_m, DepthImage& out) const
 }
 
 void RenderCameraImages(Renderer& renderer, RenderTarget& target, const Camera& camera,
-                        const std::vector<Eigen::Isometry3d>& poses, CameraImages& out) {
-  renderer.Render(camera, poses, RenderOptions{}, target);
+                        const std::vector<Eigen::Isometry3d>& poses, CameraImages& out, const RenderOptions& options) {
+  renderer.Render(camera, poses, options, target);
   target.ReadRgb(out.rgb);
   target.ReadDepth(camera.near_m, camera.far_m, out.depth);
   target.ReadMask(out.mask);

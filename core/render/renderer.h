@@ -20,6 +20,7 @@ struct RenderOptions {
   double grid_spacing_m = 0.25;
   Eigen::Vector3f background = Eigen::Vector3f(0.15f, 0.16f, 0.18f);
   Eigen::Vector3f light_dir_W = Eigen::Vector3f(0.25f, 0.15f, 1.0f).normalized();  // towards the light
+  std::vector<bool> hidden;  // per body (index = mask id - 1); missing entries are drawn
 };
 
 // An offscreen framebuffer: RGBA8 colour (a texture the GUI can show), R32UI
@@ -85,6 +86,7 @@ struct CameraImages {
 
 // Renders `camera` and reads back RGB, depth and mask into `out`.
 void RenderCameraImages(Renderer& renderer, RenderTarget& target, const Camera& camera,
-                        const std::vector<Eigen::Isometry3d>& poses, CameraImages& out);
+                        const std::vector<Eigen::Isometry3d>& poses, CameraImages& out,
+                        const RenderOptions& options = RenderOptions{});
 
 }  // namespace pac

@@ -104,13 +104,22 @@ void TriangleMesh::Append(const TriangleMesh& other) {
   for (const auto i : other.indices) indices.push_back(base + i);
 }
 
-Shape Shape::Box(double sx, double sy, double sz) { return {ShapeType::kBox, {sx, sy, sz}, nullptr, {}}; }
-Shape Shape::Sphere(double r) { return {ShapeType::kSphere, {r, 0, 0}, nullptr, {}}; }
-Shape Shape::Cylinder(double r, double len) { return {ShapeType::kCylinder, {r, 0, len}, nullptr, {}}; }
-Shape Shape::Capsule(double r, double len) { return {ShapeType::kCapsule, {r, 0, len}, nullptr, {}}; }
-Shape Shape::Plane() { return {ShapeType::kPlane, Eigen::Vector3d::Zero(), nullptr, {}}; }
+Shape Shape::Box(double sx, double sy, double sz) { return {ShapeType::kBox, {sx, sy, sz}, nullptr, {}, nullptr}; }
+Shape Shape::Sphere(double r) { return {ShapeType::kSphere, {r, 0, 0}, nullptr, {}, nullptr}; }
+Shape Shape::Cylinder(double r, double len) { return {ShapeType::kCylinder, {r, 0, len}, nullptr, {}, nullptr}; }
+Shape Shape::Capsule(double r, double len) { return {ShapeType::kCapsule, {r, 0, len}, nullptr, {}, nullptr}; }
+Shape Shape::Plane() { return {ShapeType::kPlane, Eigen::Vector3d::Zero(), nullptr, {}, nullptr}; }
 Shape Shape::Mesh(std::shared_ptr<const TriangleMesh> mesh, std::string source) {
-  return {ShapeType::kMesh, Eigen::Vector3d::Ones(), std::move(mesh), std::move(source)};
+  return {ShapeType::kMesh, Eigen::Vector3d::Ones(), std::move(mesh), std::move(source), nullptr};
+}
+Shape Shape::Compound(std::vector<CompoundChild> children) {
+  for (const auto& c : children) {
+    if (c.shape.type == ShapeType::kCompound || c.shape.type == ShapeType::kPlane) {
+      throw UsageError("a compound shape's pieces must be primitives or meshes");
+    }
+  }
+  return {ShapeType::kCompound, Eigen::Vector3d::Zero(), nullptr, {},
+          std::make_shared<const std::vector<CompoundChild>>(std::move(children))};
 }
 
 const char* ShapeTypeName(ShapeType type) {
@@ -121,13 +130,14 @@ const char* ShapeTypeName(ShapeType type) {
     case ShapeType::kCapsule: return "capsule";
     case ShapeType::kPlane: return "plane";
     case ShapeType::kMesh: return "mesh";
+    case ShapeType::kCompound: return "compound";
   }
   return "?";
 }
 
 ShapeType ParseShapeType(const std::string& name) {
   for (auto t : {ShapeType::kBox, ShapeType::kSphere, ShapeType::kCylinder, ShapeType::kCapsule,
-                 ShapeType::kPlane, ShapeType::kMesh}) {
+                 ShapeType::kPlane, ShapeType::kMesh, ShapeType::kCompound}) {
     if (name == ShapeTypeName(t)) return t;
   }
   throw UsageError("unknown shape type '" + name + "' (box, sphere, cylinder, capsule, plane, mesh)");
@@ -163,6 +173,15 @@ TriangleMesh Tessellate(const Shape& shape, double plane_extent_m) {
     case ShapeType::kMesh:
       if (shape.mesh == nullptr) throw UsageError("mesh shape without a mesh");
       return *shape.mesh;
+    case ShapeType::kCompound:
+      for (const CompoundChild& c : *shape.children) {
+        TriangleMesh piece = Tessellate(c.shape, plane_extent_m);
+        const Eigen::Isometry3f X = c.X_BC.cast<float>();
+        for (auto& v : piece.vertices) v = X * v;
+        for (auto& n : piece.normals) n = X.linear() * n;
+        m.Append(piece);
+      }
+      return m;
   }
   return m;
 }

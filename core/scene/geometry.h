@@ -20,7 +20,11 @@ struct TriangleMesh {
   void Append(const TriangleMesh& other);
 };
 
-enum class ShapeType { kBox, kSphere, kCylinder, kCapsule, kPlane, kMesh };
+enum class ShapeType { kBox, kSphere, kCylinder, kCapsule, kPlane, kMesh, kCompound };
+
+struct Shape;
+// One piece of a compound shape, posed in the compound's frame.
+struct CompoundChild;
 
 // A collision and render shape. Cylinders and capsules run along the body's z
 // axis; a plane is z = 0 of the body frame with its normal along +z.
@@ -30,6 +34,7 @@ struct Shape {
                                                    // cylinder/capsule: (r, -, length of the straight part)
   std::shared_ptr<const TriangleMesh> mesh;        // kMesh only, already in metres.
   std::string mesh_source;                         // kMesh: where it came from (a file path), for JSON.
+  std::shared_ptr<const std::vector<CompoundChild>> children;  // kCompound: convex pieces
 
   static Shape Box(double sx, double sy, double sz);
   static Shape Sphere(double radius);
@@ -37,6 +42,12 @@ struct Shape {
   static Shape Capsule(double radius, double length);
   static Shape Plane();
   static Shape Mesh(std::shared_ptr<const TriangleMesh> mesh, std::string source = {});
+  static Shape Compound(std::vector<CompoundChild> children);
+};
+
+struct CompoundChild {
+  Shape shape;  // not itself a compound
+  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
 };
 
 const char* ShapeTypeName(ShapeType type);

@@ -59,7 +59,8 @@ Shape ShapeFromJson(const json& j) {
     case ShapeType::kCapsule: return Shape::Capsule(j.at("radius").get<double>(), j.at("length").get<double>());
     case ShapeType::kPlane: return Shape::Plane();
     case ShapeType::kMesh:
-      throw UsageError("mesh shapes in scene files arrive with the mesh importer; use a primitive here");
+    case ShapeType::kCompound:
+      throw UsageError("mesh and compound shapes come from tasks and importers; scene files take primitives");
   }
   return Shape::Plane();
 }
@@ -78,6 +79,9 @@ json ShapeToJson(const Shape& s) {
     case ShapeType::kMesh:
       j["source"] = s.mesh_source;
       j["triangles"] = s.mesh ? s.mesh->num_triangles() : 0;
+      break;
+    case ShapeType::kCompound:
+      j["pieces"] = s.children ? s.children->size() : 0;
       break;
   }
   return j;
@@ -131,7 +135,8 @@ void SceneDesc::Validate() const {
   for (const auto& b : bodies) {
     if (b.mass_kg < 0.0) throw UsageError("body '" + b.name + "' has a negative mass");
     if (b.shape.type == ShapeType::kPlane && b.mass_kg > 0.0) throw UsageError("plane '" + b.name + "' must be static");
-    if (b.shape.type != ShapeType::kPlane && b.shape.type != ShapeType::kMesh && (b.shape.size.array() < 0).any()) {
+    if (b.shape.type != ShapeType::kPlane && b.shape.type != ShapeType::kMesh && b.shape.type != ShapeType::kCompound &&
+        (b.shape.size.array() < 0).any()) {
       throw UsageError("body '" + b.name + "' has a negative size");
     }
   }
@@ -200,7 +205,10 @@ SceneDesc SceneFromJson(const json& j) {
 
 std::vector<VisualBody> SceneVisualBodies(const SceneDesc& scene) {
   std::vector<VisualBody> out;
-  for (const auto& b : scene.bodies) out.push_back({b.name, {Visual{b.shape, Eigen::Isometry3d::Identity(), b.color}}});
+  for (const auto& b : scene.bodies) {
+    out.push_back({b.name, b.visuals.empty() ? std::vector<Visual>{Visual{b.shape, Eigen::Isometry3d::Identity(), b.color}}
+                                             : b.visuals});
+  }
   for (const auto& r : scene.robots) {
     for (const auto& l : r.model->links) out.push_back({r.name + "/" + l.name, l.visuals});
   }

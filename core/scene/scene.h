@@ -36,6 +36,11 @@ struct BodyDesc {
   Eigen::Vector3f color = Eigen::Vector3f(0.7f, 0.7f, 0.7f);  // linear RGB in [0, 1]
   std::optional<double> lateral_friction;   // overrides WorldConfig's default
   std::optional<double> spinning_friction;  // overrides WorldConfig's default
+  // Drawn instead of `shape` when given (e.g. a mug's smooth mesh over its convex pieces).
+  std::vector<Visual> visuals;
+  // Principal moments of inertia (kg m^2) about the body frame, which is then
+  // the centre of mass with principal axes; default: Bullet's from the shape.
+  std::optional<Eigen::Vector3d> inertia_diagonal;
 };
 
 // A robot placed in the scene. The model is shared: copies of the scene (one

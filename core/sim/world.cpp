@@ -11,7 +11,10 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <Eigen/Eigenvalues>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <btBulletDynamicsCommon.h>
+
+#include <cmath>
 
 #include <algorithm>
 
@@ -119,6 +122,14 @@ struct World::Impl {
       case ShapeType::kPlane:
         shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
         break;
+      case ShapeType::kCompound: {
+        auto compound = std::make_unique<btCompoundShape>();
+        for (const CompoundChild& c : *s.children) {
+          compound->addChildShape(ToBt(c.X_BC), MakeShape(c.shape, /*is_static=*/false, name));
+        }
+        shape = std::move(compound);
+        break;
+      }
       case ShapeType::kMesh: {
         if (s.mesh == nullptr || s.mesh->indices.empty()) throw UsageError("body '" + name + "' has an empty mesh");
         if (is_static) {
@@ -147,8 +158,23 @@ struct World::Impl {
   }
 };
 
+namespace {
+// Two surfaces of friction coefficients a and b touch with sqrt(a b): 0.3 on
+// both sides means 0.3, as a user reading the scene expects (Bullet's default
+// product would make it 0.09).
+btScalar GeometricMeanFriction(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::sqrt(a->getFriction() * b->getFriction());
+}
+btScalar GeometricMeanSpinning(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::sqrt(a->getSpinningFriction() * b->getSpinningFriction());
+}
+}  // namespace
+
 World::World(const SceneDesc& scene) : scene_(scene), impl_(std::make_unique<Impl>()) {
   scene_.Validate();
+  // Process-wide in Bullet; every world of ours uses the same rule.
+  gCalculateCombinedFrictionCallback = &GeometricMeanFriction;
+  gCalculateCombinedSpinningFrictionCallback = &GeometricMeanSpinning;
   const WorldConfig& wc = scene_.world;
   auto& w = impl_->world;
   w.setGravity(btVector3(0, 0, static_cast<btScalar>(wc.gravity_mps2)));
@@ -160,7 +186,11 @@ World::World(const SceneDesc& scene) : scene_(scene), impl_(std::make_unique<Imp
     btCollisionShape* shape = impl_->MakeShape(b);
     const auto mass = static_cast<btScalar>(b.mass_kg);
     btVector3 inertia(0, 0, 0);
-    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+    if (mass > 0 && b.inertia_diagonal) {
+      inertia = ToBt(*b.inertia_diagonal);
+    } else if (mass > 0) {
+      shape->calculateLocalInertia(mass, inertia);
+    }
     btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
     info.m_startWorldTransform = ToBt(b.X_WB);
     info.m_friction = static_cast<btScalar>(b.lateral_friction.value_or(wc.lateral_friction));
@@ -429,6 +459,24 @@ void World::BodyPoses(std::vector<Eigen::Isometry3d>& out) const {
 
 Eigen::Vector3d World::BodyLinearVelocity(int i) const {
   return FromBt(bodies_.at(static_cast<std::size_t>(i))->getLinearVelocity());
+}
+
+bool World::BodyTouchesLink(int body, int r, int link, double max_distance_m) const {
+  const btCollisionObject* a = bodies_.at(static_cast<std::size_t>(body));
+  const RobotState& s = *robots_.at(static_cast<std::size_t>(r));
+  const btCollisionObject* b =
+      link == 0 ? s.mb->getBaseCollider() : s.mb->getLink(link - 1).m_collider;
+  if (b == nullptr) return false;
+  auto& d = impl_->dispatcher;
+  for (int i = 0; i < d.getNumManifolds(); ++i) {
+    const btPersistentManifold* m = d.getManifoldByIndexInternal(i);
+    const bool pair = (m->getBody0() == a && m->getBody1() == b) || (m->getBody0() == b && m->getBody1() == a);
+    if (!pair) continue;
+    for (int k = 0; k < m->getNumContacts(); ++k) {
+      if (m->getContactPoint(k).getDistance() <= max_distance_m) return true;
+    }
+  }
+  return false;
 }
 
 int World::NumContacts() const {

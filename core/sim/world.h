@@ -41,6 +41,9 @@ class World {
   Eigen::Vector3d BodyLinearVelocity(int i) const;  // m/s
   // Number of contact points in the last step's manifolds.
   int NumContacts() const;
+  // Whether scene body `body` and link `link` of robot r touched in the last
+  // step (a contact point no further apart than max_distance_m).
+  bool BodyTouchesLink(int body, int r, int link, double max_distance_m = 0.0) const;
 
   // Poses of everything the renderer draws, in SceneVisualBodies order: the
   // bodies, then every link of every robot (the URDF link frames).

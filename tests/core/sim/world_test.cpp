@@ -83,8 +83,8 @@ TEST(WorldTest, TriangleMeshesCollide) {
 }
 
 TEST(WorldTest, FrictionSettingsReachBullet) {
-  // A box on a 20 degree slope: sticks with friction 0.6 (> tan 20 = 0.36), slides with 0.1
-  // (Bullet multiplies the two bodies' coefficients, as PyBullet does).
+  // A box on a 20 degree slope (tan 20 = 0.36) of friction 1: the pair's coefficient is the
+  // geometric mean, sqrt(0.6) = 0.77 sticks, sqrt(0.01) = 0.1 slides.
   auto run = [](double mu) {
     SceneDesc s;
     s.name = "slope";
@@ -107,7 +107,7 @@ TEST(WorldTest, FrictionSettingsReachBullet) {
     return (w.BodyPose(1).translation() - box.X_WB.translation()).norm();
   };
   EXPECT_LT(run(0.6), 0.01);
-  EXPECT_GT(run(0.1), 0.3);
+  EXPECT_GT(run(0.01), 0.8);  // a = g (sin 20 - 0.1 cos 20) = 2.4 m/s^2: 1.2 m in 1 s
 }
 
 }  // namespace
