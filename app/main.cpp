@@ -19,6 +19,7 @@ constexpr const char* kUsage =
     "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
     "  bench [render|physics]  benchmarks, printed as JSON\n"
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
+    "  rollout --task T        run the scripted expert on --envs A:B, print success rate and cost [--json]\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -65,6 +66,14 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("--search-path", inspect.search_paths, "folders to find package:// and relative meshes in");
   inspect_cmd->add_flag("--json", inspect.json, "print JSON");
 
+  pac::RolloutVerbOptions rollout;
+  auto* rollout_cmd = app.add_subcommand("rollout", "run a policy on environments A..B-1 and report success and cost");
+  rollout_cmd->add_option("--task", rollout.task, "grasp")->capture_default_str();
+  rollout_cmd->add_option("--policy", rollout.policy, "expert")->capture_default_str();
+  rollout_cmd->add_option("--envs", rollout.envs, "environment indices A:B (A included, B not)")->capture_default_str();
+  rollout_cmd->add_option("--seed", rollout.seed, "environment stream")->capture_default_str();
+  rollout_cmd->add_flag("--json", rollout.json, "print one JSON object");
+
   app.require_subcommand(0, 1);
 
   // An unknown verb gets its own message rather than CLI11's "not expected".
@@ -96,6 +105,7 @@ int main(int argc, char** argv) {
     }
     if (*bench_cmd) return pac::RunBenchVerb(bench);
     if (*inspect_cmd) return pac::RunInspectVerb(inspect);
+    if (*rollout_cmd) return pac::RunRolloutVerb(rollout);
     studio.gfx = gfx;
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {

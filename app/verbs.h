@@ -1,6 +1,7 @@
 #pragma once
 // The command-line verbs. Each returns the process exit code; bad input is
 // thrown as UsageError (exit 2), other failures as std::exception (exit 1).
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,5 +32,20 @@ struct InspectVerbOptions {
   bool json = false;
 };
 int RunInspectVerb(const InspectVerbOptions& options);
+
+// Environments A to B-1, from "A:B".
+struct EnvRange {
+  std::int64_t begin = 0, end = 0;
+};
+EnvRange ParseEnvRange(const std::string& text);  // Throws UsageError naming the text.
+
+struct RolloutVerbOptions {
+  std::string task = "grasp";
+  std::string policy = "expert";
+  std::string envs = "0:10";
+  std::uint64_t seed = 0;
+  bool json = false;
+};
+int RunRolloutVerb(const RolloutVerbOptions& options);
 
 }  // namespace pac

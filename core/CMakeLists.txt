@@ -3,6 +3,9 @@
 add_library(pacstudio_core
   util/log.cpp
   util/assets.cpp
+  util/rng.cpp
+  tasks/mug.cpp
+  tasks/grasp_task.cpp
   scene/geometry.cpp
   scene/camera.cpp
   scene/scene.cpp

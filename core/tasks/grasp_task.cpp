@@ -1,0 +1,225 @@
+#include "core/tasks/grasp_task.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/render/renderer.h"
+#include "core/robot/arm_controller.h"
+#include "core/sim/world.h"
+#include "core/tasks/mug.h"
+#include "core/util/assets.h"
+#include "core/util/error.h"
+
+namespace pac {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kLiftRequired_m = 0.10;  // SPEC.md
+constexpr double kLift_m = 0.15;
+constexpr double kApproachAbove_m = 0.05;  // SPEC.md
+
+// The arm's starting configuration: the Panda's ready pose, gripper open.
+const double kReadyQ[7] = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+
+std::shared_ptr<const RobotModel> ArmModel() {
+  static const auto model = std::make_shared<const RobotModel>(LoadUrdf(AssetPath("robots/panda_like/panda_like.urdf")));
+  return model;
+}
+
+// Gripper pointing down, fingers closing along the direction at angle yaw + 90 deg... i.e. the hand's
+// y axis (the fingers' travel) at angle yaw - 90 deg in the world's xy plane.
+Eigen::Isometry3d GraspPose(const Eigen::Vector4d& a) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = a.head<3>();
+  X.linear() = (Eigen::AngleAxisd(a[3], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return X;
+}
+
+double WrapHalfPi(double yaw) {
+  // The gripper is symmetric under a half turn: yaw in [-pi/2, pi/2).
+  while (yaw >= kPi / 2) yaw -= kPi;
+  while (yaw < -kPi / 2) yaw += kPi;
+  return yaw;
+}
+
+class GraspEnvironment : public Environment {
+ public:
+  GraspEnvironment(EnvSpec spec, Renderer* renderer) : spec_(std::move(spec)), renderer_(renderer) { Reset(); }
+
+  const EnvSpec& spec() const override { return spec_; }
+  int action_dim() const override { return 4; }
+  const World& world() const override { return *world_; }
+  const SceneDesc& scene() const override { return scene_; }
+  bool done() const override { return done_; }
+  bool success() const override { return success_; }
+  double cost() const override { return done_ && success_ ? 0.0 : 1.0; }
+  std::int64_t steps() const override { return world_->steps(); }
+
+  const MugParams& mug() const { return mug_; }
+  Eigen::Isometry3d mug_pose() const { return X_WM_; }  // the mug frame M (bottom centre) as sampled
+
+  void Reset() override {
+    mug_ = MugParams::FromJson(spec_.params.at("mug"));
+    const auto& pose = spec_.params.at("pose");
+    X_WM_ = Eigen::Translation3d(pose.at(0).get<double>(), pose.at(1).get<double>(), 0.0) *
+            Eigen::AngleAxisd(pose.at(2).get<double>(), Eigen::Vector3d::UnitZ());
+    const MugModel model = BuildMug(mug_);
+
+    scene_ = SceneDesc{};
+    scene_.name = "grasp";
+    scene_.grid_z_m = -0.625;
+    BodyDesc floor;
+    floor.name = "floor";
+    floor.shape = Shape::Plane();
+    floor.X_WB.translation().z() = -0.625;
+    floor.color = Eigen::Vector3f(0.42f, 0.43f, 0.46f);
+    scene_.bodies.push_back(floor);
+    BodyDesc table;
+    table.name = "table";
+    table.shape = Shape::Box(1.6, 1.6, 0.04);
+    table.X_WB.translation() = Eigen::Vector3d(0.5, 0.0, -0.02);
+    table.color = Eigen::Vector3f(0.62f, 0.47f, 0.32f);
+    scene_.bodies.push_back(table);
+    // The mug's body frame is its centre of mass; shapes and the mesh are shifted to it.
+    const Eigen::Isometry3d X_MB(Eigen::Translation3d(model.com_M));
+    BodyDesc mug;
+    mug.name = "mug";
+    std::vector<CompoundChild> pieces = model.pieces;
+    for (auto& p : pieces) p.X_BC = X_MB.inverse() * p.X_BC;
+    mug.shape = Shape::Compound(std::move(pieces));
+    mug.visuals.push_back({Shape::Mesh(std::make_shared<TriangleMesh>(model.mesh)), X_MB.inverse(),
+                           Eigen::Vector3f(0.25f, 0.55f, 0.85f)});
+    mug.X_WB = X_WM_ * X_MB;
+    mug.mass_kg = mug_.mass_kg;
+    mug.inertia_diagonal = model.inertia_diagonal;
+    scene_.bodies.push_back(mug);
+    mug_body_ = 2;
+    RobotDesc arm;
+    arm.name = "arm";
+    arm.model = ArmModel();
+    for (int i = 0; i < 7; ++i) arm.initial_q["panda_joint" + std::to_string(i + 1)] = kReadyQ[i];
+    arm.initial_q["panda_finger_joint1"] = 0.04;
+    scene_.robots.push_back(arm);
+    Camera cam;
+    cam.width = cam.height = 128;
+    cam.fov_y_rad = kPi / 2;
+    cam.near_m = 0.05;
+    cam.far_m = 3.0;
+    cam.X_WC = LookAt({0.5, 0.0, 0.7}, {0.5, 0.0, 0.0}, {1, 0, 0});
+    scene_.cameras[kTaskCamera] = cam;
+
+    world_ = std::make_unique<World>(scene_);
+    arm_ = std::make_unique<ArmController>(*world_, ArmController::Config{});
+    hand_link_ = world_->robot(0).model->LinkIndex("panda_hand");
+    // Let the mug settle on the table.
+    Run(0.2);
+    z0_ = world_->BodyPose(mug_body_).translation().z();
+    done_ = success_ = palm_touched_ = false;
+    if (renderer_ != nullptr) renderer_->SetScene(scene_);
+  }
+
+  const Observation& Observe() override {
+    if (renderer_ == nullptr) throw std::logic_error("grasp: Observe needs a renderer");
+    // The arm is out of view: only the table and the mug are drawn.
+    RenderOptions options;
+    options.hidden.assign(SceneVisualBodies(scene_).size(), false);
+    for (std::size_t i = scene_.bodies.size(); i < options.hidden.size(); ++i) options.hidden[i] = true;
+    const Camera& cam = scene_.GetCamera(kTaskCamera);
+    world_->VisualPoses(poses_);
+    renderer_->Render(cam, poses_, options, target_);
+    target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
+    observation_.state.resize(0);
+    return observation_;
+  }
+
+  void Act(const Eigen::VectorXd& action) override {
+    if (action.size() != 4) throw UsageError("grasp actions are (x, y, z, yaw)");
+    const Eigen::Isometry3d grasp = GraspPose(action.head<4>());
+    const Eigen::Isometry3d above = Eigen::Translation3d(0, 0, kApproachAbove_m) * grasp;
+    arm_->OpenGripper();
+    MoveAndRun(above, 1.0, 0.2);
+    MoveAndRun(grasp, 0.6, 0.15);
+    arm_->CloseGripper();
+    Run(0.6);
+    MoveAndRun(Eigen::Translation3d(0, 0, kLift_m) * grasp, 1.0, 0.3);
+    const double lift = world_->BodyPose(mug_body_).translation().z() - z0_;
+    success_ = lift >= kLiftRequired_m && !palm_touched_;
+    done_ = true;
+  }
+
+ private:
+  void MoveAndRun(const Eigen::Isometry3d& X_WT, double duration, double settle) {
+    arm_->MoveTo(*world_, X_WT, duration);
+    Run(duration + settle);
+  }
+
+  void Run(double seconds) {
+    const int n = static_cast<int>(std::lround(seconds / world_->scene().world.time_step_s));
+    for (int k = 0; k < n; ++k) {
+      arm_->Update(*world_);
+      world_->Step();
+      palm_touched_ = palm_touched_ || world_->BodyTouchesLink(mug_body_, 0, hand_link_);
+    }
+  }
+
+  EnvSpec spec_;
+  Renderer* renderer_;
+  RenderTarget target_;
+  Observation observation_;
+  std::vector<Eigen::Isometry3d> poses_;
+  SceneDesc scene_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<ArmController> arm_;
+  MugParams mug_;
+  Eigen::Isometry3d X_WM_;
+  int mug_body_ = 0, hand_link_ = 0;
+  double z0_ = 0.0;
+  bool done_ = false, success_ = false, palm_touched_ = false;
+};
+
+}  // namespace
+
+EnvSpec GraspTask::Sample(std::uint64_t seed, std::int64_t index) const {
+  Rng rng(DeriveSeed(seed, static_cast<std::uint64_t>(index), HashString("grasp")));
+  EnvSpec spec;
+  spec.task = name();
+  spec.seed = seed;
+  spec.index = index;
+  spec.params["mug"] = MugParams::Sample(rng).ToJson();
+  // SE(2) pose of the mug frame, SPEC.md: x in [0.45, 0.55], y in [-0.05, 0.05], yaw in [-pi, pi].
+  spec.params["pose"] = {rng.Uniform(0.45, 0.55), rng.Uniform(-0.05, 0.05), rng.Uniform(-kPi, kPi)};
+  return spec;
+}
+
+std::unique_ptr<Environment> GraspTask::Make(const EnvSpec& spec, Renderer* renderer) const {
+  return std::make_unique<GraspEnvironment>(spec, renderer);
+}
+
+Eigen::VectorXd GraspTask::ExpertAction(Environment& env, int demo) const {
+  auto& g = dynamic_cast<GraspEnvironment&>(env);
+  const MugParams& m = g.mug();
+  // Five places on the rim, 60 degrees apart, none within 60 degrees of the handle (+x in M).
+  const double phi = kPi / 3.0 * (1 + (demo % 5));
+  const double r = m.radius_m - 0.5 * m.wall_m;
+  const Eigen::Vector3d p_M(r * std::cos(phi), r * std::sin(phi), m.height_m - 0.02);
+  const Eigen::Isometry3d X_WM = g.mug_pose();
+  const Eigen::Vector3d p_W = X_WM * p_M;
+  const double mug_yaw = std::atan2(X_WM.linear()(1, 0), X_WM.linear()(0, 0));
+  // The fingers close radially: their travel (the hand's y axis, at yaw - 90 deg) along the radius.
+  const double yaw = WrapHalfPi(mug_yaw + phi + kPi / 2);
+  Eigen::VectorXd a(4);
+  a << p_W.x(), p_W.y(), p_W.z(), yaw;
+  return a;
+}
+
+std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& /*options*/) {
+  if (name == "grasp") return std::make_unique<GraspTask>();
+  std::string known;
+  for (const auto& n : TaskNames()) known += (known.empty() ? "" : ", ") + n;
+  throw UsageError("unknown task '" + name + "' (tasks: " + known + ")");
+}
+
+std::vector<std::string> TaskNames() { return {"grasp"}; }
+
+}  // namespace pac

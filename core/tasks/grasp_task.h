@@ -1,0 +1,20 @@
+#pragma once
+// Grasping mugs (open loop, T = 1), SPEC.md: one 128 x 128 overhead depth
+// image (arm out of view), action (x, y, z, yaw) of the grasp; the arm moves
+// 5 cm above, opens, descends, closes and lifts. Success (cost 0): the mug's
+// centre of mass rises 10 cm and the palm never touched the mug.
+#include "core/tasks/task.h"
+
+namespace pac {
+
+class GraspTask : public Task {
+ public:
+  std::string name() const override { return "grasp"; }
+  EnvSpec Sample(std::uint64_t seed, std::int64_t index) const override;
+  std::unique_ptr<Environment> Make(const EnvSpec& spec, Renderer* renderer) const override;
+  // Grasps the rim at one of five places spread around it, away from the handle.
+  Eigen::VectorXd ExpertAction(Environment& env, int demo) const override;
+  int demos_per_env() const override { return 5; }
+};
+
+}  // namespace pac

@@ -1,0 +1,76 @@
+#pragma once
+// One interface for every task (grasp, push, nav): a task samples an
+// environment's parameters from (seed, index) as plain data; an environment
+// is rebuilt from that data alone, gives observations, takes actions and
+// reports done, success and a cost in [0, 1]. Each environment owns its World;
+// observations render with a Renderer the caller owns (one per thread, in that
+// thread's GL context).
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/render/image.h"
+#include "core/scene/scene.h"
+
+namespace pac {
+
+class Renderer;
+class World;
+
+struct EnvSpec {
+  std::string task;
+  std::uint64_t seed = 0;
+  std::int64_t index = 0;
+  nlohmann::json params;  // object shape, mass, pose...: everything the environment is built from
+};
+
+struct Observation {
+  DepthImage depth;       // metres, the task camera's
+  Eigen::VectorXd state;  // task-specific low-dimensional state (e.g. the end effector's x, y)
+};
+
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  virtual const EnvSpec& spec() const = 0;
+  virtual void Reset() = 0;                      // back to the state the spec describes
+  virtual const Observation& Observe() = 0;      // renders with the environment's renderer
+  virtual void Act(const Eigen::VectorXd& action) = 0;  // one decision; physics runs inside
+  virtual bool done() const = 0;
+  virtual bool success() const = 0;
+  virtual double cost() const = 0;               // in [0, 1]; 0 is success
+  virtual int action_dim() const = 0;
+  virtual const World& world() const = 0;
+  virtual const SceneDesc& scene() const = 0;
+  // Physics steps taken since Reset (for benchmarks and progress).
+  virtual std::int64_t steps() const = 0;
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual std::string name() const = 0;
+  // The environment of `index` in stream `seed`: the same arguments give the same spec.
+  virtual EnvSpec Sample(std::uint64_t seed, std::int64_t index) const = 0;
+  // Builds it; `renderer` (may be null: no observations) must outlive it and
+  // belong to the calling thread's GL context.
+  virtual std::unique_ptr<Environment> Make(const EnvSpec& spec, Renderer* renderer) const = 0;
+  // The scripted expert's next action for demonstration `demo` (the experts are
+  // multi-modal: different demos take different ways).
+  virtual Eigen::VectorXd ExpertAction(Environment& env, int demo) const = 0;
+  virtual int demos_per_env() const = 0;
+};
+
+// Task options that come from the command line.
+struct TaskOptions {
+  std::string objects_dir;  // meshes to use instead of procedural objects (later)
+};
+
+// "grasp" (more to come); throws UsageError listing the tasks.
+std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& options = {});
+std::vector<std::string> TaskNames();
+
+}  // namespace pac

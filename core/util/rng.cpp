@@ -1,0 +1,55 @@
+#include "core/util/rng.h"
+
+namespace pac {
+namespace {
+std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+}  // namespace
+
+std::uint64_t SplitMix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t salt) {
+  std::uint64_t s = seed;
+  std::uint64_t h = SplitMix64(s);
+  s = h ^ index;
+  h = SplitMix64(s);
+  s = h ^ salt;
+  return SplitMix64(s);
+}
+
+std::uint64_t HashString(const char* str) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (; *str != '\0'; ++str) h = (h ^ static_cast<unsigned char>(*str)) * 1099511628211ULL;
+  return h;
+}
+
+Rng::Rng(std::uint64_t seed) {
+  for (auto& w : s_) w = SplitMix64(seed);
+}
+
+std::uint64_t Rng::Next() {
+  const std::uint64_t result = Rotl(s_[1] * 5, 7) * 9;
+  const std::uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = Rotl(s_[3], 45);
+  return result;
+}
+
+double Rng::Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+
+double Rng::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+
+int Rng::UniformInt(int lo, int hi) {
+  const auto span = static_cast<std::uint64_t>(hi - lo) + 1;
+  return lo + static_cast<int>(Next() % span);
+}
+
+}  // namespace pac

@@ -1,0 +1,28 @@
+#pragma once
+// Seeded random numbers that are the same on every platform and library
+// version (std::uniform_real_distribution is not): xoshiro256** seeded by
+// SplitMix64. All randomness in pacstudio comes from one of these, passed in.
+#include <cstdint>
+
+namespace pac {
+
+// SplitMix64 step: also a good hash for combining seeds.
+std::uint64_t SplitMix64(std::uint64_t& state);
+// A seed for stream `index` of `seed` (and a salt, e.g. a task's name hash).
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t salt = 0);
+// FNV-1a of a string, for salts.
+std::uint64_t HashString(const char* s);
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed);
+  std::uint64_t Next();
+  double Uniform();                    // [0, 1) with 53 random bits
+  double Uniform(double lo, double hi);  // [lo, hi)
+  int UniformInt(int lo, int hi);      // [lo, hi], inclusive
+
+ private:
+  std::uint64_t s_[4];
+};
+
+}  // namespace pac
