@@ -13,7 +13,9 @@ int RunInspectVerb(const InspectVerbOptions& o) {
   auto model = std::make_shared<RobotModel>(LoadUrdf(o.urdf, search));
 
   // Hold still for one simulated second under gravity: zero velocity targets
-  // at q = 0 (clamped into the limits), fixed base, nothing to touch.
+  // at q = 0, or the nearest point 10% inside a joint's range when 0 is not
+  // well inside it (a joint held against its limit measures the limit, not the
+  // motors); fixed base, nothing to touch.
   SceneDesc scene;
   scene.name = "inspect";
   RobotDesc robot;
@@ -21,7 +23,8 @@ int RunInspectVerb(const InspectVerbOptions& o) {
   robot.model = model;
   for (const int j : model->ActuatedJoints()) {
     const JointDesc& jd = model->joints[static_cast<std::size_t>(j)];
-    robot.initial_q[jd.name] = jd.limited() ? std::clamp(0.0, jd.lower, jd.upper) : 0.0;
+    const double inset = 0.1 * (jd.upper - jd.lower);
+    robot.initial_q[jd.name] = jd.limited() ? std::clamp(0.0, jd.lower + inset, jd.upper - inset) : 0.0;
   }
   scene.robots.push_back(robot);
   World world(scene);

@@ -150,6 +150,7 @@ SceneDesc SceneFromJson(const json& j) {
     const auto& w = j["world"];
     s.world.time_step_s = 1.0 / w.value("rate_hz", 1.0 / s.world.time_step_s);
     s.world.solver_iterations = w.value("solver_iterations", s.world.solver_iterations);
+    s.world.solver_residual_threshold = w.value("solver_residual_threshold", s.world.solver_residual_threshold);
     s.world.gravity_mps2 = w.value("gravity", s.world.gravity_mps2);
     s.world.lateral_friction = w.value("lateral_friction", s.world.lateral_friction);
     s.world.spinning_friction = w.value("spinning_friction", s.world.spinning_friction);
@@ -219,6 +220,7 @@ json SceneToJson(const SceneDesc& s) {
   json j{{"name", s.name}, {"grid_z", s.grid_z_m}};
   j["world"] = {{"rate_hz", 1.0 / s.world.time_step_s},
                 {"solver_iterations", s.world.solver_iterations},
+                {"solver_residual_threshold", s.world.solver_residual_threshold},
                 {"gravity", s.world.gravity_mps2},
                 {"lateral_friction", s.world.lateral_friction},
                 {"spinning_friction", s.world.spinning_friction},

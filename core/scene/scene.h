@@ -20,7 +20,14 @@ namespace pac {
 // 0.3 and spinning friction 0.01 on fingers, table and objects.
 struct WorldConfig {
   double time_step_s = 1.0 / 240.0;
-  int solver_iterations = 150;
+  int solver_iterations = 150;       // at most; see solver_residual_threshold
+  // The solver stops early once an iteration's squared velocity residual
+  // (m^2/s^2, summed over rows) falls below this; 0 runs every iteration.
+  // 1e-7 is PyBullet's default (the reference implementation's setting): an
+  // arm held by its motors drifts 0.5 mrad in a second, 10% cheaper than
+  // always running all 150 iterations. 1e-5 halves the cost again but lets a
+  // held arm sag 6 mrad per second.
+  double solver_residual_threshold = 1e-7;
   double gravity_mps2 = -9.81;        // along world z
   double lateral_friction = 0.3;      // default per-body coefficient
   double spinning_friction = 0.01;    // default per-body coefficient (torsional), metres

@@ -179,6 +179,7 @@ World::World(const SceneDesc& scene) : scene_(scene), impl_(std::make_unique<Imp
   auto& w = impl_->world;
   w.setGravity(btVector3(0, 0, static_cast<btScalar>(wc.gravity_mps2)));
   w.getSolverInfo().m_numIterations = wc.solver_iterations;
+  w.getSolverInfo().m_leastSquaresResidualThreshold = static_cast<btScalar>(wc.solver_residual_threshold);
   // Deterministic order of constraint solving: no randomisation.
   w.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
 

@@ -113,7 +113,7 @@ class GraspEnvironment : public Environment {
     arm_ = std::make_unique<ArmController>(*world_, ArmController::Config{});
     hand_link_ = world_->robot(0).model->LinkIndex("panda_hand");
     // Let the mug settle on the table.
-    Run(0.2);
+    Run(0.1);
     z0_ = world_->BodyPose(mug_body_).translation().z();
     done_ = success_ = palm_touched_ = false;
     if (renderer_ != nullptr) renderer_->SetScene(scene_);
@@ -137,12 +137,13 @@ class GraspEnvironment : public Environment {
     if (action.size() != 4) throw UsageError("grasp actions are (x, y, z, yaw)");
     const Eigen::Isometry3d grasp = GraspPose(action.head<4>());
     const Eigen::Isometry3d above = Eigen::Translation3d(0, 0, kApproachAbove_m) * grasp;
+    // Timings (s): approach, descend, close, lift; each move then settles briefly.
     arm_->OpenGripper();
-    MoveAndRun(above, 1.0, 0.2);
-    MoveAndRun(grasp, 0.6, 0.15);
+    MoveAndRun(above, 0.9, 0.1);
+    MoveAndRun(grasp, 0.5, 0.1);
     arm_->CloseGripper();
-    Run(0.6);
-    MoveAndRun(Eigen::Translation3d(0, 0, kLift_m) * grasp, 1.0, 0.3);
+    Run(0.5);
+    MoveAndRun(Eigen::Translation3d(0, 0, kLift_m) * grasp, 0.8, 0.2);
     const double lift = world_->BodyPose(mug_body_).translation().z() - z0_;
     success_ = lift >= kLiftRequired_m && !palm_touched_;
     done_ = true;

@@ -98,6 +98,23 @@ TEST(GraspTaskTest, TheObservationShowsTheMugButNotTheArm) {
   EXPECT_GE(nearest, 0.7f - 0.12f - 1e-3f);
 }
 
+TEST(GraspTaskTest, ExpertSucceedsOnAtLeast95PercentOfEnvironments0To199) {
+  // Each environment with one of its five rim grasps (index mod 5), so every mode is tried 40 times.
+  GraspTask task;
+  int successes = 0;
+  std::vector<int> failed;
+  for (int i = 0; i < 200; ++i) {
+    auto env = task.Make(task.Sample(0, i), nullptr);
+    env->Act(task.ExpertAction(*env, i % 5));
+    if (env->success()) {
+      ++successes;
+    } else {
+      failed.push_back(i);
+    }
+  }
+  EXPECT_GE(successes, 190) << "failed environments: " << ::testing::PrintToString(failed);
+}
+
 TEST(GraspTaskTest, ABadGraspFails) {
   EglContext context;
   Renderer renderer;
