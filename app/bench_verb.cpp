@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -7,6 +9,7 @@
 #include "app/verbs.h"
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
+#include "core/tasks/task.h"
 #include "core/util/error.h"
 
 namespace pac {
@@ -71,11 +74,51 @@ nlohmann::json BenchPhysics(double seconds) {
           {"real_time_factor", rate * scene.world.time_step_s}};
 }
 
+double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Whole expert rollouts, each from building the environment to its cost:
+// the median CPU (user + system) and wall seconds.
+nlohmann::json BenchRollout(const std::string& task_name, int rollouts) {
+  const auto task = MakeTask(task_name);
+  EglContext context;
+  Renderer renderer;
+  std::vector<double> cpu, wall;
+  std::int64_t steps = 0;
+  for (int i = 0; i < rollouts; ++i) {
+    const double c0 = CpuSeconds();
+    const auto w0 = Clock::now();
+    auto env = task->Make(task->Sample(0, i), &renderer);
+    while (!env->done()) {
+      env->Observe();
+      env->Act(task->ExpertAction(*env, i % task->demos_per_env()));
+    }
+    steps += env->steps();
+    cpu.push_back(CpuSeconds() - c0);
+    wall.push_back(std::chrono::duration<double>(Clock::now() - w0).count());
+  }
+  return {{"task", task_name}, {"rollouts", rollouts}, {"median_core_seconds", Median(cpu)},
+          {"median_wall_seconds", Median(wall)}, {"physics_steps_per_rollout", static_cast<double>(steps) / rollouts}};
+}
+
 }  // namespace
 
 int RunBenchVerb(const BenchVerbOptions& o) {
+  if (o.which == "rollout") {
+    std::printf("%s\n", nlohmann::json{{"rollout", BenchRollout(o.task, o.rollouts)}}.dump(2).c_str());
+    return 0;
+  }
   if (o.which != "all" && o.which != "render" && o.which != "physics") {
-    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, or none for all)");
+    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, or none for all)");
   }
   nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
                    {"seconds_per_figure", o.seconds}};

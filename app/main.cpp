@@ -17,7 +17,7 @@ constexpr const char* kUsage =
     "verbs:\n"
     "  gui                     the desktop studio (the default without a verb)\n"
     "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
-    "  bench [render|physics]  benchmarks, printed as JSON\n"
+    "  bench [render|physics|rollout]  benchmarks, printed as JSON\n"
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
     "  rollout --task T        run the scripted expert on --envs A:B, print success rate and cost [--json]\n"
     "run 'pacstudio VERB --help' for a verb's options";
@@ -54,10 +54,15 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--steps", render.steps, "physics steps before rendering")->check(CLI::Range(0, 100000000));
   render_cmd->add_option("--width", render.width, "override the camera's width")->check(CLI::Range(1, 16384));
   render_cmd->add_option("--height", render.height, "override the camera's height")->check(CLI::Range(1, 16384));
+  render_cmd->add_option("--task", render.task, "render this task's observation instead (grasp)");
+  render_cmd->add_option("--env", render.env, "the task's environment index")->check(CLI::Range(0, 1000000000));
+  render_cmd->add_option("--seed", render.seed, "the task's environment stream");
 
   pac::BenchVerbOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
-  bench_cmd->add_option("which", bench.which, "render, physics (default: all)");
+  bench_cmd->add_option("which", bench.which, "render, physics, rollout (default: all but rollout)");
+  bench_cmd->add_option("--task", bench.task, "rollout: the task")->capture_default_str();
+  bench_cmd->add_option("--rollouts", bench.rollouts, "rollout: how many")->check(CLI::Range(1, 100000))->capture_default_str();
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
 
   pac::InspectVerbOptions inspect;

@@ -1,7 +1,12 @@
 #include <cstdio>
 #include <memory>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "app/verbs.h"
+#include "core/tasks/task.h"
+#include "core/util/error.h"
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
 #include "core/util/log.h"
@@ -10,7 +15,39 @@
 
 namespace pac {
 
+namespace {
+
+// A task's observation of environment `env`, as the policy would see it.
+int RenderTaskObservation(const RenderVerbOptions& o) {
+  const auto task = MakeTask(o.task);
+  if (o.env < 0) throw UsageError("--env must be a non-negative environment index");
+  EnsureWritableDir(o.out_dir);
+  EglContext context;
+  CameraImages images;
+  Renderer renderer;
+  const EnvSpec spec = task->Sample(o.seed, o.env);
+  auto env = task->Make(spec, &renderer);
+  env->RenderObservation(images);
+  const Camera& camera = env->scene().GetCamera(kTaskCamera);
+  WriteCameraImages(o.out_dir, images, camera, env->scene());
+  std::ofstream(std::filesystem::path(o.out_dir) / "env.json") << nlohmann::json{{"task", spec.task}, {"seed", spec.seed},
+                                                                                {"index", spec.index}, {"params", spec.params}}
+                                                                      .dump(2)
+                                                               << "\n";
+  const std::filesystem::path dir = std::filesystem::absolute(o.out_dir);
+  std::printf("rendered task '%s' environment %lld (seed %llu), %d x %d, into %s\n", o.task.c_str(),
+              static_cast<long long>(o.env), static_cast<unsigned long long>(o.seed), camera.width, camera.height,
+              dir.c_str());
+  for (const char* f : {"rgb.png", "depth.tiff", "depth_mm.png", "mask.png", "camera.json", "env.json"}) {
+    std::printf("  %s\n", (dir / f).c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
 int RunRenderVerb(const RenderVerbOptions& o) {
+  if (!o.task.empty()) return RenderTaskObservation(o);
   SceneDesc scene = LoadScene(o.scene);
   Camera camera = scene.GetCamera(o.camera);
   if (o.width) camera.width = *o.width;

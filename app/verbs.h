@@ -17,12 +17,17 @@ struct RenderVerbOptions {
   int steps = 0;                     // physics steps before rendering
   std::optional<int> width, height;  // override the camera's size
   GraphicsMode gfx = GraphicsMode::kEgl;
+  std::string task;                  // non-empty: render this task's observation instead of a scene
+  std::int64_t env = 0;
+  std::uint64_t seed = 0;
 };
 int RunRenderVerb(const RenderVerbOptions& options);
 
 struct BenchVerbOptions {
-  std::string which = "all";  // all | render | physics
+  std::string which = "all";  // all | render | physics | rollout
   double seconds = 2.0;       // measuring time per figure
+  std::string task = "grasp"; // rollout: the task
+  int rollouts = 30;          // rollout: how many
 };
 int RunBenchVerb(const BenchVerbOptions& options);
 

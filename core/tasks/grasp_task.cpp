@@ -120,17 +120,19 @@ class GraspEnvironment : public Environment {
   }
 
   const Observation& Observe() override {
-    if (renderer_ == nullptr) throw std::logic_error("grasp: Observe needs a renderer");
-    // The arm is out of view: only the table and the mug are drawn.
-    RenderOptions options;
-    options.hidden.assign(SceneVisualBodies(scene_).size(), false);
-    for (std::size_t i = scene_.bodies.size(); i < options.hidden.size(); ++i) options.hidden[i] = true;
+    RenderTaskCamera();
     const Camera& cam = scene_.GetCamera(kTaskCamera);
-    world_->VisualPoses(poses_);
-    renderer_->Render(cam, poses_, options, target_);
     target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
     observation_.state.resize(0);
     return observation_;
+  }
+
+  void RenderObservation(CameraImages& out) override {
+    RenderTaskCamera();
+    const Camera& cam = scene_.GetCamera(kTaskCamera);
+    target_.ReadRgb(out.rgb);
+    target_.ReadDepth(cam.near_m, cam.far_m, out.depth);
+    target_.ReadMask(out.mask);
   }
 
   void Act(const Eigen::VectorXd& action) override {
@@ -150,6 +152,16 @@ class GraspEnvironment : public Environment {
   }
 
  private:
+  // The arm is out of view: only the table and the mug are drawn.
+  void RenderTaskCamera() {
+    if (renderer_ == nullptr) throw std::logic_error("grasp: observations need a renderer");
+    RenderOptions options;
+    options.hidden.assign(SceneVisualBodies(scene_).size(), false);
+    for (std::size_t i = scene_.bodies.size(); i < options.hidden.size(); ++i) options.hidden[i] = true;
+    world_->VisualPoses(poses_);
+    renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, options, target_);
+  }
+
   void MoveAndRun(const Eigen::Isometry3d& X_WT, double duration, double settle) {
     arm_->MoveTo(*world_, X_WT, duration);
     Run(duration + settle);

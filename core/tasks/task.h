@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "core/render/image.h"
+#include "core/render/renderer.h"
 #include "core/scene/scene.h"
 
 namespace pac {
 
-class Renderer;
 class World;
 
 struct EnvSpec {
@@ -38,6 +38,8 @@ class Environment {
   virtual const EnvSpec& spec() const = 0;
   virtual void Reset() = 0;                      // back to the state the spec describes
   virtual const Observation& Observe() = 0;      // renders with the environment's renderer
+  // The task camera's images as the observation sees them (RGB and mask too).
+  virtual void RenderObservation(CameraImages& out) = 0;
   virtual void Act(const Eigen::VectorXd& action) = 0;  // one decision; physics runs inside
   virtual bool done() const = 0;
   virtual bool success() const = 0;

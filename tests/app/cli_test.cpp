@@ -126,6 +126,47 @@ TEST(CliTest, InspectDescribesARobotAndHoldsItStill) {
   EXPECT_NE(bad.err.find((dir / "bad.urdf").string()), std::string::npos) << bad.err;
 }
 
+TEST(CliTest, RolloutReportsTheExpertsSuccessAsJson) {
+  const auto r = RunPacstudio("rollout --task grasp --policy expert --envs 10:14 --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["task"], "grasp");
+  EXPECT_EQ(j["policy"], "expert");
+  EXPECT_EQ(j["episodes"], 4);
+  EXPECT_GE(j["success_rate"].get<double>(), 0.75);
+  EXPECT_LE(j["mean_cost"].get<double>(), 0.25);
+  ASSERT_EQ(j["per_episode"].size(), 4u);
+  EXPECT_EQ(j["per_episode"][0]["index"], 10);
+  // The same environments give the same results.
+  const auto again = nlohmann::json::parse(RunPacstudio("rollout --task grasp --envs 10:14 --json", "env -u DISPLAY").out);
+  EXPECT_EQ(again["per_episode"], j["per_episode"]);
+}
+
+TEST(CliTest, RolloutRejectsBadRangesTasksAndPolicies) {
+  ExpectUsageError(RunPacstudio("rollout --task grasp --envs 5:3"), "--envs '5:3'");
+  ExpectUsageError(RunPacstudio("rollout --task grasp --envs 7"), "--envs '7'");
+  ExpectUsageError(RunPacstudio("rollout --task grasp --envs -2:4"), "--envs '-2:4'");
+  ExpectUsageError(RunPacstudio("rollout --task juggle --envs 0:1"), "unknown task 'juggle'");
+  ExpectUsageError(RunPacstudio("rollout --task grasp --policy psychic --envs 0:1"), "unknown policy 'psychic'");
+}
+
+TEST(CliTest, RenderWritesATasksObservation) {
+  const auto dir = test::OutputDir("cli_render_task");
+  const auto r = RunPacstudio("render --task grasp --env 3 --out '" + dir.string() + "'", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const DepthImage d = ReadDepthTiff(dir / "depth.tiff");
+  EXPECT_EQ(d.width, 128);
+  EXPECT_EQ(d.height, 128);
+  std::ifstream f(dir / "env.json");
+  const auto env = nlohmann::json::parse(f);
+  EXPECT_EQ(env["index"], 3);
+  EXPECT_TRUE(env["params"].contains("mug"));
+  // The mug is in the image, nearer than the table.
+  int nearer = 0;
+  for (const float v : d.data) nearer += v < 0.699f ? 1 : 0;
+  EXPECT_GT(nearer, 20);
+}
+
 TEST(CliTest, EglDevicePlatformGivesTheSameImagesAsSurfaceless) {
   // Mesa lists its software rasteriser as EGL device 0; a GPU machine lists its GPUs.
   const auto a = test::OutputDir("cli_egl_surfaceless");
