@@ -45,6 +45,11 @@ int main(int argc, char** argv) {
   gui->add_option("--frames", studio.frames, "quit after this many frames (tests)")->check(CLI::Range(1, 100000000));
   gui->add_option("--screenshot", studio.screenshot, "save the whole window to this PNG before quitting");
   gui->add_flag("--paused", studio.start_paused, "start with the simulation paused");
+  gui->add_option("--task", studio.task, "open a task (grasp) instead of a scene");
+  gui->add_option("--seed", studio.seed, "task mode: environment stream");
+  gui->add_option("--env", studio.env, "task mode: environment index")->check(CLI::Range(0, 1000000000));
+  gui->add_option("--run-expert", studio.run_expert_demo, "task mode: start the expert's demo K at once (tests)")
+      ->check(CLI::Range(0, 100));
 
   pac::RenderVerbOptions render;
   auto* render_cmd = app.add_subcommand("render", "render a scene's camera headless");

@@ -17,6 +17,7 @@
 #include "core/render/colormap.h"
 #include "core/render/renderer.h"
 #include "core/sim/sim_runner.h"
+#include "core/tasks/task_runner.h"
 #include "core/util/error.h"
 #include "core/util/log.h"
 #include "datasets/image_io.h"
@@ -105,12 +106,25 @@ void BeginPanel(const char* name, ImVec2 pos, ImVec2 size, ImGuiWindowFlags extr
 class Studio {
  public:
   Studio(const StudioOptions& options, std::string gl_description)
-      : scene_(LoadScene(options.scene)),
-        visual_bodies_(SceneVisualBodies(scene_)),
-        task_camera_(scene_.GetCamera(kTaskCamera)),
-        sim_(scene_, !options.start_paused),
-        gl_description_(std::move(gl_description)) {
-    renderer_.SetBodies(visual_bodies_);
+      : gl_description_(std::move(gl_description)), seed_(static_cast<int>(options.seed)),
+        env_index_(static_cast<int>(options.env)) {
+    if (options.task.empty()) {
+      sim_ = std::make_unique<SimRunner>(LoadScene(options.scene), !options.start_paused);
+      SetScene(sim_->scene());
+    } else {
+      tasks_ = TaskNames();
+      task_runner_ = std::make_unique<TaskRunner>(MakeTask(options.task), options.seed, options.env);
+      task_runner_->Sync(task_snap_);
+      SetScene(*task_snap_.scene);
+      scene_version_ = task_snap_.scene_version;
+      if (options.run_expert_demo >= 0) {
+        demo_ = options.run_expert_demo;
+        TaskIntent in;
+        in.type = TaskIntent::Type::kRunExpert;
+        in.demo = demo_;
+        task_runner_->Post(in);
+      }
+    }
     orbit_.target = task_camera_.X_WC.translation();
     orbit_.target.z() = 0.0;
     home_ = orbit_;
@@ -121,7 +135,17 @@ class Studio {
   // Builds one frame's panels (between ImGui::NewFrame and ImGui::Render) and
   // renders the 3D views they show into their offscreen targets.
   void Frame(float width, float height) {
-    sim_.Sync(snap_);
+    if (sim_) {
+      sim_->Sync(snap_);
+    } else {
+      task_runner_->Sync(task_snap_);
+      snap_ = task_snap_.sim;
+      if (task_snap_.scene_version != scene_version_) {
+        // A new environment: new bodies to draw (a new mug).
+        SetScene(*task_snap_.scene);
+        scene_version_ = task_snap_.scene_version;
+      }
+    }
     const Layout l = Layout::For(width, height);
     SimulationPanel(l);
     ViewportPanel(l);
@@ -134,36 +158,113 @@ class Studio {
   bool quit_requested() const { return quit_; }
 
  private:
+  void SetScene(const SceneDesc& scene) {
+    scene_ = scene;
+    visual_bodies_ = SceneVisualBodies(scene_);
+    task_camera_ = scene_.GetCamera(kTaskCamera);
+    renderer_.SetBodies(visual_bodies_);
+  }
+
+  // Play, pause, step, reset and the real-time factor go to whichever runner drives the view.
+  void PostPlay(bool play) {
+    if (sim_) sim_->Post({play ? SimIntent::Type::kPlay : SimIntent::Type::kPause, 0.0});
+    if (task_runner_) task_runner_->Post({play ? TaskIntent::Type::kPlay : TaskIntent::Type::kPause});
+  }
+  void PostRealTimeFactor(double f) {
+    if (sim_) sim_->Post({SimIntent::Type::kSetRealTimeFactor, f});
+    if (task_runner_) {
+      TaskIntent in;
+      in.type = TaskIntent::Type::kSetRealTimeFactor;
+      in.value = f;
+      task_runner_->Post(in);
+    }
+  }
+
   // Keys are GLFW key codes (ImGui 1.86's user key indices); none arrive offscreen.
   void Shortcuts() {
     const ImGuiIO& io = ImGui::GetIO();
     if (io.WantTextInput) return;
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) {
-      sim_.Post({snap_.playing ? SimIntent::Type::kPause : SimIntent::Type::kPlay, 0.0});
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) PostPlay(!snap_.playing);
+    if (sim_ && ImGui::IsKeyPressed(GLFW_KEY_PERIOD, true)) sim_->Post({SimIntent::Type::kStep, 1.0});
+    if (sim_ && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Backspace), false)) {
+      sim_->Post({SimIntent::Type::kReset, 0.0});
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_PERIOD, true)) sim_.Post({SimIntent::Type::kStep, 1.0});
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Backspace), false)) sim_.Post({SimIntent::Type::kReset, 0.0});
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home), false)) orbit_ = home_;
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit_ = true;
+  }
+
+  // Task mode: pick the task and the environment, run the expert live.
+  void TaskControls() {
+    const std::string current = task_runner_->task().name();
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::BeginCombo("##task", ("task: " + current).c_str())) {
+      for (const auto& name : tasks_) {
+        if (ImGui::Selectable(name.c_str(), name == current) && name != current) {
+          task_runner_ = std::make_unique<TaskRunner>(MakeTask(name), static_cast<std::uint64_t>(seed_), env_index_);
+        }
+      }
+      ImGui::EndCombo();
+    }
+    ImGui::SetNextItemWidth(110);
+    ImGui::InputInt("seed", &seed_);
+    ImGui::SetNextItemWidth(110);
+    ImGui::InputInt("environment", &env_index_);
+    seed_ = std::max(seed_, 0);
+    env_index_ = std::max(env_index_, 0);
+    const bool busy = task_snap_.busy;
+    if (busy) ImGui::BeginDisabled();
+    if (ImGui::Button("Sample", ImVec2(70, 0))) {
+      TaskIntent in;
+      in.type = TaskIntent::Type::kSample;
+      in.seed = static_cast<std::uint64_t>(seed_);
+      in.index = env_index_;
+      task_runner_->Post(in);
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Next", ImVec2(60, 0))) {
+      TaskIntent in;
+      in.type = TaskIntent::Type::kSample;
+      in.seed = static_cast<std::uint64_t>(seed_);
+      in.index = ++env_index_;
+      task_runner_->Post(in);
+    }
+    ImGui::SetNextItemWidth(110);
+    ImGui::SliderInt("demo", &demo_, 0, std::max(0, task_snap_.demos_per_env - 1));
+    if (ImGui::Button("Run expert", ImVec2(-1, 0))) {
+      TaskIntent in;
+      in.type = TaskIntent::Type::kRunExpert;
+      in.demo = demo_;
+      task_runner_->Post(in);
+    }
+    if (busy) ImGui::EndDisabled();
+    if (busy) {
+      ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "expert running (demo %d)...", task_snap_.demo);
+    } else if (task_snap_.done) {
+      ImGui::TextColored(task_snap_.success ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.45f, 0.4f, 1.0f),
+                         "demo %d: %s, cost %.3f", task_snap_.demo, task_snap_.success ? "success" : "failure",
+                         task_snap_.cost);
+    } else {
+      ImGui::TextDisabled("environment %lld ready", static_cast<long long>(task_snap_.spec.index));
+    }
+    ImGui::Separator();
   }
 
   void SimulationPanel(const Layout& l) {
     BeginPanel("Simulation", l.sim_pos, l.sim_size);
     ImGui::Text("Scene: %s", scene_.name.c_str());
     ImGui::Separator();
-    if (ImGui::Button(snap_.playing ? "Pause" : "Play", ImVec2(70, 0))) {
-      sim_.Post({snap_.playing ? SimIntent::Type::kPause : SimIntent::Type::kPlay, 0.0});
+    if (task_runner_) TaskControls();
+    if (ImGui::Button(snap_.playing ? "Pause" : "Play", ImVec2(70, 0))) PostPlay(!snap_.playing);
+    if (sim_) {
+      ImGui::SameLine();
+      if (ImGui::Button("Step", ImVec2(60, 0))) sim_->Post({SimIntent::Type::kStep, 1.0});
+      ImGui::SameLine();
+      if (ImGui::Button("Reset", ImVec2(60, 0))) sim_->Post({SimIntent::Type::kReset, 0.0});
     }
-    ImGui::SameLine();
-    if (ImGui::Button("Step", ImVec2(60, 0))) sim_.Post({SimIntent::Type::kStep, 1.0});
-    ImGui::SameLine();
-    if (ImGui::Button("Reset", ImVec2(60, 0))) sim_.Post({SimIntent::Type::kReset, 0.0});
     ImGui::Spacing();
     ImGui::TextUnformatted("Real-time factor");
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::SliderFloat("##rtf", &rtf_, 0.05f, 10.0f, "x %.2f", ImGuiSliderFlags_Logarithmic)) {
-      sim_.Post({SimIntent::Type::kSetRealTimeFactor, rtf_});
-    }
+    if (ImGui::SliderFloat("##rtf", &rtf_, 0.05f, 10.0f, "x %.2f", ImGuiSliderFlags_Logarithmic)) PostRealTimeFactor(rtf_);
     ImGui::Spacing();
     if (ImGui::BeginTable("simstats", 2, ImGuiTableFlags_SizingStretchProp)) {
       auto row = [](const char* k, const char* fmt, double v) {
@@ -260,7 +361,8 @@ class Studio {
   void CameraPanel(const Layout& l) {
     BeginPanel("Camera", l.cam_pos, l.cam_size);
     // What the network sees: the task camera's images from this snapshot.
-    RenderCameraImages(renderer_, task_target_, task_camera_, snap_.poses, task_images_);
+    RenderCameraImages(renderer_, task_target_, task_camera_, snap_.poses, task_images_,
+                       task_runner_ ? task_snap_.observation_options : RenderOptions{});
     depth_min_ = depth_max_ = 0.0;
     ColorizeDepth(task_images_.depth, depth_min_, depth_max_, depth_rgba_);
     depth_texture_.Upload(depth_rgba_);
@@ -326,12 +428,18 @@ class Studio {
     ImGui::End();
   }
 
+  std::string gl_description_;
+  // Exactly one of the two drives the view: a scene's simulation or a task's environment.
+  std::unique_ptr<SimRunner> sim_;
+  std::unique_ptr<TaskRunner> task_runner_;
+  TaskSnapshot task_snap_;
+  std::uint64_t scene_version_ = 0;
+  std::vector<std::string> tasks_;
+  int seed_ = 0, env_index_ = 0, demo_ = 0;
   SceneDesc scene_;
   std::vector<VisualBody> visual_bodies_;
   Camera task_camera_;
-  SimRunner sim_;
   SimSnapshot snap_;
-  std::string gl_description_;
   Renderer renderer_;
   RenderTarget viewport_target_;
   RenderTarget task_target_;

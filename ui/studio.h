@@ -1,6 +1,7 @@
 #pragma once
 // The desktop studio: a GLFW window with Dear ImGui panels over the core.
 // With --gfx egl it draws the same frames offscreen (for screenshots in CI).
+#include <cstdint>
 #include <string>
 
 #include "core/render/gl_context.h"
@@ -14,6 +15,10 @@ struct StudioOptions {
   int frames = 0;            // > 0: quit after this many frames
   std::string screenshot;    // non-empty: save the last frame (whole window) as PNG
   bool start_paused = false;
+  std::string task;          // non-empty: the task mode (grasp), instead of a scene
+  std::uint64_t seed = 0;    // task mode: the environment stream
+  std::int64_t env = 0;      // task mode: the environment index
+  int run_expert_demo = -1;  // task mode: >= 0 starts this expert demo at once
   GraphicsMode gfx = GraphicsMode::kWindow;
 };
 

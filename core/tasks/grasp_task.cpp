@@ -119,6 +119,14 @@ class GraspEnvironment : public Environment {
     if (renderer_ != nullptr) renderer_->SetScene(scene_);
   }
 
+  // The arm is out of view: only the table and the mug are drawn.
+  RenderOptions ObservationRenderOptions() const override {
+    RenderOptions options;
+    options.hidden.assign(SceneVisualBodies(scene_).size(), false);
+    for (std::size_t i = scene_.bodies.size(); i < options.hidden.size(); ++i) options.hidden[i] = true;
+    return options;
+  }
+
   const Observation& Observe() override {
     RenderTaskCamera();
     const Camera& cam = scene_.GetCamera(kTaskCamera);
@@ -152,14 +160,10 @@ class GraspEnvironment : public Environment {
   }
 
  private:
-  // The arm is out of view: only the table and the mug are drawn.
   void RenderTaskCamera() {
     if (renderer_ == nullptr) throw std::logic_error("grasp: observations need a renderer");
-    RenderOptions options;
-    options.hidden.assign(SceneVisualBodies(scene_).size(), false);
-    for (std::size_t i = scene_.bodies.size(); i < options.hidden.size(); ++i) options.hidden[i] = true;
     world_->VisualPoses(poses_);
-    renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, options, target_);
+    renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, ObservationRenderOptions(), target_);
   }
 
   void MoveAndRun(const Eigen::Isometry3d& X_WT, double duration, double settle) {
@@ -173,6 +177,7 @@ class GraspEnvironment : public Environment {
       arm_->Update(*world_);
       world_->Step();
       palm_touched_ = palm_touched_ || world_->BodyTouchesLink(mug_body_, 0, hand_link_);
+      NotifyStep();
     }
   }
 

@@ -7,6 +7,7 @@
 // thread's GL context).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -49,6 +50,19 @@ class Environment {
   virtual const SceneDesc& scene() const = 0;
   // Physics steps taken since Reset (for benchmarks and progress).
   virtual std::int64_t steps() const = 0;
+  // How the observation is drawn (e.g. which bodies are out of view).
+  virtual RenderOptions ObservationRenderOptions() const { return {}; }
+  // Called after every physics step inside Act (the studio uses it to watch
+  // an episode live, pace it and pause it). It may throw to abandon the episode.
+  void SetStepObserver(std::function<void()> observer) { step_observer_ = std::move(observer); }
+
+ protected:
+  void NotifyStep() const {
+    if (step_observer_) step_observer_();
+  }
+
+ private:
+  std::function<void()> step_observer_;
 };
 
 class Task {

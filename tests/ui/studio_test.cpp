@@ -72,5 +72,29 @@ TEST(StudioTest, OffscreenStudioDrawsTheSameLayoutWithoutADisplay) {
   CheckScreenshot(shot, 1100, 700);
 }
 
+TEST(StudioTest, TaskModeRunsTheGraspExpertLive) {
+  const auto dir = test::OutputDir("studio_task");
+  const std::string shot = (dir / "studio.png").string();
+  // 200 frames at about 50 per second outlast the 3.1 s grasp played in real time.
+  const auto r = test::RunPacstudio("gui --task grasp --env 4 --run-expert 1 --frames 200 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("grasp expert, demo 1: success"), std::string::npos) << r.err;
+  const cv::Mat img = cv::imread(shot, cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  // The mug is blue (0.25, 0.55, 0.85): in the viewport and in the Camera panel.
+  auto blue = [&](cv::Rect roi) {
+    int n = 0;
+    for (int y = roi.y; y < roi.y + roi.height; ++y) {
+      for (int x = roi.x; x < roi.x + roi.width; ++x) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+        if (p[0] > 120 && p[0] > p[2] + 60 && p[1] > 60) ++n;
+      }
+    }
+    return n;
+  };
+  EXPECT_GT(blue(cv::Rect(250, 20, 700, 590)), 50) << "no mug in the viewport";
+  EXPECT_GT(blue(cv::Rect(950, 40, 330, 270)), 20) << "no mug in the Camera panel";
+}
+
 }  // namespace
 }  // namespace pac
