@@ -6,6 +6,7 @@ add_library(pacstudio_core
   util/rng.cpp
   tasks/mug.cpp
   tasks/grasp_task.cpp
+  tasks/push_task.cpp
   tasks/task_runner.cpp
   scene/geometry.cpp
   scene/camera.cpp

@@ -7,6 +7,7 @@
 #include "core/robot/arm_controller.h"
 #include "core/sim/world.h"
 #include "core/tasks/mug.h"
+#include "core/tasks/push_task.h"
 #include "core/util/assets.h"
 #include "core/util/error.h"
 
@@ -233,11 +234,13 @@ Eigen::VectorXd GraspTask::ExpertAction(Environment& env, int demo) const {
 
 std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& /*options*/) {
   if (name == "grasp") return std::make_unique<GraspTask>();
+  if (name == "push-easy") return std::make_unique<PushTask>(false);
+  if (name == "push-hard") return std::make_unique<PushTask>(true);
   std::string known;
   for (const auto& n : TaskNames()) known += (known.empty() ? "" : ", ") + n;
   throw UsageError("unknown task '" + name + "' (tasks: " + known + ")");
 }
 
-std::vector<std::string> TaskNames() { return {"grasp"}; }
+std::vector<std::string> TaskNames() { return {"grasp", "push-easy", "push-hard"}; }
 
 }  // namespace pac

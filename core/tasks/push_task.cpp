@@ -1,0 +1,272 @@
+#include "core/tasks/push_task.h"
+
+#include <cmath>
+#include <deque>
+#include <numbers>
+
+#include "core/robot/arm_controller.h"
+#include "core/sim/world.h"
+#include "core/util/assets.h"
+#include "core/util/error.h"
+#include "core/util/rng.h"
+
+namespace pac {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kFingerZ = 0.025;        // tool point height above the table, m
+constexpr double kGripperOpening = 0.03;  // SPEC.md
+constexpr double kMaxStep = 0.02;         // per action (5 Hz): at most 10 cm/s
+constexpr int kStepsPerAction = 48;       // 240 Hz / 5 Hz
+constexpr int kMaxActions = 60;           // 2880 physics steps, inside the authors' 3000
+constexpr double kCostScale = 0.2;        // m of distance from the region that costs 1
+const double kReadyQ[7] = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+
+std::shared_ptr<const RobotModel> ArmModel() {
+  static const auto model = std::make_shared<const RobotModel>(LoadUrdf(AssetPath("robots/panda_like/panda_like.urdf")));
+  return model;
+}
+
+Eigen::Isometry3d ToolPose(const Eigen::Vector2d& xy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(xy.x(), xy.y(), kFingerZ);
+  X.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return X;
+}
+
+// Joint positions that put the tool at X_BT, by resolved-rate iterations on the model alone.
+Eigen::VectorXd SolveIk(const KinematicChain& chain, Eigen::VectorXd q, const Eigen::Isometry3d& X_BT) {
+  ResolvedRateConfig c;
+  const Eigen::VectorXd posture = q;
+  for (int i = 0; i < 400; ++i) {
+    q += 0.02 * ResolvedRateVelocities(chain, q, X_BT, Eigen::Matrix<double, 6, 1>::Zero(), posture, c, 0.02);
+  }
+  return q;
+}
+
+class PushEnvironment : public Environment {
+ public:
+  PushEnvironment(EnvSpec spec, Renderer* renderer) : spec_(std::move(spec)), renderer_(renderer) { Reset(); }
+
+  const EnvSpec& spec() const override { return spec_; }
+  int action_dim() const override { return 2; }
+  const World& world() const override { return *world_; }
+  const SceneDesc& scene() const override { return scene_; }
+  bool done() const override { return done_; }
+  bool success() const override { return InRegion(BoxXY()); }
+  double cost() const override { return std::min(1.0, DistanceToRegion(BoxXY()) / kCostScale); }
+  std::int64_t steps() const override { return world_->steps(); }
+
+  Eigen::Vector2d BoxXY() const { return world_->BodyPose(box_body_).translation().head<2>(); }
+  double BoxYaw() const {
+    const Eigen::Matrix3d R = world_->BodyPose(box_body_).linear();
+    return std::atan2(R(1, 0), R(0, 0));
+  }
+  Eigen::Vector2d box_size() const { return box_size_; }
+  Eigen::Vector2d setpoint() const { return setpoint_; }
+  Eigen::Vector4d region() const { return region_; }  // x0, x1, y0, y1
+
+  void Reset() override {
+    const auto& p = spec_.params;
+    const auto& box = p.at("box");
+    box_size_ = Eigen::Vector2d(box.at("length_m").get<double>(), box.at("width_m").get<double>());
+    const double height = box.at("height_m").get<double>();
+    const auto& start = p.at("start");
+    const auto& r = p.at("region");
+    region_ = Eigen::Vector4d(r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>());
+
+    scene_ = SceneDesc{};
+    scene_.name = spec_.task;
+    scene_.grid_z_m = -0.625;
+    BodyDesc floor;
+    floor.name = "floor";
+    floor.shape = Shape::Plane();
+    floor.X_WB.translation().z() = -0.625;
+    floor.color = Eigen::Vector3f(0.42f, 0.43f, 0.46f);
+    scene_.bodies.push_back(floor);
+    BodyDesc table;
+    table.name = "table";
+    table.shape = Shape::Box(1.6, 1.6, 0.04);
+    table.X_WB.translation() = Eigen::Vector3d(0.5, 0.0, -0.02);
+    table.color = Eigen::Vector3f(0.62f, 0.47f, 0.32f);
+    scene_.bodies.push_back(table);
+    // The target region: a thin static marker, flush with the table (no collision role).
+    BodyDesc target;
+    target.name = "target";
+    target.shape = Shape::Box(region_[1] - region_[0], region_[3] - region_[2], 0.001);
+    target.X_WB.translation() = Eigen::Vector3d(0.5 * (region_[0] + region_[1]), 0.5 * (region_[2] + region_[3]), -0.0004);
+    target.color = Eigen::Vector3f(0.3f, 0.75f, 0.35f);
+    scene_.bodies.push_back(target);
+    BodyDesc b;
+    b.name = "box";
+    b.shape = Shape::Box(box_size_.x(), box_size_.y(), height);
+    b.X_WB = Eigen::Translation3d(start.at(0).get<double>(), start.at(1).get<double>(), 0.5 * height) *
+             Eigen::AngleAxisd(start.at(2).get<double>(), Eigen::Vector3d::UnitZ());
+    b.mass_kg = box.at("mass_kg").get<double>();
+    b.color = Eigen::Vector3f(0.85f, 0.45f, 0.15f);
+    scene_.bodies.push_back(b);
+    box_body_ = 3;
+
+    // The arm starts with the fingers at the fixed height behind the box's start region.
+    const auto model = ArmModel();
+    const KinematicChain chain(*model, "panda_link0", "panda_grasptarget");
+    Eigen::VectorXd q0(7);
+    for (int i = 0; i < 7; ++i) q0[i] = kReadyQ[i];
+    setpoint_ = Eigen::Vector2d(0.40, start.at(1).get<double>());
+    const Eigen::VectorXd q = SolveIk(chain, q0, ToolPose(setpoint_));
+    RobotDesc arm;
+    arm.name = "arm";
+    arm.model = model;
+    for (int i = 0; i < 7; ++i) arm.initial_q["panda_joint" + std::to_string(i + 1)] = q[i];
+    arm.initial_q["panda_finger_joint1"] = 0.5 * kGripperOpening;
+    scene_.robots.push_back(arm);
+    Camera cam;
+    cam.width = cam.height = 150;
+    cam.fov_y_rad = kPi / 2;
+    cam.near_m = 0.05;
+    cam.far_m = 3.0;
+    cam.X_WC = LookAt({0.5, 0.0, 0.7}, {0.5, 0.0, 0.0}, {1, 0, 0});
+    scene_.cameras[kTaskCamera] = cam;
+
+    world_ = std::make_unique<World>(scene_);
+    ArmController::Config config;
+    config.q_posture = q;
+    arm_ = std::make_unique<ArmController>(*world_, config);
+    arm_->MoveTo(*world_, ToolPose(setpoint_), 0.0);
+    history_.assign(5, setpoint_);
+    actions_ = 0;
+    done_ = false;
+    if (renderer_ != nullptr) renderer_->SetScene(scene_);
+  }
+
+  const Observation& Observe() override {
+    RenderTaskCamera();
+    const Camera& cam = scene_.GetCamera(kTaskCamera);
+    target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
+    // State: the tool's x, y now, then the last five (oldest last).
+    const Eigen::Vector2d p = arm_->ToolPose(*world_).translation().head<2>();
+    observation_.state.resize(12);
+    observation_.state.head<2>() = p;
+    for (int k = 0; k < 5; ++k) observation_.state.segment<2>(2 + 2 * k) = history_[static_cast<std::size_t>(k)];
+    return observation_;
+  }
+
+  void RenderObservation(CameraImages& out) override {
+    RenderTaskCamera();
+    const Camera& cam = scene_.GetCamera(kTaskCamera);
+    target_.ReadRgb(out.rgb);
+    target_.ReadDepth(cam.near_m, cam.far_m, out.depth);
+    target_.ReadMask(out.mask);
+  }
+
+  void Act(const Eigen::VectorXd& action) override {
+    if (action.size() != 2) throw UsageError(spec_.task + " actions are (dx, dy)");
+    if (done_) return;
+    const Eigen::Vector2d d = action.head<2>().cwiseMax(-kMaxStep).cwiseMin(kMaxStep);
+    // The setpoint moves; the workspace keeps it on the table in front of the robot.
+    setpoint_ = (setpoint_ + d).cwiseMax(Eigen::Vector2d(0.3, -0.35)).cwiseMin(Eigen::Vector2d(0.9, 0.35));
+    history_.pop_back();
+    history_.push_front(arm_->ToolPose(*world_).translation().head<2>());
+    arm_->MoveTo(*world_, ToolPose(setpoint_), kStepsPerAction * world_->scene().world.time_step_s);
+    for (int k = 0; k < kStepsPerAction; ++k) {
+      arm_->Update(*world_);
+      world_->Step();
+      NotifyStep();
+    }
+    ++actions_;
+    done_ = actions_ >= kMaxActions || success();
+  }
+
+ private:
+  void RenderTaskCamera() {
+    if (renderer_ == nullptr) throw std::logic_error("push: observations need a renderer");
+    world_->VisualPoses(poses_);
+    renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, RenderOptions{}, target_);
+  }
+  bool InRegion(const Eigen::Vector2d& p) const {
+    return p.x() >= region_[0] && p.x() <= region_[1] && p.y() >= region_[2] && p.y() <= region_[3];
+  }
+  double DistanceToRegion(const Eigen::Vector2d& p) const {
+    const double dx = std::max({region_[0] - p.x(), 0.0, p.x() - region_[1]});
+    const double dy = std::max({region_[2] - p.y(), 0.0, p.y() - region_[3]});
+    return std::hypot(dx, dy);
+  }
+
+  EnvSpec spec_;
+  Renderer* renderer_;
+  RenderTarget target_;
+  Observation observation_;
+  std::vector<Eigen::Isometry3d> poses_;
+  SceneDesc scene_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<ArmController> arm_;
+  Eigen::Vector2d box_size_, setpoint_;
+  Eigen::Vector4d region_;
+  std::deque<Eigen::Vector2d> history_;
+  int box_body_ = 0, actions_ = 0;
+  bool done_ = false;
+};
+
+}  // namespace
+
+EnvSpec PushTask::Sample(std::uint64_t seed, std::int64_t index) const {
+  Rng rng(DeriveSeed(seed, static_cast<std::uint64_t>(index), HashString(name().c_str())));
+  EnvSpec spec;
+  spec.task = name();
+  spec.seed = seed;
+  spec.index = index;
+  spec.params["box"] = {{"length_m", rng.Uniform(0.04, 0.08)}, {"width_m", rng.Uniform(0.06, 0.10)},
+                        {"height_m", rng.Uniform(0.05, 0.08)}, {"mass_kg", rng.Uniform(0.1, 0.2)}};
+  if (hard_) {
+    spec.params["start"] = {rng.Uniform(0.50, 0.65), rng.Uniform(-0.15, 0.15), rng.Uniform(-kPi / 4, kPi / 4)};
+    spec.params["region"] = {0.75, 0.80, -0.15, 0.15};
+  } else {
+    spec.params["start"] = {rng.Uniform(0.55, 0.65), rng.Uniform(-0.10, 0.10), rng.Uniform(-kPi / 4, kPi / 4)};
+    spec.params["region"] = {0.75, 0.80, -0.12, 0.12};
+  }
+  return spec;
+}
+
+std::unique_ptr<Environment> PushTask::Make(const EnvSpec& spec, Renderer* renderer) const {
+  return std::make_unique<PushEnvironment>(spec, renderer);
+}
+
+Eigen::VectorXd PushTask::ExpertAction(Environment& env, int demo) const {
+  auto& e = dynamic_cast<PushEnvironment&>(env);
+  const Eigen::Vector2d b = e.BoxXY();
+  const Eigen::Vector4d reg = e.region();
+  // Aim at the middle of the region's depth, at the box's own y where the region allows.
+  const Eigen::Vector2d goal(0.5 * (reg[0] + reg[1]), std::clamp(b.y(), reg[2] + 0.03, reg[3] - 0.03));
+  const Eigen::Vector2d u = (goal - b).normalized();
+  const Eigen::Vector2d n(-u.y(), u.x());
+  // How far the box extends behind its centre along -u.
+  const double yaw = e.BoxYaw();
+  const Eigen::Vector2d ax(std::cos(yaw), std::sin(yaw)), ay(-std::sin(yaw), std::cos(yaw));
+  const Eigen::Vector2d half = 0.5 * e.box_size();
+  const double behind = std::abs(u.dot(ax)) * half.x() + std::abs(u.dot(ay)) * half.y();
+  const double lateral_extent = std::abs(n.dot(ax)) * half.x() + std::abs(n.dot(ay)) * half.y();
+  // Demo 0 pushes at the centre of the face; demo 1 near a corner (towards the goal's side, else +n).
+  const double side = (goal - b).dot(n) >= 0 ? 1.0 : -1.0;
+  const double offset = demo % 2 == 0 ? 0.0 : 0.55 * lateral_extent * side;
+  const double finger = 0.012;  // fingers' half extent around the tool point, m
+  const Eigen::Vector2d contact = b - u * (behind + finger) + n * offset;
+  const Eigen::Vector2d p = e.setpoint();
+  const Eigen::Vector2d to_contact = contact - p;
+  // Behind the box and on its line: push on towards the goal. Otherwise go round to the contact point,
+  // staying clear of the box.
+  const double along = (p - b).dot(u);
+  const double across = std::abs((p - (b + n * offset)).dot(n));
+  Eigen::Vector2d step;
+  if (along < -(behind + finger) + 0.02 && across < 0.015) {
+    step = 0.02 * u + 0.5 * n * (contact - p).dot(n);
+  } else if (along > -(behind + finger) - 0.005 && (p - b).norm() < behind + lateral_extent + 0.05) {
+    // Too close beside or ahead: back off away from the box first.
+    step = 0.02 * ((p - b).normalized() - u).normalized();
+  } else {
+    step = to_contact - 0.02 * u;  // to a point just behind the contact
+  }
+  if (step.norm() > 0.02) step *= 0.02 / step.norm();
+  return step;
+}
+
+}  // namespace pac
