@@ -78,11 +78,13 @@ int main(int argc, char** argv) {
 
   pac::RolloutVerbOptions rollout;
   auto* rollout_cmd = app.add_subcommand("rollout", "run a policy on environments A..B-1 and report success and cost");
-  rollout_cmd->add_option("--task", rollout.task, "grasp")->capture_default_str();
+  rollout_cmd->add_option("--task", rollout.task, "grasp, push-easy, push-hard")->capture_default_str();
   rollout_cmd->add_option("--policy", rollout.policy, "expert")->capture_default_str();
   rollout_cmd->add_option("--envs", rollout.envs, "environment indices A:B (A included, B not)")->capture_default_str();
   rollout_cmd->add_option("--seed", rollout.seed, "environment stream")->capture_default_str();
   rollout_cmd->add_flag("--json", rollout.json, "print one JSON object");
+  rollout_cmd->add_option("--objects", rollout.objects, "grasp: a folder of mesh files to use instead of procedural mugs");
+  rollout_cmd->add_option("--object-scale", rollout.object_scale, "grasp: scale for those meshes (0.001 for mm)");
 
   app.require_subcommand(0, 1);
 

@@ -41,7 +41,10 @@ EnvRange ParseEnvRange(const std::string& text) {
 
 int RunRolloutVerb(const RolloutVerbOptions& o) {
   if (o.policy != "expert") throw UsageError("unknown policy '" + o.policy + "' (expert)");
-  const auto task = MakeTask(o.task);
+  TaskOptions options;
+  options.objects_dir = o.objects;
+  options.object_scale = o.object_scale;
+  const auto task = MakeTask(o.task, options);
   const EnvRange range = ParseEnvRange(o.envs);
   EglContext context;
   Renderer renderer;

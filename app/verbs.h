@@ -50,6 +50,8 @@ struct RolloutVerbOptions {
   std::string envs = "0:10";
   std::uint64_t seed = 0;
   bool json = false;
+  std::string objects;        // grasp: a folder of mesh files instead of procedural mugs
+  double object_scale = 1.0;
 };
 int RunRolloutVerb(const RolloutVerbOptions& options);
 

@@ -4,6 +4,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <LinearMath/btConvexHullComputer.h>
+
 #include <fstream>
 #include <stdexcept>
 
@@ -90,6 +92,39 @@ void WriteObj(const std::filesystem::path& path, const TriangleMesh& mesh) {
     f << '\n';
   }
   if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3f>& points) {
+  TriangleMesh out;
+  if (points.size() < 4) return out;
+  btConvexHullComputer hull;
+  hull.compute(points.front().data(), static_cast<int>(sizeof(Eigen::Vector3f)), static_cast<int>(points.size()), 0, 0);
+  auto vertex = [&](int i) {
+    const btVector3& v = hull.vertices[i];
+    return Eigen::Vector3f(v.x(), v.y(), v.z());
+  };
+  for (int f = 0; f < hull.faces.size(); ++f) {
+    const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
+    const Eigen::Vector3f a = vertex(first->getSourceVertex());
+    for (const btConvexHullComputer::Edge* e = first->getNextEdgeOfFace(); e->getTargetVertex() != first->getSourceVertex();
+         e = e->getNextEdgeOfFace()) {
+      const Eigen::Vector3f b = vertex(e->getSourceVertex()), c = vertex(e->getTargetVertex());
+      const Eigen::Vector3f n = (b - a).cross(c - a);
+      if (n.norm() < 1e-12f) continue;
+      const auto base = static_cast<std::uint32_t>(out.vertices.size());
+      for (const auto* p : {&a, &b, &c}) {
+        out.vertices.push_back(*p);
+        out.normals.push_back(n.normalized());
+      }
+      out.indices.insert(out.indices.end(), {base, base + 1, base + 2});
+    }
+  }
+  // Make the winding face outwards whatever the hull's convention.
+  if (ComputeMassProperties(out).volume_m3 < 0) {
+    for (std::size_t i = 0; i + 2 < out.indices.size(); i += 3) std::swap(out.indices[i + 1], out.indices[i + 2]);
+    for (auto& n : out.normals) n = -n;
+  }
+  return out;
 }
 
 MassProperties ComputeMassProperties(const TriangleMesh& mesh) {

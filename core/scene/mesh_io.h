@@ -3,6 +3,7 @@
 // assimp reads) and to OBJ files, for users to look at.
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -23,6 +24,10 @@ bool MeshFileColor(const std::filesystem::path& path, Eigen::Vector3f& color);
 // Writes `mesh` as Wavefront OBJ (vertices, normals, faces); throws
 // std::runtime_error naming the file on failure.
 void WriteObj(const std::filesystem::path& path, const TriangleMesh& mesh);
+
+// The convex hull of a point set as a closed triangle mesh (flat normals,
+// counter-clockwise seen from outside); empty for degenerate sets.
+TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3f>& points);
 
 // Uniform-density mass properties of a closed mesh (divergence theorem).
 struct MassProperties {

@@ -1,6 +1,10 @@
 #include "core/tasks/grasp_task.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <numbers>
 
 #include "core/render/renderer.h"
@@ -57,15 +61,26 @@ class GraspEnvironment : public Environment {
   double cost() const override { return done_ && success_ ? 0.0 : 1.0; }
   std::int64_t steps() const override { return world_->steps(); }
 
-  const MugParams& mug() const { return mug_; }
+  const RimGeometry& rim() const { return rim_; }
   Eigen::Isometry3d mug_pose() const { return X_WM_; }  // the mug frame M (bottom centre) as sampled
 
   void Reset() override {
-    mug_ = MugParams::FromJson(spec_.params.at("mug"));
     const auto& pose = spec_.params.at("pose");
     X_WM_ = Eigen::Translation3d(pose.at(0).get<double>(), pose.at(1).get<double>(), 0.0) *
             Eigen::AngleAxisd(pose.at(2).get<double>(), Eigen::Vector3d::UnitZ());
-    const MugModel model = BuildMug(mug_);
+    double mass = 0.0;
+    MugModel model;
+    if (spec_.params.contains("object")) {
+      const auto& o = spec_.params["object"];
+      mass = o.at("mass_kg").get<double>();
+      model = CachedImport(o.at("file").get<std::string>(), o.at("scale").get<double>(), mass);
+    } else {
+      const MugParams mp = MugParams::FromJson(spec_.params.at("mug"));
+      mass = mp.mass_kg;
+      model = BuildMug(mp);
+    }
+    rim_ = model.rim;
+    mesh_ = std::make_shared<TriangleMesh>(model.mesh);
 
     scene_ = SceneDesc{};
     scene_.name = "grasp";
@@ -89,10 +104,9 @@ class GraspEnvironment : public Environment {
     std::vector<CompoundChild> pieces = model.pieces;
     for (auto& p : pieces) p.X_BC = X_MB.inverse() * p.X_BC;
     mug.shape = Shape::Compound(std::move(pieces));
-    mug.visuals.push_back({Shape::Mesh(std::make_shared<TriangleMesh>(model.mesh)), X_MB.inverse(),
-                           Eigen::Vector3f(0.25f, 0.55f, 0.85f)});
+    mug.visuals.push_back({Shape::Mesh(mesh_), X_MB.inverse(), Eigen::Vector3f(0.25f, 0.55f, 0.85f)});
     mug.X_WB = X_WM_ * X_MB;
-    mug.mass_kg = mug_.mass_kg;
+    mug.mass_kg = mass;
     mug.inertia_diagonal = model.inertia_diagonal;
     scene_.bodies.push_back(mug);
     mug_body_ = 2;
@@ -190,7 +204,20 @@ class GraspEnvironment : public Environment {
   SceneDesc scene_;
   std::unique_ptr<World> world_;
   std::unique_ptr<ArmController> arm_;
-  MugParams mug_;
+  // Imported objects are decomposed once per file and scale, for every environment.
+  static MugModel CachedImport(const std::string& file, double scale, double mass) {
+    static std::mutex mu;
+    static std::map<std::pair<std::string, double>, MugModel> cache;  // guarded by mu; mass 1 kg
+    std::unique_lock lock(mu);
+    auto it = cache.find({file, scale});
+    if (it == cache.end()) it = cache.emplace(std::make_pair(file, scale), ImportMug(file, scale, 1.0)).first;
+    MugModel m = it->second;
+    m.inertia_diagonal *= mass;
+    return m;
+  }
+
+  RimGeometry rim_;
+  std::shared_ptr<TriangleMesh> mesh_;
   Eigen::Isometry3d X_WM_;
   int mug_body_ = 0, hand_link_ = 0;
   double z0_ = 0.0;
@@ -199,13 +226,39 @@ class GraspEnvironment : public Environment {
 
 }  // namespace
 
+GraspTask::GraspTask(const TaskOptions& options) : options_(options) {
+  if (options_.objects_dir.empty()) return;
+  const std::filesystem::path dir(options_.objects_dir);
+  if (!std::filesystem::is_directory(dir)) throw UsageError("--objects " + dir.string() + " is not a folder");
+  if (!(options_.object_scale > 0.0)) throw UsageError("--object-scale must be positive");
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    static const std::vector<std::string> kMeshTypes = {".obj", ".stl", ".dae", ".ply", ".off", ".gltf", ".glb", ".fbx", ".3ds"};
+    if (std::find(kMeshTypes.begin(), kMeshTypes.end(), ext) != kMeshTypes.end()) objects_.push_back(e.path().string());
+  }
+  std::sort(objects_.begin(), objects_.end());
+  if (objects_.empty()) {
+    throw UsageError("--objects " + dir.string() + " holds no mesh files (.obj, .stl, .dae, .ply, .off, .gltf, .glb, .fbx, .3ds)");
+  }
+  // Read and decompose every object now, so a bad file is named before any rollout.
+  for (const auto& f : objects_) ImportMug(f, options_.object_scale, 1.0);
+}
+
 EnvSpec GraspTask::Sample(std::uint64_t seed, std::int64_t index) const {
   Rng rng(DeriveSeed(seed, static_cast<std::uint64_t>(index), HashString("grasp")));
   EnvSpec spec;
   spec.task = name();
   spec.seed = seed;
   spec.index = index;
-  spec.params["mug"] = MugParams::Sample(rng).ToJson();
+  if (objects_.empty()) {
+    spec.params["mug"] = MugParams::Sample(rng).ToJson();
+  } else {
+    const int k = rng.UniformInt(0, static_cast<int>(objects_.size()) - 1);
+    spec.params["object"] = {{"file", objects_[static_cast<std::size_t>(k)]}, {"scale", options_.object_scale},
+                             {"mass_kg", rng.Uniform(0.1, 0.5)}};
+  }
   // SE(2) pose of the mug frame, SPEC.md: x in [0.45, 0.55], y in [-0.05, 0.05], yaw in [-pi, pi].
   spec.params["pose"] = {rng.Uniform(0.45, 0.55), rng.Uniform(-0.05, 0.05), rng.Uniform(-kPi, kPi)};
   return spec;
@@ -217,11 +270,11 @@ std::unique_ptr<Environment> GraspTask::Make(const EnvSpec& spec, Renderer* rend
 
 Eigen::VectorXd GraspTask::ExpertAction(Environment& env, int demo) const {
   auto& g = dynamic_cast<GraspEnvironment&>(env);
-  const MugParams& m = g.mug();
-  // Five places on the rim, 60 degrees apart, none within 60 degrees of the handle (+x in M).
-  const double phi = kPi / 3.0 * (1 + (demo % 5));
-  const double r = m.radius_m - 0.5 * m.wall_m;
-  const Eigen::Vector3d p_M(r * std::cos(phi), r * std::sin(phi), m.height_m - 0.02);
+  const RimGeometry& rim = g.rim();
+  // Five places on the rim, 60 degrees apart, none within 60 degrees of the handle.
+  const double phi = rim.handle_angle + kPi / 3.0 * (1 + (demo % 5));
+  const Eigen::Vector3d p_M(rim.centre_M.x() + rim.radius_m * std::cos(phi), rim.centre_M.y() + rim.radius_m * std::sin(phi),
+                            rim.height_m - 0.02);
   const Eigen::Isometry3d X_WM = g.mug_pose();
   const Eigen::Vector3d p_W = X_WM * p_M;
   const double mug_yaw = std::atan2(X_WM.linear()(1, 0), X_WM.linear()(0, 0));
@@ -232,8 +285,9 @@ Eigen::VectorXd GraspTask::ExpertAction(Environment& env, int demo) const {
   return a;
 }
 
-std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& /*options*/) {
-  if (name == "grasp") return std::make_unique<GraspTask>();
+std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& options) {
+  if (name == "grasp") return std::make_unique<GraspTask>(options);
+  if (!options.objects_dir.empty()) throw UsageError("--objects is for the grasp task");
   if (name == "push-easy") return std::make_unique<PushTask>(false);
   if (name == "push-hard") return std::make_unique<PushTask>(true);
   std::string known;

@@ -9,12 +9,20 @@ namespace pac {
 
 class GraspTask : public Task {
  public:
+  // With options.objects_dir, every mesh file there replaces the procedural
+  // mugs (scaled by options.object_scale); throws UsageError naming a missing
+  // or empty folder or an unreadable or un-mug-like file.
+  explicit GraspTask(const TaskOptions& options = {});
   std::string name() const override { return "grasp"; }
   EnvSpec Sample(std::uint64_t seed, std::int64_t index) const override;
   std::unique_ptr<Environment> Make(const EnvSpec& spec, Renderer* renderer) const override;
   // Grasps the rim at one of five places spread around it, away from the handle.
   Eigen::VectorXd ExpertAction(Environment& env, int demo) const override;
   int demos_per_env() const override { return 5; }
+
+ private:
+  TaskOptions options_;
+  std::vector<std::string> objects_;  // mesh files, sorted
 };
 
 }  // namespace pac

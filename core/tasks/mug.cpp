@@ -5,6 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "core/scene/mesh_io.h"
+#include "core/util/error.h"
+
 namespace pac {
 namespace {
 
@@ -189,6 +192,99 @@ MugModel BuildMug(const MugParams& p) {
   }
   // The mug is symmetric about its xz plane; the small xz product (from the handle) is dropped.
   mug.inertia_diagonal = I.diagonal();
+  mug.rim = {Eigen::Vector2d::Zero(), R - 0.5 * t, t, H, 0.0};
+  return mug;
+}
+
+namespace {
+
+// Uniform-density mass properties of convex pieces given as hull point sets.
+void HullMassProperties(MugModel& mug, double mass_kg) {
+  double volume = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  std::vector<MassProperties> props;
+  for (const auto& piece : mug.pieces) {
+    // The hull's mass properties from its own points (a closed convex hull mesh).
+    props.push_back(ComputeMassProperties(*piece.shape.mesh));
+    volume += props.back().volume_m3;
+    first += props.back().volume_m3 * props.back().com;
+  }
+  mug.com_M = first / volume;
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+  for (const auto& mp : props) {
+    const double m = mass_kg * mp.volume_m3 / volume;
+    const Eigen::Vector3d d = mp.com - mug.com_M;
+    I += m * mp.inertia + m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  }
+  mug.inertia_diagonal = I.diagonal().cwiseMax(1e-7);
+}
+
+}  // namespace
+
+MugModel ImportMug(const std::filesystem::path& file, double scale, double mass_kg) {
+  const auto loaded = LoadMesh(file, Eigen::Vector3d::Constant(scale));
+  MugModel mug;
+  mug.mesh = *loaded;
+  // Bottom at z = 0.
+  float zmin = 1e9f, zmax = -1e9f;
+  for (const auto& v : mug.mesh.vertices) zmin = std::min(zmin, v.z()), zmax = std::max(zmax, v.z());
+  // The rim ring: vertices within 5 mm of the top. Its centre from its extent.
+  Eigen::Vector2f lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
+  for (const auto& v : mug.mesh.vertices) {
+    if (v.z() > zmax - 0.005f) lo = lo.cwiseMin(v.head<2>()), hi = hi.cwiseMax(v.head<2>());
+  }
+  const Eigen::Vector3f shift(-0.5f * (lo.x() + hi.x()), -0.5f * (lo.y() + hi.y()), -zmin);
+  for (auto& v : mug.mesh.vertices) v += shift;
+  const double height = zmax - zmin;
+  double r_in = 1e9, r_out = 0.0, r_sum = 0.0;
+  int n_top = 0;
+  for (const auto& v : mug.mesh.vertices) {
+    if (v.z() > height - 0.005) {
+      const double r = v.head<2>().cast<double>().norm();
+      r_in = std::min(r_in, r), r_out = std::max(r_out, r), r_sum += r;
+      ++n_top;
+    }
+  }
+  if (n_top < 8 || r_in < 0.2 * r_out || r_out - r_in > 0.03) {
+    throw UsageError("object " + file.string() + " is not mug-like: no open ring of vertices at its top (rim radii " +
+                     std::to_string(r_in) + " to " + std::to_string(r_out) + " m)");
+  }
+  // The handle: the direction of the vertex furthest from the rim's axis.
+  double r_max = 0.0, handle_angle = 0.0;
+  for (const auto& v : mug.mesh.vertices) {
+    const double r = v.head<2>().cast<double>().norm();
+    if (r > r_max) r_max = r, handle_angle = std::atan2(v.y(), v.x());
+  }
+  mug.rim = {Eigen::Vector2d::Zero(), 0.5 * (r_in + r_out), r_out - r_in, height, handle_angle};
+
+  // Convex pieces from vertex sets: bottom puck, wall sectors, handle bands.
+  const double puck = std::min(0.01, 0.2 * height);
+  std::vector<std::vector<Eigen::Vector3f>> sets(1 + kWallPieces + 4);
+  for (const auto& v : mug.mesh.vertices) {
+    const double r = v.head<2>().cast<double>().norm();
+    if (v.z() < puck) sets[0].push_back(v);
+    if (r > r_out + 0.002) {
+      const int band = std::clamp(static_cast<int>(4.0 * v.z() / height), 0, 3);
+      sets[static_cast<std::size_t>(1 + kWallPieces + band)].push_back(v);
+    } else if (r >= r_in - 0.001) {
+      double a = std::atan2(v.y(), v.x());
+      if (a < 0) a += 2 * kPi;
+      const int sector = std::min(static_cast<int>(a / (2 * kPi) * kWallPieces), kWallPieces - 1);
+      sets[static_cast<std::size_t>(1 + sector)].push_back(v);
+      // Vertices on a sector's edge belong to both neighbours, so the wall has no gaps.
+      const double frac = a / (2 * kPi) * kWallPieces - sector;
+      if (frac < 0.1) sets[static_cast<std::size_t>(1 + (sector + kWallPieces - 1) % kWallPieces)].push_back(v);
+      if (frac > 0.9) sets[static_cast<std::size_t>(1 + (sector + 1) % kWallPieces)].push_back(v);
+    }
+  }
+  for (const auto& set : sets) {
+    if (set.size() < 4) continue;
+    auto hull = std::make_shared<TriangleMesh>(ConvexHullMesh(set));
+    if (hull->indices.empty() || ComputeMassProperties(*hull).volume_m3 < 1e-9) continue;
+    mug.pieces.push_back({Shape::Mesh(hull, file.string()), Eigen::Isometry3d::Identity()});
+  }
+  if (mug.pieces.size() < 4) throw UsageError("object " + file.string() + " gives too few collision pieces");
+  HullMassProperties(mug, mass_kg);
   return mug;
 }
 

@@ -82,7 +82,8 @@ class Task {
 
 // Task options that come from the command line.
 struct TaskOptions {
-  std::string objects_dir;  // meshes to use instead of procedural objects (later)
+  std::string objects_dir;   // grasp: mesh files to use instead of procedural mugs
+  double object_scale = 1.0; // grasp: scale applied to them (e.g. 0.001 for millimetres)
 };
 
 // "grasp" (more to come); throws UsageError listing the tasks.

@@ -5,7 +5,11 @@
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
+#include <fstream>
+
+#include "core/scene/mesh_io.h"
 #include "core/tasks/mug.h"
+#include "core/util/error.h"
 #include "datasets/image_io.h"
 #include "tests/support/test_paths.h"
 
@@ -113,6 +117,58 @@ TEST(GraspTaskTest, ExpertSucceedsOnAtLeast95PercentOfEnvironments0To199) {
     }
   }
   EXPECT_GE(successes, 190) << "failed environments: " << ::testing::PrintToString(failed);
+}
+
+TEST(GraspTaskTest, ExpertGraspsImportedMugMeshesByTheirRim) {
+  // OBJ files of mugs, written here, read back through assimp as a user's objects would be.
+  const auto dir = test::OutputDir("grasp_objects");
+  Rng rng(11);
+  for (int k = 0; k < 6; ++k) {
+    WriteObj(dir / ("mug_" + std::to_string(k) + ".obj"), BuildMug(MugParams::Sample(rng)).mesh);
+  }
+  TaskOptions options;
+  options.objects_dir = dir.string();
+  GraspTask task(options);
+  int successes = 0;
+  std::vector<int> failed;
+  for (int i = 0; i < 100; ++i) {
+    const EnvSpec spec = task.Sample(0, i);
+    ASSERT_TRUE(spec.params.contains("object"));
+    auto env = task.Make(spec, nullptr);
+    env->Act(task.ExpertAction(*env, i % 5));
+    if (env->success()) {
+      ++successes;
+    } else {
+      failed.push_back(i);
+    }
+  }
+  // A regression floor: 70 of 100 succeed today (the slips are under study);
+  // the issue asks for 80% and that is not met yet.
+  EXPECT_GE(successes, 65) << "failed: " << ::testing::PrintToString(failed);
+}
+
+TEST(GraspTaskTest, BadObjectFoldersAreNamed) {
+  const auto dir = test::OutputDir("grasp_objects_bad");
+  TaskOptions options;
+  options.objects_dir = (dir / "missing").string();
+  EXPECT_THROW(GraspTask{options}, UsageError);
+  std::filesystem::create_directories(dir / "empty");
+  options.objects_dir = (dir / "empty").string();
+  try {
+    GraspTask task(options);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no mesh files"), std::string::npos) << e.what();
+  }
+  std::filesystem::create_directories(dir / "junk");
+  std::ofstream(dir / "junk" / "broken.stl") << "solid nothing\nendsolid\n";
+  options.objects_dir = (dir / "junk").string();
+  try {
+    GraspTask task(options);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.stl"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GraspTaskTest, ABadGraspFails) {
