@@ -5,6 +5,7 @@ add_library(pacstudio_core
   util/assets.cpp
   util/rng.cpp
   tasks/mug.cpp
+  tasks/tabletop_setup.cpp
   tasks/grasp_task.cpp
   tasks/push_task.cpp
   tasks/task_runner.cpp

@@ -12,6 +12,7 @@
 #include "core/sim/world.h"
 #include "core/tasks/mug.h"
 #include "core/tasks/push_task.h"
+#include "core/tasks/tabletop_setup.h"
 #include "core/util/assets.h"
 #include "core/util/error.h"
 
@@ -23,13 +24,6 @@ constexpr double kLiftRequired_m = 0.10;  // SPEC.md
 constexpr double kLift_m = 0.15;
 constexpr double kApproachAbove_m = 0.05;  // SPEC.md
 
-// The arm's starting configuration: the Panda's ready pose, gripper open.
-const double kReadyQ[7] = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
-
-std::shared_ptr<const RobotModel> ArmModel() {
-  static const auto model = std::make_shared<const RobotModel>(LoadUrdf(AssetPath("robots/panda_like/panda_like.urdf")));
-  return model;
-}
 
 // Gripper pointing down, fingers closing along the direction at angle yaw + 90 deg... i.e. the hand's
 // y axis (the fingers' travel) at angle yaw - 90 deg in the world's xy plane.
@@ -82,21 +76,7 @@ class GraspEnvironment : public Environment {
     rim_ = model.rim;
     mesh_ = std::make_shared<TriangleMesh>(model.mesh);
 
-    scene_ = SceneDesc{};
-    scene_.name = "grasp";
-    scene_.grid_z_m = -0.625;
-    BodyDesc floor;
-    floor.name = "floor";
-    floor.shape = Shape::Plane();
-    floor.X_WB.translation().z() = -0.625;
-    floor.color = Eigen::Vector3f(0.42f, 0.43f, 0.46f);
-    scene_.bodies.push_back(floor);
-    BodyDesc table;
-    table.name = "table";
-    table.shape = Shape::Box(1.6, 1.6, 0.04);
-    table.X_WB.translation() = Eigen::Vector3d(0.5, 0.0, -0.02);
-    table.color = Eigen::Vector3f(0.62f, 0.47f, 0.32f);
-    scene_.bodies.push_back(table);
+    scene_ = TabletopTaskScene("grasp", 128);
     // The mug's body frame is its centre of mass; shapes and the mesh are shifted to it.
     const Eigen::Isometry3d X_MB(Eigen::Translation3d(model.com_M));
     BodyDesc mug;
@@ -109,21 +89,9 @@ class GraspEnvironment : public Environment {
     mug.mass_kg = mass;
     mug.inertia_diagonal = model.inertia_diagonal;
     scene_.bodies.push_back(mug);
-    mug_body_ = 2;
-    RobotDesc arm;
-    arm.name = "arm";
-    arm.model = ArmModel();
-    for (int i = 0; i < 7; ++i) arm.initial_q["panda_joint" + std::to_string(i + 1)] = kReadyQ[i];
-    arm.initial_q["panda_finger_joint1"] = 0.04;
-    scene_.robots.push_back(arm);
-    Camera cam;
-    cam.width = cam.height = 128;
-    cam.fov_y_rad = kPi / 2;
-    cam.near_m = 0.05;
-    cam.far_m = 3.0;
-    cam.X_WC = LookAt({0.5, 0.0, 0.7}, {0.5, 0.0, 0.0}, {1, 0, 0});
-    scene_.cameras[kTaskCamera] = cam;
-
+    mug_body_ = scene_.BodyIndex("mug");
+    // The arm starts in the ready pose, gripper open.
+    scene_.robots.push_back(ArmAt(ArmReadyPose(), 0.04));
     world_ = std::make_unique<World>(scene_);
     arm_ = std::make_unique<ArmController>(*world_, ArmController::Config{});
     hand_link_ = world_->robot(0).model->LinkIndex("panda_hand");

@@ -8,6 +8,7 @@
 #include "core/sim/world.h"
 #include "core/util/assets.h"
 #include "core/util/error.h"
+#include "core/tasks/tabletop_setup.h"
 #include "core/util/rng.h"
 
 namespace pac {
@@ -20,12 +21,6 @@ constexpr double kMaxStep = 0.02;         // per action (5 Hz): at most 10 cm/s
 constexpr int kStepsPerAction = 48;       // 240 Hz / 5 Hz
 constexpr int kMaxActions = 60;           // 2880 physics steps, inside the authors' 3000
 constexpr double kCostScale = 0.2;        // m of distance from the region that costs 1
-const double kReadyQ[7] = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
-
-std::shared_ptr<const RobotModel> ArmModel() {
-  static const auto model = std::make_shared<const RobotModel>(LoadUrdf(AssetPath("robots/panda_like/panda_like.urdf")));
-  return model;
-}
 
 Eigen::Isometry3d ToolPose(const Eigen::Vector2d& xy) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -75,21 +70,7 @@ class PushEnvironment : public Environment {
     const auto& r = p.at("region");
     region_ = Eigen::Vector4d(r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>());
 
-    scene_ = SceneDesc{};
-    scene_.name = spec_.task;
-    scene_.grid_z_m = -0.625;
-    BodyDesc floor;
-    floor.name = "floor";
-    floor.shape = Shape::Plane();
-    floor.X_WB.translation().z() = -0.625;
-    floor.color = Eigen::Vector3f(0.42f, 0.43f, 0.46f);
-    scene_.bodies.push_back(floor);
-    BodyDesc table;
-    table.name = "table";
-    table.shape = Shape::Box(1.6, 1.6, 0.04);
-    table.X_WB.translation() = Eigen::Vector3d(0.5, 0.0, -0.02);
-    table.color = Eigen::Vector3f(0.62f, 0.47f, 0.32f);
-    scene_.bodies.push_back(table);
+    scene_ = TabletopTaskScene(spec_.task, 150);
     // The target region: a thin static marker, flush with the table (no collision role).
     BodyDesc target;
     target.name = "target";
@@ -105,29 +86,13 @@ class PushEnvironment : public Environment {
     b.mass_kg = box.at("mass_kg").get<double>();
     b.color = Eigen::Vector3f(0.85f, 0.45f, 0.15f);
     scene_.bodies.push_back(b);
-    box_body_ = 3;
+    box_body_ = scene_.BodyIndex("box");
 
     // The arm starts with the fingers at the fixed height behind the box's start region.
-    const auto model = ArmModel();
-    const KinematicChain chain(*model, "panda_link0", "panda_grasptarget");
-    Eigen::VectorXd q0(7);
-    for (int i = 0; i < 7; ++i) q0[i] = kReadyQ[i];
+    const KinematicChain chain(*PandaLikeArm(), "panda_link0", "panda_grasptarget");
     setpoint_ = Eigen::Vector2d(0.40, start.at(1).get<double>());
-    const Eigen::VectorXd q = SolveIk(chain, q0, ToolPose(setpoint_));
-    RobotDesc arm;
-    arm.name = "arm";
-    arm.model = model;
-    for (int i = 0; i < 7; ++i) arm.initial_q["panda_joint" + std::to_string(i + 1)] = q[i];
-    arm.initial_q["panda_finger_joint1"] = 0.5 * kGripperOpening;
-    scene_.robots.push_back(arm);
-    Camera cam;
-    cam.width = cam.height = 150;
-    cam.fov_y_rad = kPi / 2;
-    cam.near_m = 0.05;
-    cam.far_m = 3.0;
-    cam.X_WC = LookAt({0.5, 0.0, 0.7}, {0.5, 0.0, 0.0}, {1, 0, 0});
-    scene_.cameras[kTaskCamera] = cam;
-
+    const Eigen::VectorXd q = SolveIk(chain, ArmReadyPose(), ToolPose(setpoint_));
+    scene_.robots.push_back(ArmAt(q, 0.5 * kGripperOpening));
     world_ = std::make_unique<World>(scene_);
     ArmController::Config config;
     config.q_posture = q;

@@ -1,0 +1,55 @@
+#include "core/tasks/tabletop_setup.h"
+
+#include <numbers>
+
+#include "core/util/assets.h"
+
+namespace pac {
+
+Eigen::VectorXd ArmReadyPose() {
+  Eigen::VectorXd q(7);
+  q << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  return q;
+}
+
+std::shared_ptr<const RobotModel> PandaLikeArm() {
+  static const auto model = std::make_shared<const RobotModel>(LoadUrdf(AssetPath("robots/panda_like/panda_like.urdf")));
+  return model;
+}
+
+SceneDesc TabletopTaskScene(const std::string& name, int camera_size) {
+  SceneDesc scene;
+  scene.name = name;
+  scene.grid_z_m = -0.625;
+  BodyDesc floor;
+  floor.name = "floor";
+  floor.shape = Shape::Plane();
+  floor.X_WB.translation().z() = -0.625;
+  floor.color = Eigen::Vector3f(0.42f, 0.43f, 0.46f);
+  scene.bodies.push_back(floor);
+  BodyDesc table;
+  table.name = "table";
+  table.shape = Shape::Box(1.6, 1.6, 0.04);
+  table.X_WB.translation() = Eigen::Vector3d(0.5, 0.0, -0.02);
+  table.color = Eigen::Vector3f(0.62f, 0.47f, 0.32f);
+  scene.bodies.push_back(table);
+  Camera cam;
+  cam.width = cam.height = camera_size;
+  cam.fov_y_rad = std::numbers::pi / 2;
+  cam.near_m = 0.05;
+  cam.far_m = 3.0;
+  cam.X_WC = LookAt({0.5, 0.0, 0.7}, {0.5, 0.0, 0.0}, {1, 0, 0});
+  scene.cameras[kTaskCamera] = cam;
+  return scene;
+}
+
+RobotDesc ArmAt(const Eigen::VectorXd& q, double finger_m) {
+  RobotDesc arm;
+  arm.name = "arm";
+  arm.model = PandaLikeArm();
+  for (int i = 0; i < 7; ++i) arm.initial_q["panda_joint" + std::to_string(i + 1)] = q[i];
+  arm.initial_q["panda_finger_joint1"] = finger_m;
+  return arm;
+}
+
+}  // namespace pac
