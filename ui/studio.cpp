@@ -201,6 +201,7 @@ class Studio {
       for (const auto& name : tasks_) {
         if (ImGui::Selectable(name.c_str(), name == current) && name != current) {
           task_runner_ = std::make_unique<TaskRunner>(MakeTask(name), static_cast<std::uint64_t>(seed_), env_index_);
+          scene_version_ = 0;  // a new runner counts its scenes from 1 again: upload its bodies next frame
         }
       }
       ImGui::EndCombo();
