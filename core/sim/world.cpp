@@ -75,6 +75,7 @@ struct World::RobotState {
   btMultiBody* mb = nullptr;
   std::vector<Eigen::Isometry3d> X_LF;          // per URDF link: its Bullet frame in the link frame
   std::vector<int> actuated;                    // model joint index per coordinate
+  std::vector<int> coordinate_links;            // Bullet link index per coordinate
   std::vector<btMultiBodyJointMotor*> motors;   // per coordinate
   std::vector<double> effort;                   // per coordinate, N m or N
 };
@@ -309,6 +310,7 @@ void World::AddRobot(const RobotDesc& rd) {
     auto motor = std::make_unique<btMultiBodyJointMotor>(mb.get(), link, 0, static_cast<btScalar>(effort * dt));
     w.addMultiBodyConstraint(motor.get());
     state->actuated.push_back(static_cast<int>(ji));
+    state->coordinate_links.push_back(link);
     state->motors.push_back(motor.get());
     state->effort.push_back(effort);
     impl_->constraints.push_back(std::move(motor));
@@ -330,19 +332,15 @@ const RobotDesc& World::robot(int r) const { return robots_.at(static_cast<std::
 
 Eigen::VectorXd World::JointPositions(int r) const {
   const RobotState& s = *robots_.at(static_cast<std::size_t>(r));
-  Eigen::VectorXd q(static_cast<Eigen::Index>(s.actuated.size()));
-  for (std::size_t c = 0; c < s.actuated.size(); ++c) {
-    q[static_cast<Eigen::Index>(c)] = s.mb->getJointPos(s.desc.model->joints[static_cast<std::size_t>(s.actuated[c])].child_link - 1);
-  }
+  Eigen::VectorXd q(static_cast<Eigen::Index>(s.coordinate_links.size()));
+  for (std::size_t c = 0; c < s.coordinate_links.size(); ++c) q[static_cast<Eigen::Index>(c)] = s.mb->getJointPos(s.coordinate_links[c]);
   return q;
 }
 
 Eigen::VectorXd World::JointVelocities(int r) const {
   const RobotState& s = *robots_.at(static_cast<std::size_t>(r));
-  Eigen::VectorXd v(static_cast<Eigen::Index>(s.actuated.size()));
-  for (std::size_t c = 0; c < s.actuated.size(); ++c) {
-    v[static_cast<Eigen::Index>(c)] = s.mb->getJointVel(s.desc.model->joints[static_cast<std::size_t>(s.actuated[c])].child_link - 1);
-  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(s.coordinate_links.size()));
+  for (std::size_t c = 0; c < s.coordinate_links.size(); ++c) v[static_cast<Eigen::Index>(c)] = s.mb->getJointVel(s.coordinate_links[c]);
   return v;
 }
 

@@ -42,18 +42,14 @@ double WrapHalfPi(double yaw) {
   return yaw;
 }
 
-class GraspEnvironment : public Environment {
+class GraspEnvironment : public ArmTaskEnvironment {
  public:
-  GraspEnvironment(EnvSpec spec, Renderer* renderer) : spec_(std::move(spec)), renderer_(renderer) { Reset(); }
+  GraspEnvironment(EnvSpec spec, Renderer* renderer) : ArmTaskEnvironment(std::move(spec), renderer) { Reset(); }
 
-  const EnvSpec& spec() const override { return spec_; }
   int action_dim() const override { return 4; }
-  const World& world() const override { return *world_; }
-  const SceneDesc& scene() const override { return scene_; }
   bool done() const override { return done_; }
   bool success() const override { return success_; }
   double cost() const override { return done_ && success_ ? 0.0 : 1.0; }
-  std::int64_t steps() const override { return world_->steps(); }
 
   const RimGeometry& rim() const { return rim_; }
   Eigen::Isometry3d mug_pose() const { return X_WM_; }  // the mug frame M (bottom centre) as sampled
@@ -92,38 +88,26 @@ class GraspEnvironment : public Environment {
     mug_body_ = scene_.BodyIndex("mug");
     // The arm starts in the ready pose, gripper open.
     scene_.robots.push_back(ArmAt(ArmReadyPose(), 0.04));
-    world_ = std::make_unique<World>(scene_);
-    arm_ = std::make_unique<ArmController>(*world_, ArmController::Config{});
+    BuildWorld(ArmController::Config{});
     hand_link_ = world_->robot(0).model->LinkIndex("panda_hand");
     // Let the mug settle on the table.
     Run(0.1);
     z0_ = world_->BodyPose(mug_body_).translation().z();
     done_ = success_ = palm_touched_ = false;
-    if (renderer_ != nullptr) renderer_->SetScene(scene_);
   }
 
-  // The arm is out of view: only the table and the mug are drawn.
+  // The arm is out of view: only the scene's bodies are drawn, none of the arm's links.
   RenderOptions ObservationRenderOptions() const override {
     RenderOptions options;
-    options.hidden.assign(SceneVisualBodies(scene_).size(), false);
-    for (std::size_t i = scene_.bodies.size(); i < options.hidden.size(); ++i) options.hidden[i] = true;
+    options.hidden.assign(scene_.bodies.size() + scene_.robots.at(0).model->links.size(), true);
+    std::fill(options.hidden.begin(), options.hidden.begin() + static_cast<std::ptrdiff_t>(scene_.bodies.size()), false);
     return options;
   }
 
   const Observation& Observe() override {
-    RenderTaskCamera();
-    const Camera& cam = scene_.GetCamera(kTaskCamera);
-    target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
+    RenderDepthObservation();
     observation_.state.resize(0);
     return observation_;
-  }
-
-  void RenderObservation(CameraImages& out) override {
-    RenderTaskCamera();
-    const Camera& cam = scene_.GetCamera(kTaskCamera);
-    target_.ReadRgb(out.rgb);
-    target_.ReadDepth(cam.near_m, cam.far_m, out.depth);
-    target_.ReadMask(out.mask);
   }
 
   void Act(const Eigen::VectorXd& action) override {
@@ -143,35 +127,15 @@ class GraspEnvironment : public Environment {
   }
 
  private:
-  void RenderTaskCamera() {
-    if (renderer_ == nullptr) throw std::logic_error("grasp: observations need a renderer");
-    world_->VisualPoses(poses_);
-    renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, ObservationRenderOptions(), target_);
-  }
+  void AfterStep() override { palm_touched_ = palm_touched_ || world_->BodyTouchesLink(mug_body_, 0, hand_link_); }
 
   void MoveAndRun(const Eigen::Isometry3d& X_WT, double duration, double settle) {
     arm_->MoveTo(*world_, X_WT, duration);
     Run(duration + settle);
   }
 
-  void Run(double seconds) {
-    const int n = static_cast<int>(std::lround(seconds / world_->scene().world.time_step_s));
-    for (int k = 0; k < n; ++k) {
-      arm_->Update(*world_);
-      world_->Step();
-      palm_touched_ = palm_touched_ || world_->BodyTouchesLink(mug_body_, 0, hand_link_);
-      NotifyStep();
-    }
-  }
+  void Run(double seconds) { StepArm(static_cast<int>(std::lround(seconds / scene_.world.time_step_s))); }
 
-  EnvSpec spec_;
-  Renderer* renderer_;
-  RenderTarget target_;
-  Observation observation_;
-  std::vector<Eigen::Isometry3d> poses_;
-  SceneDesc scene_;
-  std::unique_ptr<World> world_;
-  std::unique_ptr<ArmController> arm_;
   // Imported objects are decomposed once per file and scale, for every environment.
   static MugModel CachedImport(const std::string& file, double scale, double mass) {
     static std::mutex mu;

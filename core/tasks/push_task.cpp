@@ -39,18 +39,14 @@ Eigen::VectorXd SolveIk(const KinematicChain& chain, Eigen::VectorXd q, const Ei
   return q;
 }
 
-class PushEnvironment : public Environment {
+class PushEnvironment : public ArmTaskEnvironment {
  public:
-  PushEnvironment(EnvSpec spec, Renderer* renderer) : spec_(std::move(spec)), renderer_(renderer) { Reset(); }
+  PushEnvironment(EnvSpec spec, Renderer* renderer) : ArmTaskEnvironment(std::move(spec), renderer) { Reset(); }
 
-  const EnvSpec& spec() const override { return spec_; }
   int action_dim() const override { return 2; }
-  const World& world() const override { return *world_; }
-  const SceneDesc& scene() const override { return scene_; }
   bool done() const override { return done_; }
   bool success() const override { return InRegion(BoxXY()); }
   double cost() const override { return std::min(1.0, DistanceToRegion(BoxXY()) / kCostScale); }
-  std::int64_t steps() const override { return world_->steps(); }
 
   Eigen::Vector2d BoxXY() const { return world_->BodyPose(box_body_).translation().head<2>(); }
   double BoxYaw() const {
@@ -93,35 +89,23 @@ class PushEnvironment : public Environment {
     setpoint_ = Eigen::Vector2d(0.40, start.at(1).get<double>());
     const Eigen::VectorXd q = SolveIk(chain, ArmReadyPose(), ToolPose(setpoint_));
     scene_.robots.push_back(ArmAt(q, 0.5 * kGripperOpening));
-    world_ = std::make_unique<World>(scene_);
     ArmController::Config config;
     config.q_posture = q;
-    arm_ = std::make_unique<ArmController>(*world_, config);
+    BuildWorld(config);
     arm_->MoveTo(*world_, ToolPose(setpoint_), 0.0);
     history_.assign(5, setpoint_);
     actions_ = 0;
     done_ = false;
-    if (renderer_ != nullptr) renderer_->SetScene(scene_);
   }
 
   const Observation& Observe() override {
-    RenderTaskCamera();
-    const Camera& cam = scene_.GetCamera(kTaskCamera);
-    target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
+    RenderDepthObservation();
     // State: the tool's x, y now, then the last five (oldest last).
     const Eigen::Vector2d p = arm_->ToolPose(*world_).translation().head<2>();
     observation_.state.resize(12);
     observation_.state.head<2>() = p;
     for (int k = 0; k < 5; ++k) observation_.state.segment<2>(2 + 2 * k) = history_[static_cast<std::size_t>(k)];
     return observation_;
-  }
-
-  void RenderObservation(CameraImages& out) override {
-    RenderTaskCamera();
-    const Camera& cam = scene_.GetCamera(kTaskCamera);
-    target_.ReadRgb(out.rgb);
-    target_.ReadDepth(cam.near_m, cam.far_m, out.depth);
-    target_.ReadMask(out.mask);
   }
 
   void Act(const Eigen::VectorXd& action) override {
@@ -133,22 +117,12 @@ class PushEnvironment : public Environment {
     history_.pop_back();
     history_.push_front(arm_->ToolPose(*world_).translation().head<2>());
     arm_->MoveTo(*world_, ToolPose(setpoint_), kStepsPerAction * world_->scene().world.time_step_s);
-    for (int k = 0; k < kStepsPerAction; ++k) {
-      arm_->Update(*world_);
-      world_->Step();
-      NotifyStep();
-    }
+    StepArm(kStepsPerAction);
     ++actions_;
     done_ = actions_ >= kMaxActions || success();
   }
 
- private:
-  void RenderTaskCamera() {
-    if (renderer_ == nullptr) throw std::logic_error("push: observations need a renderer");
-    world_->VisualPoses(poses_);
-    renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, RenderOptions{}, target_);
-  }
-  bool InRegion(const Eigen::Vector2d& p) const {
+ private:  bool InRegion(const Eigen::Vector2d& p) const {
     return p.x() >= region_[0] && p.x() <= region_[1] && p.y() >= region_[2] && p.y() <= region_[3];
   }
   double DistanceToRegion(const Eigen::Vector2d& p) const {
@@ -157,14 +131,6 @@ class PushEnvironment : public Environment {
     return std::hypot(dx, dy);
   }
 
-  EnvSpec spec_;
-  Renderer* renderer_;
-  RenderTarget target_;
-  Observation observation_;
-  std::vector<Eigen::Isometry3d> poses_;
-  SceneDesc scene_;
-  std::unique_ptr<World> world_;
-  std::unique_ptr<ArmController> arm_;
   Eigen::Vector2d box_size_, setpoint_;
   Eigen::Vector4d region_;
   std::deque<Eigen::Vector2d> history_;

@@ -1,7 +1,9 @@
 #include "core/tasks/tabletop_setup.h"
 
 #include <numbers>
+#include <stdexcept>
 
+#include "core/sim/world.h"
 #include "core/util/assets.h"
 
 namespace pac {
@@ -50,6 +52,48 @@ RobotDesc ArmAt(const Eigen::VectorXd& q, double finger_m) {
   for (int i = 0; i < 7; ++i) arm.initial_q["panda_joint" + std::to_string(i + 1)] = q[i];
   arm.initial_q["panda_finger_joint1"] = finger_m;
   return arm;
+}
+
+ArmTaskEnvironment::ArmTaskEnvironment(EnvSpec spec, Renderer* renderer)
+    : spec_(std::move(spec)), renderer_(renderer) {}
+
+ArmTaskEnvironment::~ArmTaskEnvironment() = default;
+
+std::int64_t ArmTaskEnvironment::steps() const { return world_->steps(); }
+
+void ArmTaskEnvironment::BuildWorld(const ArmController::Config& config) {
+  world_ = std::make_unique<World>(scene_);
+  arm_ = std::make_unique<ArmController>(*world_, config);
+  if (renderer_ != nullptr) renderer_->SetScene(scene_);
+}
+
+void ArmTaskEnvironment::RenderTaskCamera() {
+  if (renderer_ == nullptr) throw std::logic_error(spec_.task + ": observations need a renderer");
+  world_->VisualPoses(poses_);
+  renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, ObservationRenderOptions(), target_);
+}
+
+void ArmTaskEnvironment::RenderDepthObservation() {
+  RenderTaskCamera();
+  const Camera& cam = scene_.GetCamera(kTaskCamera);
+  target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
+}
+
+void ArmTaskEnvironment::RenderObservation(CameraImages& out) {
+  RenderTaskCamera();
+  const Camera& cam = scene_.GetCamera(kTaskCamera);
+  target_.ReadRgb(out.rgb);
+  target_.ReadDepth(cam.near_m, cam.far_m, out.depth);
+  target_.ReadMask(out.mask);
+}
+
+void ArmTaskEnvironment::StepArm(int n) {
+  for (int k = 0; k < n; ++k) {
+    arm_->Update(*world_);
+    world_->Step();
+    AfterStep();
+    NotifyStep();
+  }
 }
 
 }  // namespace pac

@@ -4,7 +4,10 @@
 #include <Eigen/Core>
 #include <memory>
 
+#include "core/render/renderer.h"
+#include "core/robot/arm_controller.h"
 #include "core/scene/scene.h"
+#include "core/tasks/task.h"
 
 namespace pac {
 
@@ -17,5 +20,40 @@ std::shared_ptr<const RobotModel> PandaLikeArm();
 SceneDesc TabletopTaskScene(const std::string& name, int camera_size);
 // The arm at the origin with joints q (7) and each finger at `finger_m`.
 RobotDesc ArmAt(const Eigen::VectorXd& q, double finger_m);
+
+// What every arm task's environment holds and does alike: its spec, scene,
+// world and arm controller, the task camera's rendering, and physics steps
+// under the controller. Tasks fill scene_ in Reset and call BuildWorld.
+class ArmTaskEnvironment : public Environment {
+ public:
+  ~ArmTaskEnvironment() override;
+  const EnvSpec& spec() const override { return spec_; }
+  const World& world() const override { return *world_; }
+  const SceneDesc& scene() const override { return scene_; }
+  std::int64_t steps() const override;
+  void RenderObservation(CameraImages& out) override;
+
+ protected:
+  ArmTaskEnvironment(EnvSpec spec, Renderer* renderer);
+  // Builds world_ and arm_ from scene_ and gives the renderer the new bodies.
+  void BuildWorld(const ArmController::Config& config);
+  // Renders the task camera as ObservationRenderOptions says; depth into observation_.depth.
+  void RenderDepthObservation();
+  // n physics steps, the arm controller updated before each; after each, AfterStep and the step observer.
+  void StepArm(int n);
+  virtual void AfterStep() {}
+
+  EnvSpec spec_;
+  SceneDesc scene_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<ArmController> arm_;
+  Observation observation_;
+
+ private:
+  void RenderTaskCamera();
+  Renderer* renderer_;  // may be null: no observations
+  RenderTarget target_;
+  std::vector<Eigen::Isometry3d> poses_;
+};
 
 }  // namespace pac
