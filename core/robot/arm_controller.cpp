@@ -105,9 +105,18 @@ void ArmController::MoveTo(const World& world, const Eigen::Isometry3d& X_WT, do
 
 void ArmController::Hold(const World& world) { MoveTo(world, ToolPose(world), 0.0); }
 
-void ArmController::OpenGripper() { gripper_velocity_ = config_.gripper_speed_mps; }
+void ArmController::OpenGripper() {
+  gripper_hold_.reset();
+  gripper_velocity_ = config_.gripper_speed_mps;
+}
+
+void ArmController::HoldGripper(double opening_m) {
+  gripper_hold_ = 0.5 * opening_m;
+  force_override_ = config_.gripper_force_n;
+}
 
 void ArmController::CloseGripper(double force_n) {
+  gripper_hold_.reset();
   gripper_velocity_ = -config_.gripper_speed_mps;
   force_override_ = force_n > 0 ? force_n : config_.gripper_force_n;
 }
@@ -131,8 +140,15 @@ void ArmController::Update(World& world) {
   Eigen::VectorXd qdot = Eigen::VectorXd::Zero(num_coords_);
   for (int i = 0; i < chain_.dof(); ++i) qdot[arm_coords_[static_cast<std::size_t>(i)]] = qdot_arm[i];
   if (gripper_coord_ >= 0) {
-    qdot[gripper_coord_] = gripper_velocity_;
-    world.SetJointMaxEffort(config_.robot, gripper_coord_, gripper_velocity_ < 0 ? force_override_ : 0.0);
+    if (gripper_hold_) {
+      // Proportional hold (gain 100 /s), at most the gripper's speed, within the force limit.
+      const double v = 100.0 * (*gripper_hold_ - q[gripper_coord_]);
+      qdot[gripper_coord_] = std::clamp(v, -config_.gripper_speed_mps, config_.gripper_speed_mps);
+      world.SetJointMaxEffort(config_.robot, gripper_coord_, force_override_);
+    } else {
+      qdot[gripper_coord_] = gripper_velocity_;
+      world.SetJointMaxEffort(config_.robot, gripper_coord_, gripper_velocity_ < 0 ? force_override_ : 0.0);
+    }
   }
   world.SetJointVelocityTargets(config_.robot, qdot);
 }

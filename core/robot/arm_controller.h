@@ -67,6 +67,8 @@ class ArmController {
   void Hold(const World& world);
   void OpenGripper();
   void CloseGripper(double force_n = 0.0);  // 0: the configured force
+  // Keeps the fingers `opening_m` apart (a proportional hold, within the force limit).
+  void HoldGripper(double opening_m);
 
   // Sets the motors' velocity targets for the next step at time world.time_s().
   void Update(World& world);
@@ -87,6 +89,7 @@ class ArmController {
   CartesianMove move_;
   double move_start_s_ = 0.0;
   double gripper_velocity_ = 0.0;  // m/s per finger; > 0 opens
+  std::optional<double> gripper_hold_;  // finger position to hold, m (HoldGripper)
   double force_override_ = 0.0;    // N per finger while closing
 };
 

@@ -92,6 +92,7 @@ class PushEnvironment : public ArmTaskEnvironment {
     ArmController::Config config;
     config.q_posture = q;
     BuildWorld(config);
+    arm_->HoldGripper(kGripperOpening);
     arm_->MoveTo(*world_, ToolPose(setpoint_), 0.0);
     history_.assign(5, setpoint_);
     actions_ = 0;

@@ -60,6 +60,20 @@ TEST(PushTaskTest, ObservationsAndDeterminism) {
   EXPECT_NE(c->world().BodyPose(box).matrix(), a->world().BodyPose(box).matrix());
 }
 
+TEST(PushTaskTest, TheGripperStaysThreeCentimetresOpenWhilePushing) {
+  const PushTask task(false);
+  auto env = task.Make(task.Sample(0, 2), nullptr);
+  double widest = 0.0, narrowest = 1.0;
+  while (!env->done()) {
+    env->Act(task.ExpertAction(*env, 0));
+    const double finger = env->world().JointPositions(0)[7];  // each finger, 1.5 cm for 3 cm
+    widest = std::max(widest, finger);
+    narrowest = std::min(narrowest, finger);
+  }
+  EXPECT_NEAR(widest, 0.015, 1e-3);
+  EXPECT_NEAR(narrowest, 0.015, 1e-3);
+}
+
 TEST(PushTaskTest, SamplesFollowTheEasyAndHardRanges) {
   for (int i = 0; i < 100; ++i) {
     const auto easy = PushTask(false).Sample(0, i).params, hard = PushTask(true).Sample(0, i).params;
