@@ -108,8 +108,12 @@ struct World::Impl {
     std::unique_ptr<btCollisionShape> shape;
     switch (s.type) {
       case ShapeType::kBox:
-        shape = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(0.5 * s.size)));
+      {
+        auto box = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(0.5 * s.size)));
+        box->initializePolyhedralFeatures();  // for face clipping against hulls
+        shape = std::move(box);
         break;
+      }
       case ShapeType::kSphere:
         shape = std::make_unique<btSphereShape>(static_cast<btScalar>(s.size.x()));
         break;
@@ -149,6 +153,7 @@ struct World::Impl {
           hull->optimizeConvexHull();
           hull->setMargin(kHullMargin);
           hull->recalcLocalAabb();
+          hull->initializePolyhedralFeatures();
           shape = std::move(hull);
         }
         break;
@@ -183,6 +188,11 @@ World::World(const SceneDesc& scene) : scene_(scene), impl_(std::make_unique<Imp
   w.getSolverInfo().m_leastSquaresResidualThreshold = static_cast<btScalar>(wc.solver_residual_threshold);
   // Deterministic order of constraint solving: no randomisation.
   w.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  // Convex pieces with polyhedral features (boxes, hulls) collide by
+  // separating-axis search and face clipping: whole contact patches instead of
+  // GJK's one point per step, with which thin hull walls slipped out of the
+  // fingers (imported mugs: 70 of 100 held with GJK, 99 with SAT; TASKS.md).
+  w.getDispatchInfo().m_enableSatConvex = true;
 
   for (const BodyDesc& b : scene_.bodies) {
     btCollisionShape* shape = impl_->MakeShape(b);

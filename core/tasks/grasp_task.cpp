@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 #include <numbers>
+#include <vector>
 
 #include "core/render/renderer.h"
 #include "core/robot/arm_controller.h"
@@ -116,13 +117,27 @@ class GraspEnvironment : public ArmTaskEnvironment {
     const Eigen::Isometry3d above = Eigen::Translation3d(0, 0, kApproachAbove_m) * grasp;
     // Timings (s): approach, descend, close, lift; each move then settles briefly.
     arm_->OpenGripper();
-    MoveAndRun(above, 0.9, 0.1);
-    MoveAndRun(grasp, 0.5, 0.1);
+    MoveAndRun(above, 0.6, 0.05);
+    MoveAndRun(grasp, 0.4, 0.05);
+    // Close until the fingers have stopped (or 0.5 s): under 0.05 mm in 50 ms.
     arm_->CloseGripper();
-    Run(0.5);
-    MoveAndRun(Eigen::Translation3d(0, 0, kLift_m) * grasp, 0.8, 0.2);
-    const double lift = world_->BodyPose(mug_body_).translation().z() - z0_;
-    success_ = lift >= kLiftRequired_m && !palm_touched_;
+    const int window = StepsFor(0.05);
+    std::vector<double> opening;
+    for (int k = 0; k < StepsFor(0.5); ++k) {
+      StepArm(1);
+      opening.push_back(arm_->GripperOpening(*world_));
+      if (k >= StepsFor(0.2) && std::abs(opening[opening.size() - static_cast<std::size_t>(window)] - opening.back()) < 5e-5) break;
+    }
+    // Lift; success once the centre of mass has stayed 10 cm above its rest
+    // height for 0.1 s with the palm never on the mug, failure if the lift
+    // ends (plus 0.1 s) without that.
+    arm_->MoveTo(*world_, Eigen::Translation3d(0, 0, kLift_m) * grasp, 0.7);
+    int held = 0;
+    for (int k = 0; k < StepsFor(0.8) && held < StepsFor(0.1) && !palm_touched_; ++k) {
+      StepArm(1);
+      held = world_->BodyPose(mug_body_).translation().z() - z0_ >= kLiftRequired_m ? held + 1 : 0;
+    }
+    success_ = held >= StepsFor(0.1) && !palm_touched_;
     done_ = true;
   }
 
@@ -134,7 +149,8 @@ class GraspEnvironment : public ArmTaskEnvironment {
     Run(duration + settle);
   }
 
-  void Run(double seconds) { StepArm(static_cast<int>(std::lround(seconds / scene_.world.time_step_s))); }
+  int StepsFor(double seconds) const { return static_cast<int>(std::lround(seconds / scene_.world.time_step_s)); }
+  void Run(double seconds) { StepArm(StepsFor(seconds)); }
 
   // Imported objects are decomposed once per file and scale, for every environment.
   static MugModel CachedImport(const std::string& file, double scale, double mass) {

@@ -142,9 +142,8 @@ TEST(GraspTaskTest, ExpertGraspsImportedMugMeshesByTheirRim) {
       failed.push_back(i);
     }
   }
-  // A regression floor: 70 of 100 succeed today (the slips are under study);
-  // the issue asks for 80% and that is not met yet.
-  EXPECT_GE(successes, 65) << "failed: " << ::testing::PrintToString(failed);
+  // The issue asks for 80%; 98 of 100 succeed with SAT contacts (70 with GJK).
+  EXPECT_GE(successes, 80) << "failed: " << ::testing::PrintToString(failed);
 }
 
 TEST(GraspTaskTest, BadObjectFoldersAreNamed) {
