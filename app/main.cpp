@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
   rollout_cmd->add_flag("--json", rollout.json, "print one JSON object");
   rollout_cmd->add_option("--objects", rollout.objects, "grasp: a folder of mesh files to use instead of procedural mugs");
   rollout_cmd->add_option("--object-scale", rollout.object_scale, "grasp: scale for those meshes (0.001 for mm)");
+  rollout_cmd->add_option("--video", rollout.video, "write the episodes, one after another, to this MP4 (30 fps, 640 x 480)");
 
   app.require_subcommand(0, 1);
 

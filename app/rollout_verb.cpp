@@ -6,7 +6,9 @@
 #include "app/verbs.h"
 #include "core/render/renderer.h"
 #include "core/tasks/task.h"
+#include "core/sim/world.h"
 #include "core/util/error.h"
+#include "datasets/video_io.h"
 
 namespace pac {
 namespace {
@@ -16,6 +18,63 @@ double CpuSeconds() {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+// The video's view: the workspace from the front left, as the studio opens.
+Camera VideoCamera() {
+  Camera c;
+  c.width = 640;
+  c.height = 480;
+  c.fov_y_rad = 50.0 * 3.14159265358979 / 180.0;
+  c.near_m = 0.05;
+  c.far_m = 10.0;
+  c.X_WC = LookAt(Eigen::Vector3d(1.55, -1.25, 1.05), Eigen::Vector3d(0.35, 0.0, 0.25), Eigen::Vector3d::UnitZ());
+  return c;
+}
+
+// Frames of episodes at 30 fps of simulated time, captioned with the episode.
+class EpisodeVideo {
+ public:
+  EpisodeVideo(const std::string& file, Renderer& renderer)
+      : renderer_(renderer), camera_(VideoCamera()), writer_(file, camera_.width, camera_.height, kFps) {}
+
+  void Attach(Environment& env, const std::string& caption) {
+    caption_ = caption;
+    steps_ = 0;
+    env.SetStepObserver([this, &env] {
+      const double dt = env.world().scene().world.time_step_s;
+      if (steps_++ % std::max(1, static_cast<int>(std::lround(1.0 / (kFps * dt)))) == 0) Frame(env, caption_);
+    });
+    Frame(env, caption_);
+  }
+
+  // Holds the last frame for half a second with the outcome.
+  void Finish(Environment& env) {
+    env.SetStepObserver({});
+    const std::string outcome = caption_ + (env.success() ? "  success" : "  failure");
+    for (int k = 0; k < static_cast<int>(kFps / 2); ++k) Frame(env, outcome);
+  }
+
+  int frames() const { return writer_.frames(); }
+  const std::string& codec() const { return writer_.codec(); }
+
+ private:
+  void Frame(const Environment& env, const std::string& caption) {
+    env.world().VisualPoses(poses_);
+    renderer_.Render(camera_, poses_, RenderOptions{}, target_);
+    target_.ReadRgb(frame_);
+    writer_.Write(frame_, caption);
+  }
+
+  static constexpr double kFps = 30.0;
+  Renderer& renderer_;
+  Camera camera_;
+  VideoWriter writer_;
+  RenderTarget target_;
+  RgbImage frame_;
+  std::vector<Eigen::Isometry3d> poses_;
+  std::string caption_;
+  long steps_ = 0;
+};
 
 }  // namespace
 
@@ -48,6 +107,8 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
   const EnvRange range = ParseEnvRange(o.envs);
   EglContext context;
   Renderer renderer;
+  std::unique_ptr<EpisodeVideo> video;
+  if (!o.video.empty()) video = std::make_unique<EpisodeVideo>(o.video, renderer);
 
   int successes = 0;
   double cost_sum = 0.0;
@@ -59,10 +120,12 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     const EnvSpec spec = task->Sample(o.seed, i);
     auto env = task->Make(spec, &renderer);
     const int demo = static_cast<int>(i % task->demos_per_env());
+    if (video) video->Attach(*env, o.task + "  env " + std::to_string(i) + "  demo " + std::to_string(demo));
     while (!env->done()) {
       env->Observe();
       env->Act(task->ExpertAction(*env, demo));
     }
+    if (video) video->Finish(*env);
     successes += env->success() ? 1 : 0;
     cost_sum += env->cost();
     steps += env->steps();
@@ -87,6 +150,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
                    {"wall_seconds_per_rollout", wall / n},
                    {"physics_steps_per_rollout", static_cast<double>(steps) / n},
                    {"per_episode", episodes}};
+  if (video) j["video"] = {{"file", o.video}, {"frames", video->frames()}, {"codec", video->codec()}};
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
@@ -96,6 +160,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
                 static_cast<long long>(range.end), static_cast<unsigned long long>(o.seed), successes / n, cost_sum / n);
     std::printf("  %.3f core-seconds and %.3f wall seconds per rollout, %.0f physics steps per rollout\n", cpu / n,
                 wall / n, static_cast<double>(steps) / n);
+    if (video) std::printf("  video: %s (%d frames, %s)\n", o.video.c_str(), video->frames(), video->codec().c_str());
   }
   return 0;
 }

@@ -52,6 +52,7 @@ struct RolloutVerbOptions {
   bool json = false;
   std::string objects;        // grasp: a folder of mesh files instead of procedural mugs
   double object_scale = 1.0;
+  std::string video;          // an MP4 of every episode, from the studio's default view
 };
 int RunRolloutVerb(const RolloutVerbOptions& options);
 

@@ -3,6 +3,8 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "datasets/image_io.h"
 #include "tests/support/test_paths.h"
@@ -140,6 +142,37 @@ TEST(CliTest, RolloutReportsTheExpertsSuccessAsJson) {
   // The same environments give the same results.
   const auto again = nlohmann::json::parse(RunPacstudio("rollout --task grasp --envs 10:14 --json", "env -u DISPLAY").out);
   EXPECT_EQ(again["per_episode"], j["per_episode"]);
+}
+
+TEST(CliTest, RolloutWritesAVideoOfItsEpisodes) {
+  const auto file = test::OutputDir("rollout_video") / "push.mp4";
+  std::filesystem::remove(file);
+  const auto r = RunPacstudio("rollout --task push-easy --envs 3:5 --json --video " + file.string(), "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const int frames = j["video"]["frames"].get<int>();
+  // 30 frames per simulated second plus half a second of outcome per episode.
+  const double seconds = j["physics_steps_per_rollout"].get<double>() * 2 / 240.0;
+  EXPECT_NEAR(frames, 30 * seconds + 2 * 16, 4);
+  cv::VideoCapture video(file.string());
+  ASSERT_TRUE(video.isOpened()) << file;
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_WIDTH), 640);
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_HEIGHT), 480);
+  std::vector<cv::Mat> read;
+  for (cv::Mat f; video.read(f);) read.push_back(f.clone());
+  ASSERT_EQ(static_cast<int>(read.size()), frames);
+  // The arm moves: the first frame and one from the middle of the push differ
+  // well beyond compression noise; the outcome frames at the end hold still.
+  const double moved = cv::norm(read.front(), read[read.size() / 4], cv::NORM_L1) / static_cast<double>(read.front().total());
+  const double held = cv::norm(read[read.size() - 1], read[read.size() - 3], cv::NORM_L1) / static_cast<double>(read.front().total());
+  EXPECT_GT(moved, 5.0);
+  EXPECT_LT(held, 1.0);
+}
+
+TEST(CliTest, RolloutVideoInAnUnwritablePlaceIsNamed) {
+  const auto r = RunPacstudio("rollout --task grasp --envs 0:1 --video /proc/nowhere/v.mp4", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("/proc/nowhere"), std::string::npos) << r.err;
 }
 
 TEST(CliTest, RolloutRejectsBadRangesTasksAndPolicies) {
