@@ -19,7 +19,8 @@ constexpr const char* kUsage =
     "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
     "  bench [render|physics|rollout]  benchmarks, printed as JSON\n"
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
-    "  rollout --task T        run the scripted expert on --envs A:B, print success rate and cost [--json]\n"
+    "  rollout --task T        run the scripted expert on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
+    "  export-object --env I   write grasp environment I's mug as OBJ (drawn and collision) and JSON\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -87,6 +88,15 @@ int main(int argc, char** argv) {
   rollout_cmd->add_option("--object-scale", rollout.object_scale, "grasp: scale for those meshes (0.001 for mm)");
   rollout_cmd->add_option("--video", rollout.video, "write the episodes, one after another, to this MP4 (30 fps, 640 x 480)");
 
+  pac::ExportVerbOptions export_object;
+  auto* export_cmd = app.add_subcommand("export-object", "write an environment's object as OBJ files (drawn mesh, collision pieces) and JSON");
+  export_cmd->add_option("--task", export_object.task, "grasp")->capture_default_str();
+  export_cmd->add_option("--env", export_object.env, "environment index")->capture_default_str();
+  export_cmd->add_option("--seed", export_object.seed, "environment stream")->capture_default_str();
+  export_cmd->add_option("--out", export_object.out_dir, "output folder (created if missing)")->required();
+  export_cmd->add_option("--objects", export_object.objects, "a folder of mesh files to use instead of procedural mugs");
+  export_cmd->add_option("--object-scale", export_object.object_scale, "scale for those meshes (0.001 for mm)");
+
   app.require_subcommand(0, 1);
 
   // An unknown verb gets its own message rather than CLI11's "not expected".
@@ -119,6 +129,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return pac::RunBenchVerb(bench);
     if (*inspect_cmd) return pac::RunInspectVerb(inspect);
     if (*rollout_cmd) return pac::RunRolloutVerb(rollout);
+    if (*export_cmd) return pac::RunExportVerb(export_object);
     studio.gfx = gfx;
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {

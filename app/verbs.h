@@ -56,4 +56,15 @@ struct RolloutVerbOptions {
 };
 int RunRolloutVerb(const RolloutVerbOptions& options);
 
+struct ExportVerbOptions {
+  std::string task = "grasp";
+  std::int64_t env = 0;
+  std::uint64_t seed = 0;
+  std::string out_dir;
+  std::string objects;  // grasp: a folder of mesh files instead of procedural mugs
+  double object_scale = 1.0;
+};
+// Writes an environment's object as OBJ (drawn mesh and collision pieces) with its properties as JSON.
+int RunExportVerb(const ExportVerbOptions& options);
+
 }  // namespace pac

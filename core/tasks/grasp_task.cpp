@@ -60,16 +60,7 @@ class GraspEnvironment : public ArmTaskEnvironment {
     X_WM_ = Eigen::Translation3d(pose.at(0).get<double>(), pose.at(1).get<double>(), 0.0) *
             Eigen::AngleAxisd(pose.at(2).get<double>(), Eigen::Vector3d::UnitZ());
     double mass = 0.0;
-    MugModel model;
-    if (spec_.params.contains("object")) {
-      const auto& o = spec_.params["object"];
-      mass = o.at("mass_kg").get<double>();
-      model = CachedImport(o.at("file").get<std::string>(), o.at("scale").get<double>(), mass);
-    } else {
-      const MugParams mp = MugParams::FromJson(spec_.params.at("mug"));
-      mass = mp.mass_kg;
-      model = BuildMug(mp);
-    }
+    const MugModel model = GraspObjectModel(spec_, &mass);
     rim_ = model.rim;
     mesh_ = std::make_shared<TriangleMesh>(model.mesh);
 
@@ -152,18 +143,6 @@ class GraspEnvironment : public ArmTaskEnvironment {
   int StepsFor(double seconds) const { return static_cast<int>(std::lround(seconds / scene_.world.time_step_s)); }
   void Run(double seconds) { StepArm(StepsFor(seconds)); }
 
-  // Imported objects are decomposed once per file and scale, for every environment.
-  static MugModel CachedImport(const std::string& file, double scale, double mass) {
-    static std::mutex mu;
-    static std::map<std::pair<std::string, double>, MugModel> cache;  // guarded by mu; mass 1 kg
-    std::unique_lock lock(mu);
-    auto it = cache.find({file, scale});
-    if (it == cache.end()) it = cache.emplace(std::make_pair(file, scale), ImportMug(file, scale, 1.0)).first;
-    MugModel m = it->second;
-    m.inertia_diagonal *= mass;
-    return m;
-  }
-
   RimGeometry rim_;
   std::shared_ptr<TriangleMesh> mesh_;
   Eigen::Isometry3d X_WM_;
@@ -172,7 +151,35 @@ class GraspEnvironment : public ArmTaskEnvironment {
   bool done_ = false, success_ = false, palm_touched_ = false;
 };
 
+// Imported objects are decomposed once per file and scale, for every environment.
+MugModel CachedImport(const std::string& file, double scale, double mass) {
+  static std::mutex mu;
+  static std::map<std::pair<std::string, double>, MugModel> cache;  // guarded by mu; mass 1 kg
+  std::unique_lock lock(mu);
+  auto it = cache.find({file, scale});
+  if (it == cache.end()) it = cache.emplace(std::make_pair(file, scale), ImportMug(file, scale, 1.0)).first;
+  MugModel m = it->second;
+  m.inertia_diagonal *= mass;
+  return m;
+}
+
 }  // namespace
+
+MugModel GraspObjectModel(const EnvSpec& spec, double* mass_kg) {
+  double mass = 0.0;
+  MugModel model;
+  if (spec.params.contains("object")) {
+    const auto& o = spec.params["object"];
+    mass = o.at("mass_kg").get<double>();
+    model = CachedImport(o.at("file").get<std::string>(), o.at("scale").get<double>(), mass);
+  } else {
+    const MugParams mp = MugParams::FromJson(spec.params.at("mug"));
+    mass = mp.mass_kg;
+    model = BuildMug(mp);
+  }
+  if (mass_kg != nullptr) *mass_kg = mass;
+  return model;
+}
 
 GraspTask::GraspTask(const TaskOptions& options) : options_(options) {
   if (options_.objects_dir.empty()) return;

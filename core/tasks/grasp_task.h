@@ -3,9 +3,14 @@
 // image (arm out of view), action (x, y, z, yaw) of the grasp; the arm moves
 // 5 cm above, opens, descends, closes and lifts. Success (cost 0): the mug's
 // centre of mass rises 10 cm and the palm never touched the mug.
+#include "core/tasks/mug.h"
 #include "core/tasks/task.h"
 
 namespace pac {
+
+// The object of a grasp environment (procedural or imported), in its mug
+// frame, with its mass; imported files are decomposed once per file and scale.
+MugModel GraspObjectModel(const EnvSpec& spec, double* mass_kg = nullptr);
 
 class GraspTask : public Task {
  public:

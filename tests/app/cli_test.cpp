@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/scene/mesh_io.h"
+#include "core/tasks/mug.h"
 #include "datasets/image_io.h"
 #include "tests/support/test_paths.h"
 
@@ -173,6 +175,37 @@ TEST(CliTest, RolloutVideoInAnUnwritablePlaceIsNamed) {
   const auto r = RunPacstudio("rollout --task grasp --envs 0:1 --video /proc/nowhere/v.mp4", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("/proc/nowhere"), std::string::npos) << r.err;
+}
+
+TEST(CliTest, ExportObjectWritesTheMugAUserCanOpenAndBringBack) {
+  const auto dir = test::OutputDir("export_object") / "env5";
+  const auto r = RunPacstudio("export-object --env 5 --seed 3 --out " + dir.string(), "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find((dir / "object.obj").string()), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "object.json"));
+  EXPECT_EQ(j["index"], 5);
+  EXPECT_EQ(j["seed"], 3);
+  const MugParams p = MugParams::FromJson(j["params"]["mug"]);
+  // The drawn mesh, read back by assimp: the mug's height, and its diameter
+  // across the body (y; the handle sticks out along +x).
+  const auto drawn = LoadMesh(dir / "object.obj");
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
+  for (const auto& v : drawn->vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  EXPECT_NEAR(hi.z() - lo.z(), p.height_m, 1e-4);
+  EXPECT_NEAR(hi.y() - lo.y(), 2 * p.radius_m, 1e-3);
+  EXPECT_GT(hi.x(), p.radius_m + 0.01);  // the handle
+  // The collision pieces cover the same extent, within the chord's overlap.
+  const auto collision = LoadMesh(dir / "collision.obj");
+  Eigen::Vector3f clo = Eigen::Vector3f::Constant(1e9f), chi = -clo;
+  for (const auto& v : collision->vertices) clo = clo.cwiseMin(v), chi = chi.cwiseMax(v);
+  EXPECT_NEAR(chi.z() - clo.z(), p.height_m, 1e-3);
+  EXPECT_NEAR(chi.y() - clo.y(), 2 * p.radius_m, 3e-3);
+  EXPECT_EQ(j["collision_pieces"], 28);
+  // Brought back as a user's object, the rim is found where the mug has it.
+  const MugModel back = ImportMug(dir / "object.obj", 1.0, 0.3);
+  EXPECT_NEAR(back.rim.radius_m, p.radius_m - 0.5 * p.wall_m, 5e-4);
+  EXPECT_NEAR(back.rim.height_m, p.height_m, 1e-4);
+  ExpectUsageError(RunPacstudio("export-object --task push-easy --out " + dir.string()), "no objects");
 }
 
 TEST(CliTest, RolloutRejectsBadRangesTasksAndPolicies) {
