@@ -37,10 +37,16 @@ int RunInspectVerb(const InspectVerbOptions& o) {
 
   nlohmann::json j{{"robot", model->name}, {"file", o.urdf}, {"total_mass_kg", model->TotalMass()},
                    {"dof", model->ActuatedJoints().size()}, {"hold_still_1s_max_joint_drift", drift}};
+  // Convex pieces per link: a concave mesh counts its decomposition's hulls.
+  const auto pieces = [](const LinkDesc& l) {
+    std::size_t n = 0;
+    for (const auto& c : l.collisions) n += c.shape.type == ShapeType::kCompound ? c.shape.children->size() : 1;
+    return n;
+  };
   j["links"] = nlohmann::json::array();
   for (const auto& l : model->links) {
     j["links"].push_back({{"name", l.name}, {"mass_kg", l.mass_kg}, {"visuals", l.visuals.size()},
-                          {"collisions", l.collisions.size()}});
+                          {"collisions", l.collisions.size()}, {"convex_pieces", pieces(l)}});
   }
   j["joints"] = nlohmann::json::array();
   for (const auto& jd : model->joints) {
@@ -67,8 +73,8 @@ int RunInspectVerb(const InspectVerbOptions& o) {
               model->joints.size(), model->ActuatedJoints().size(), model->TotalMass());
   std::printf("links:\n");
   for (const auto& l : model->links) {
-    std::printf("  %-24s %8.3f kg  %zu visual(s)  %zu collision shape(s)\n", l.name.c_str(), l.mass_kg,
-                l.visuals.size(), l.collisions.size());
+    std::printf("  %-24s %8.3f kg  %zu visual(s)  %zu collision shape(s), %zu convex piece(s)\n", l.name.c_str(),
+                l.mass_kg, l.visuals.size(), l.collisions.size(), pieces(l));
   }
   std::printf("joints:\n");
   for (const auto& jd : model->joints) {

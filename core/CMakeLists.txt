@@ -13,6 +13,7 @@ add_library(pacstudio_core
   scene/camera.cpp
   scene/scene.cpp
   scene/mesh_io.cpp
+  scene/decompose.cpp
   robot/robot_model.cpp
   robot/kinematics.cpp
   robot/arm_controller.cpp
@@ -26,7 +27,8 @@ target_include_directories(pacstudio_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pacstudio_core PRIVATE PACSTUDIO_ASSET_DIR="${PACSTUDIO_ASSET_DIR}")
 target_link_libraries(pacstudio_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::BULLET PkgConfig::EPOXY PkgConfig::EGL PkgConfig::URDFDOM assimp::assimp)
+  PRIVATE PkgConfig::BULLET PkgConfig::EPOXY PkgConfig::EGL PkgConfig::URDFDOM assimp::assimp ${HACD_LIBRARY})
+target_include_directories(pacstudio_core SYSTEM PRIVATE ${HACD_INCLUDE_DIR})
 # Headers that name Bullet types (world.h's forward declarations are enough for most users).
 target_include_directories(pacstudio_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
 pacstudio_target_warnings(pacstudio_core)

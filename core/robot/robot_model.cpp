@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 
+#include "core/scene/decompose.h"
 #include "core/scene/mesh_io.h"
 #include "core/util/assets.h"
 #include "core/util/error.h"
@@ -109,6 +110,16 @@ class UrdfReader {
                      "; add folders with --search-path)");
   }
 
+  // A link's collision shape: meshes become their hull or, where one hull
+  // would fill their concavities, a compound of hulls (decompose.h).
+  Shape ReadCollision(const urdf::GeometrySharedPtr& g, const std::string& link) {
+    Shape s = ReadGeometry(g, link);
+    if (s.type != ShapeType::kMesh) return s;
+    auto it = collision_cache_.find(s.mesh.get());
+    if (it == collision_cache_.end()) it = collision_cache_.emplace(s.mesh.get(), CollisionForMesh(s.mesh, s.mesh_source).shape).first;
+    return it->second;
+  }
+
   Shape ReadGeometry(const urdf::GeometrySharedPtr& g, const std::string& link) {
     if (!g) throw UsageError("URDF file " + urdf_.string() + ": link '" + link + "' has a shape with no geometry");
     switch (g->type) {
@@ -167,7 +178,7 @@ class UrdfReader {
     }
     for (const auto& c : link.collision_array) {
       LinkCollision lc;
-      lc.shape = ReadGeometry(c->geometry, link.name);
+      lc.shape = ReadCollision(c->geometry, link.name);
       lc.X_LC = ToIsometry(c->origin);
       out.collisions.push_back(std::move(lc));
     }
@@ -216,6 +227,7 @@ class UrdfReader {
   std::vector<std::filesystem::path> search_;
   const std::map<std::string, urdf::MaterialSharedPtr>* materials_ = nullptr;
   std::map<std::string, std::shared_ptr<TriangleMesh>> mesh_cache_;
+  std::map<const TriangleMesh*, Shape> collision_cache_;  // keyed by the meshes in mesh_cache_
 };
 
 }  // namespace

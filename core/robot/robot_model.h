@@ -13,7 +13,7 @@
 namespace pac {
 
 struct LinkCollision {
-  Shape shape;  // meshes collide as their convex hull
+  Shape shape;  // meshes: their convex hull, or a compound of hulls for concave ones (decompose.h)
   Eigen::Isometry3d X_LC = Eigen::Isometry3d::Identity();
 };
 

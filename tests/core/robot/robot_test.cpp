@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 
 #include "core/robot/kinematics.h"
 #include "core/robot/robot_model.h"
+#include "core/scene/decompose.h"
 #include "core/scene/mesh_io.h"
 #include "core/sim/world.h"
 #include "core/util/assets.h"
@@ -171,6 +173,79 @@ TEST(UrdfTest, MeshesResolveThroughPackageAndRelativePaths) {
     return s;
   }());
   EXPECT_EQ(w.JointPositions(0).size(), 1);
+}
+
+// A U-shaped block: the U (x 0..0.3 m, z 0..0.2 m, a 0.1 x 0.1 m notch open
+// upwards in the middle) extruded 0.1 m along y, as one closed mesh.
+TriangleMesh UBlock() {
+  const std::vector<Eigen::Vector2f> u = {{0.0f, 0.0f}, {0.3f, 0.0f}, {0.3f, 0.2f}, {0.2f, 0.2f},
+                                          {0.2f, 0.1f}, {0.1f, 0.1f}, {0.1f, 0.2f}, {0.0f, 0.2f}};  // (x, z), counter-clockwise
+  const std::vector<std::array<std::uint32_t, 3>> cap = {{0, 1, 4}, {0, 4, 5}, {1, 2, 3}, {1, 3, 4}, {0, 5, 6}, {0, 6, 7}};
+  TriangleMesh m;
+  const auto add = [&m](const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+    const Eigen::Vector3f n = (b - a).cross(c - a).normalized();
+    for (const auto& p : {a, b, c}) {
+      m.indices.push_back(static_cast<std::uint32_t>(m.vertices.size()));
+      m.vertices.push_back(p);
+      m.normals.push_back(n);
+    }
+  };
+  const auto at = [&u](std::size_t i, float y) { return Eigen::Vector3f(u[i].x(), y, u[i].y()); };
+  for (const auto& t : cap) {
+    add(at(t[0], -0.05f), at(t[1], -0.05f), at(t[2], -0.05f));  // front (-y): counter-clockwise seen from -y
+    add(at(t[0], 0.05f), at(t[2], 0.05f), at(t[1], 0.05f));
+  }
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const std::size_t j = (i + 1) % u.size();
+    add(at(i, -0.05f), at(i, 0.05f), at(j, 0.05f));
+    add(at(i, -0.05f), at(j, 0.05f), at(j, -0.05f));
+  }
+  return m;
+}
+
+TEST(DecompositionTest, AConcaveMeshBecomesSeveralHullsAndAConvexOneStaysOne) {
+  const auto u = std::make_shared<TriangleMesh>(UBlock());
+  ASSERT_NEAR(ComputeMassProperties(*u).volume_m3, 0.05 * 0.1, 1e-6);  // closed, outward faces
+  const DecompositionResult d = CollisionForMesh(u, "u");
+  EXPECT_NEAR(d.fill, 5.0 / 6.0, 1e-3);
+  ASSERT_EQ(d.shape.type, ShapeType::kCompound);
+  EXPECT_GE(d.hulls, 2);
+  double volume = 0.0;
+  for (const auto& c : *d.shape.children) volume += ComputeMassProperties(*c.shape.mesh).volume_m3;
+  EXPECT_NEAR(volume, 0.005, 0.1 * 0.005);  // the pieces cover the U, not its notch
+  const auto box = std::make_shared<TriangleMesh>(Tessellate(Shape::Box(0.1, 0.2, 0.3)));
+  const DecompositionResult b = CollisionForMesh(box, "box");
+  EXPECT_EQ(b.shape.type, ShapeType::kMesh);
+  EXPECT_EQ(b.hulls, 1);
+}
+
+TEST(DecompositionTest, ABallDroppedIntoAUrdfLinksNotchFallsIntoIt) {
+  // With one hull the notch would be filled and the ball would stop on top at 0.21 m.
+  const auto dir = test::OutputDir("urdf_concave");
+  WriteObj(dir / "u.obj", UBlock());
+  std::ofstream(dir / "u.urdf") << R"(<robot name="bracket"><link name="u">
+    <inertial><mass value="2"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <visual><geometry><mesh filename="u.obj"/></geometry></visual>
+    <collision><geometry><mesh filename="u.obj"/></geometry></collision></link></robot>)";
+  auto model = std::make_shared<RobotModel>(LoadUrdf(dir / "u.urdf"));
+  ASSERT_EQ(model->links.at(0).collisions.at(0).shape.type, ShapeType::kCompound);
+  SceneDesc s;
+  s.name = "notch";
+  BodyDesc ball;
+  ball.name = "ball";
+  ball.shape = Shape::Sphere(0.01);
+  ball.mass_kg = 0.05;
+  ball.X_WB.translation() = Eigen::Vector3d(0.15, 0.0, 0.3);
+  s.bodies.push_back(ball);
+  RobotDesc r;
+  r.name = "bracket";
+  r.model = model;
+  s.robots.push_back(r);
+  World w(s);
+  w.Step(240);
+  const Eigen::Vector3d p = w.BodyPose(0).translation();
+  EXPECT_NEAR(p.z(), 0.11, 0.005) << "the ball rests at z = " << p.z();
+  EXPECT_NEAR(p.x(), 0.15, 0.02);
 }
 
 TEST(UrdfTest, BadFilesGiveErrorsNamingTheFile) {
