@@ -129,7 +129,9 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     successes += env->success() ? 1 : 0;
     cost_sum += env->cost();
     steps += env->steps();
-    episodes.push_back({{"index", i}, {"demo", demo}, {"success", env->success()}, {"cost", env->cost()}});
+    nlohmann::json episode{{"index", i}, {"demo", demo}, {"success", env->success()}, {"cost", env->cost()}};
+    episode.update(env->Info());
+    episodes.push_back(std::move(episode));
     if (!o.json) {
       std::fprintf(stderr, "\r%s expert: %lld / %lld environments, %d successes", o.task.c_str(),
                    static_cast<long long>(i - range.begin + 1), static_cast<long long>(range.end - range.begin),

@@ -8,6 +8,7 @@ add_library(pacstudio_core
   tasks/tabletop_setup.cpp
   tasks/grasp_task.cpp
   tasks/push_task.cpp
+  tasks/nav_task.cpp
   tasks/task_runner.cpp
   scene/geometry.cpp
   scene/camera.cpp

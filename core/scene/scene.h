@@ -40,6 +40,7 @@ struct BodyDesc {
   Shape shape;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // initial pose
   double mass_kg = 0.0;                                    // 0: static (fixed) body
+  bool kinematic = false;  // mass 0, moved by World::SetBodyPose (a mobile base), seen by overlap queries
   Eigen::Vector3f color = Eigen::Vector3f(0.7f, 0.7f, 0.7f);  // linear RGB in [0, 1]
   std::optional<double> lateral_friction;   // overrides WorldConfig's default
   std::optional<double> spinning_friction;  // overrides WorldConfig's default

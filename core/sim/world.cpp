@@ -211,7 +211,15 @@ World::World(const SceneDesc& scene) : scene_(scene), impl_(std::make_unique<Imp
     info.m_restitution = static_cast<btScalar>(wc.restitution);
     auto body = std::make_unique<btRigidBody>(info);
     if (mass > 0) body->setActivationState(DISABLE_DEACTIVATION);
-    w.addRigidBody(body.get());
+    if (b.kinematic) {
+      if (mass > 0) throw UsageError("body '" + b.name + "' is kinematic but has a mass");
+      body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+      body->setActivationState(DISABLE_DEACTIVATION);
+      // In the default group, so that overlap queries see the static bodies too.
+      w.addRigidBody(body.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    } else {
+      w.addRigidBody(body.get());
+    }
     bodies_.push_back(body.get());
     impl_->bodies.push_back(std::move(body));
   }
@@ -486,6 +494,36 @@ bool World::BodyTouchesLink(int body, int r, int link, double max_distance_m) co
     }
   }
   return false;
+}
+
+void World::SetBodyPose(int i, const Eigen::Isometry3d& X_WB) {
+  btRigidBody* b = bodies_.at(static_cast<std::size_t>(i));
+  if (!b->isKinematicObject()) throw std::logic_error("SetBodyPose: body " + std::to_string(i) + " is not kinematic");
+  b->setWorldTransform(ToBt(X_WB));
+  b->setInterpolationWorldTransform(b->getWorldTransform());
+  impl_->world.updateSingleAabb(b);
+}
+
+std::vector<int> World::Penetrations(int i, double min_depth_m) const {
+  struct Collector : btCollisionWorld::ContactResultCallback {
+    const btCollisionObject* self = nullptr;
+    double min_depth = 0.0;
+    std::vector<const btCollisionObject*> hits;
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                             const btCollisionObjectWrapper* b, int, int) override {
+      if (cp.getDistance() < -min_depth) hits.push_back(a->getCollisionObject() == self ? b->getCollisionObject() : a->getCollisionObject());
+      return 0;
+    }
+  } collector;
+  collector.self = bodies_.at(static_cast<std::size_t>(i));
+  collector.min_depth = min_depth_m;
+  impl_->world.contactTest(const_cast<btRigidBody*>(bodies_[static_cast<std::size_t>(i)]), collector);
+  std::vector<int> out;
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    if (static_cast<int>(k) == i) continue;
+    if (std::find(collector.hits.begin(), collector.hits.end(), bodies_[k]) != collector.hits.end()) out.push_back(static_cast<int>(k));
+  }
+  return out;
 }
 
 int World::NumContacts() const {

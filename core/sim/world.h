@@ -39,6 +39,11 @@ class World {
   std::vector<Eigen::Isometry3d> BodyPoses() const;
   void BodyPoses(std::vector<Eigen::Isometry3d>& out) const;  // Reuses out's storage.
   Eigen::Vector3d BodyLinearVelocity(int i) const;  // m/s
+  // Moves a kinematic body (BodyDesc::kinematic) to X_WB at once.
+  void SetBodyPose(int i, const Eigen::Isometry3d& X_WB);
+  // The bodies that body i overlaps by more than min_depth_m, now (a
+  // collision query; no step needed). Sorted, without i.
+  std::vector<int> Penetrations(int i, double min_depth_m = 1e-4) const;
   // Number of contact points in the last step's manifolds.
   int NumContacts() const;
   // Whether scene body `body` and link `link` of robot r touched in the last

@@ -12,6 +12,7 @@
 #include "core/robot/arm_controller.h"
 #include "core/sim/world.h"
 #include "core/tasks/mug.h"
+#include "core/tasks/nav_task.h"
 #include "core/tasks/push_task.h"
 #include "core/tasks/tabletop_setup.h"
 #include "core/util/assets.h"
@@ -242,7 +243,8 @@ Eigen::VectorXd GraspTask::ExpertAction(Environment& env, int demo) const {
 
 std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& options) {
   if (name == "grasp") return std::make_unique<GraspTask>(options);
-  if (!options.objects_dir.empty()) throw UsageError("--objects is for the grasp task");
+  if (name == "nav") return std::make_unique<NavTask>(options);
+  if (!options.objects_dir.empty()) throw UsageError("--objects is for the grasp and nav tasks");
   if (name == "push-easy") return std::make_unique<PushTask>(false);
   if (name == "push-hard") return std::make_unique<PushTask>(true);
   std::string known;
@@ -250,6 +252,6 @@ std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& optio
   throw UsageError("unknown task '" + name + "' (tasks: " + known + ")");
 }
 
-std::vector<std::string> TaskNames() { return {"grasp", "push-easy", "push-hard"}; }
+std::vector<std::string> TaskNames() { return {"grasp", "push-easy", "push-hard", "nav"}; }
 
 }  // namespace pac

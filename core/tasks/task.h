@@ -30,6 +30,7 @@ struct EnvSpec {
 
 struct Observation {
   DepthImage depth;       // metres, the task camera's
+  RgbImage rgb;           // the task camera's colour image, where the task observes it (nav)
   Eigen::VectorXd state;  // task-specific low-dimensional state (e.g. the end effector's x, y)
 };
 
@@ -52,6 +53,8 @@ class Environment {
   virtual std::int64_t steps() const = 0;
   // How the observation is drawn (e.g. which bodies are out of view).
   virtual RenderOptions ObservationRenderOptions() const { return {}; }
+  // Task-specific facts about the episode for result files (nav: the routes).
+  virtual nlohmann::json Info() const { return nlohmann::json::object(); }
   // Called after every physics step inside Act (the studio uses it to watch
   // an episode live, pace it and pause it). It may throw to abandon the episode.
   void SetStepObserver(std::function<void()> observer) { step_observer_ = std::move(observer); }
@@ -82,8 +85,9 @@ class Task {
 
 // Task options that come from the command line.
 struct TaskOptions {
-  std::string objects_dir;   // grasp: mesh files to use instead of procedural mugs
-  double object_scale = 1.0; // grasp: scale applied to them (e.g. 0.001 for millimetres)
+  std::string objects_dir;   // grasp: mesh files instead of procedural mugs; nav: furniture meshes
+  double object_scale = 1.0; // scale applied to them (e.g. 0.001 for millimetres)
+  std::string config_file;   // nav: a room JSON instead of assets/tasks/nav_room.json
 };
 
 // "grasp" (more to come); throws UsageError listing the tasks.
