@@ -106,8 +106,26 @@ nlohmann::json BenchRollout(const std::string& task_name, int rollouts) {
     cpu.push_back(CpuSeconds() - c0);
     wall.push_back(std::chrono::duration<double>(Clock::now() - w0).count());
   }
-  return {{"task", task_name}, {"rollouts", rollouts}, {"median_core_seconds", Median(cpu)},
-          {"median_wall_seconds", Median(wall)}, {"physics_steps_per_rollout", static_cast<double>(steps) / rollouts}};
+  nlohmann::json out{{"task", task_name}, {"rollouts", rollouts}, {"median_core_seconds", Median(cpu)},
+                     {"median_wall_seconds", Median(wall)}, {"physics_steps_per_rollout", static_cast<double>(steps) / rollouts}};
+  if (task_name == "nav") {
+    // The figure: a whole 100-step episode with RGB-D every step (the
+    // expert needs about 40): build, then observe and turn in place 100 times.
+    std::vector<double> cpu100;
+    for (int i = 0; i < rollouts; ++i) {
+      const double c0 = CpuSeconds();
+      auto env = task->Make(task->Sample(0, i), &renderer);
+      Eigen::VectorXd turn = Eigen::VectorXd::Zero(4);
+      turn[2] = 1.0;
+      for (int k = 0; k < 100 && !env->done(); ++k) {
+        env->Observe();
+        env->Act(turn);
+      }
+      cpu100.push_back(CpuSeconds() - c0);
+    }
+    out["median_core_seconds_100_steps"] = Median(cpu100);
+  }
+  return out;
 }
 
 }  // namespace

@@ -13,10 +13,7 @@ namespace pac {
 int RunExportVerb(const ExportVerbOptions& o) {
   if (o.task != "grasp") throw UsageError("export-object: task '" + o.task + "' has no objects to export (grasp)");
   if (o.env < 0) throw UsageError("--env must be a non-negative environment index");
-  TaskOptions options;
-  options.objects_dir = o.objects;
-  options.object_scale = o.object_scale;
-  const auto task = MakeTask(o.task, options);
+  const auto task = MakeTask(o.task, o.task_options);
   EnsureWritableDir(o.out_dir);
   const EnvSpec spec = task->Sample(o.seed, o.env);
   double mass = 0.0;

@@ -30,6 +30,13 @@ int UsageFailure(const std::string& message) {
 
 }  // namespace
 
+// The options every verb that builds a task takes.
+void AddTaskOptions(CLI::App* cmd, pac::TaskOptions& t) {
+  cmd->add_option("--objects", t.objects_dir, "grasp: mesh files to grasp instead of procedural mugs; nav: furniture meshes");
+  cmd->add_option("--object-scale", t.object_scale, "scale for those meshes (0.001 for millimetres)");
+  cmd->add_option("--task-config", t.config_file, "nav: a room JSON instead of assets/tasks/nav_room.json");
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"pacstudio: imitation learning with PAC-Bayes guarantees", "pacstudio"};
   app.set_help_all_flag("--help-all", "all verbs' options");
@@ -46,11 +53,12 @@ int main(int argc, char** argv) {
   gui->add_option("--frames", studio.frames, "quit after this many frames (tests)")->check(CLI::Range(1, 100000000));
   gui->add_option("--screenshot", studio.screenshot, "save the whole window to this PNG before quitting");
   gui->add_flag("--paused", studio.start_paused, "start with the simulation paused");
-  gui->add_option("--task", studio.task, "open a task (grasp) instead of a scene");
+  gui->add_option("--task", studio.task, "open a task (grasp, push-easy, push-hard, nav) instead of a scene");
   gui->add_option("--seed", studio.seed, "task mode: environment stream");
   gui->add_option("--env", studio.env, "task mode: environment index")->check(CLI::Range(0, 1000000000));
   gui->add_option("--run-expert", studio.run_expert_demo, "task mode: start the expert's demo K at once (tests)")
       ->check(CLI::Range(0, 100));
+  AddTaskOptions(gui, studio.task_options);
 
   pac::RenderVerbOptions render;
   auto* render_cmd = app.add_subcommand("render", "render a scene's camera headless");
@@ -60,9 +68,10 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--steps", render.steps, "physics steps before rendering")->check(CLI::Range(0, 100000000));
   render_cmd->add_option("--width", render.width, "override the camera's width")->check(CLI::Range(1, 16384));
   render_cmd->add_option("--height", render.height, "override the camera's height")->check(CLI::Range(1, 16384));
-  render_cmd->add_option("--task", render.task, "render this task's observation instead (grasp)");
+  render_cmd->add_option("--task", render.task, "render this task's observation instead (grasp, push-easy, push-hard, nav)");
   render_cmd->add_option("--env", render.env, "the task's environment index")->check(CLI::Range(0, 1000000000));
   render_cmd->add_option("--seed", render.seed, "the task's environment stream");
+  AddTaskOptions(render_cmd, render.task_options);
 
   pac::BenchVerbOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
@@ -79,13 +88,12 @@ int main(int argc, char** argv) {
 
   pac::RolloutVerbOptions rollout;
   auto* rollout_cmd = app.add_subcommand("rollout", "run a policy on environments A..B-1 and report success and cost");
-  rollout_cmd->add_option("--task", rollout.task, "grasp, push-easy, push-hard")->capture_default_str();
+  rollout_cmd->add_option("--task", rollout.task, "grasp, push-easy, push-hard, nav")->capture_default_str();
   rollout_cmd->add_option("--policy", rollout.policy, "expert")->capture_default_str();
   rollout_cmd->add_option("--envs", rollout.envs, "environment indices A:B (A included, B not)")->capture_default_str();
   rollout_cmd->add_option("--seed", rollout.seed, "environment stream")->capture_default_str();
   rollout_cmd->add_flag("--json", rollout.json, "print one JSON object");
-  rollout_cmd->add_option("--objects", rollout.objects, "grasp: a folder of mesh files to use instead of procedural mugs");
-  rollout_cmd->add_option("--object-scale", rollout.object_scale, "grasp: scale for those meshes (0.001 for mm)");
+  AddTaskOptions(rollout_cmd, rollout.task_options);
   rollout_cmd->add_option("--video", rollout.video, "write the episodes, one after another, to this MP4 (30 fps, 640 x 480)");
 
   pac::ExportVerbOptions export_object;
@@ -94,8 +102,8 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--env", export_object.env, "environment index")->capture_default_str();
   export_cmd->add_option("--seed", export_object.seed, "environment stream")->capture_default_str();
   export_cmd->add_option("--out", export_object.out_dir, "output folder (created if missing)")->required();
-  export_cmd->add_option("--objects", export_object.objects, "a folder of mesh files to use instead of procedural mugs");
-  export_cmd->add_option("--object-scale", export_object.object_scale, "scale for those meshes (0.001 for mm)");
+  export_cmd->add_option("--objects", export_object.task_options.objects_dir, "a folder of mesh files to use instead of procedural mugs");
+  export_cmd->add_option("--object-scale", export_object.task_options.object_scale, "scale for those meshes (0.001 for mm)");
 
   app.require_subcommand(0, 1);
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/verbs.h"
+#include "core/tasks/nav_task.h"
 #include "core/tasks/task.h"
 #include "core/util/error.h"
 #include "core/render/renderer.h"
@@ -19,7 +20,7 @@ namespace {
 
 // A task's observation of environment `env`, as the policy would see it.
 int RenderTaskObservation(const RenderVerbOptions& o) {
-  const auto task = MakeTask(o.task);
+  const auto task = MakeTask(o.task, o.task_options);
   if (o.env < 0) throw UsageError("--env must be a non-negative environment index");
   EnsureWritableDir(o.out_dir);
   EglContext context;
@@ -28,8 +29,13 @@ int RenderTaskObservation(const RenderVerbOptions& o) {
   const EnvSpec spec = task->Sample(o.seed, o.env);
   auto env = task->Make(spec, &renderer);
   env->RenderObservation(images);
-  const Camera& camera = env->scene().GetCamera(kTaskCamera);
+  const Camera camera = env->TaskCamera();
   WriteCameraImages(o.out_dir, images, camera, env->scene());
+  // Tasks with a map (nav) also write it from above, with the expert's routes.
+  if (auto* nav = dynamic_cast<NavEnvironment*>(env.get())) nav->Route(0);
+  RgbImage map;
+  const bool has_map = env->DrawMap(map);
+  if (has_map) WritePng(std::filesystem::path(o.out_dir) / "map.png", map);
   std::ofstream(std::filesystem::path(o.out_dir) / "env.json") << nlohmann::json{{"task", spec.task}, {"seed", spec.seed},
                                                                                 {"index", spec.index}, {"params", spec.params}}
                                                                       .dump(2)
@@ -41,6 +47,7 @@ int RenderTaskObservation(const RenderVerbOptions& o) {
   for (const char* f : {"rgb.png", "depth.tiff", "depth_mm.png", "mask.png", "camera.json", "env.json"}) {
     std::printf("  %s\n", (dir / f).c_str());
   }
+  if (has_map) std::printf("  %s\n", (dir / "map.png").c_str());
   return 0;
 }
 

@@ -19,30 +19,35 @@ double CpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// The video's view: the workspace from the front left, as the studio opens.
-Camera VideoCamera() {
+// The video's view: the arm's workspace from the front left, or the nav room
+// from high above its right wall.
+Camera VideoCamera(const std::string& task) {
   Camera c;
   c.width = 640;
   c.height = 480;
   c.fov_y_rad = 50.0 * 3.14159265358979 / 180.0;
   c.near_m = 0.05;
-  c.far_m = 10.0;
-  c.X_WC = LookAt(Eigen::Vector3d(1.55, -1.25, 1.05), Eigen::Vector3d(0.35, 0.0, 0.25), Eigen::Vector3d::UnitZ());
+  c.far_m = 20.0;
+  if (task == "nav") {
+    c.X_WC = LookAt(Eigen::Vector3d(-2.15, -4.2, 6.8), Eigen::Vector3d(-2.15, 0.25, 0.0), Eigen::Vector3d::UnitZ());
+  } else {
+    c.X_WC = LookAt(Eigen::Vector3d(1.55, -1.25, 1.05), Eigen::Vector3d(0.35, 0.0, 0.25), Eigen::Vector3d::UnitZ());
+  }
   return c;
 }
 
 // Frames of episodes at 30 fps of simulated time, captioned with the episode.
 class EpisodeVideo {
  public:
-  EpisodeVideo(const std::string& file, Renderer& renderer)
-      : renderer_(renderer), camera_(VideoCamera()), writer_(file, camera_.width, camera_.height, kFps) {}
+  EpisodeVideo(const std::string& file, const std::string& task, Renderer& renderer)
+      : renderer_(renderer), camera_(VideoCamera(task)), writer_(file, camera_.width, camera_.height, kFps) {}
 
+  // Frames at 30 per second of the episode's own clock (physics time, or 0.25 s per nav primitive).
   void Attach(Environment& env, const std::string& caption) {
     caption_ = caption;
-    steps_ = 0;
+    next_frame_s_ = env.time_s() + 1.0 / kFps;
     env.SetStepObserver([this, &env] {
-      const double dt = env.world().scene().world.time_step_s;
-      if (steps_++ % std::max(1, static_cast<int>(std::lround(1.0 / (kFps * dt)))) == 0) Frame(env, caption_);
+      for (; env.time_s() >= next_frame_s_ - 1e-9; next_frame_s_ += 1.0 / kFps) Frame(env, caption_);
     });
     Frame(env, caption_);
   }
@@ -73,7 +78,7 @@ class EpisodeVideo {
   RgbImage frame_;
   std::vector<Eigen::Isometry3d> poses_;
   std::string caption_;
-  long steps_ = 0;
+  double next_frame_s_ = 0.0;
 };
 
 }  // namespace
@@ -100,15 +105,12 @@ EnvRange ParseEnvRange(const std::string& text) {
 
 int RunRolloutVerb(const RolloutVerbOptions& o) {
   if (o.policy != "expert") throw UsageError("unknown policy '" + o.policy + "' (expert)");
-  TaskOptions options;
-  options.objects_dir = o.objects;
-  options.object_scale = o.object_scale;
-  const auto task = MakeTask(o.task, options);
+  const auto task = MakeTask(o.task, o.task_options);
   const EnvRange range = ParseEnvRange(o.envs);
   EglContext context;
   Renderer renderer;
   std::unique_ptr<EpisodeVideo> video;
-  if (!o.video.empty()) video = std::make_unique<EpisodeVideo>(o.video, renderer);
+  if (!o.video.empty()) video = std::make_unique<EpisodeVideo>(o.video, o.task, renderer);
 
   int successes = 0;
   double cost_sum = 0.0;

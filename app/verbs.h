@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/render/gl_context.h"
+#include "core/tasks/task.h"
 
 namespace pac {
 
@@ -20,6 +21,7 @@ struct RenderVerbOptions {
   std::string task;                  // non-empty: render this task's observation instead of a scene
   std::int64_t env = 0;
   std::uint64_t seed = 0;
+  TaskOptions task_options;          // --objects, --object-scale, --task-config
 };
 int RunRenderVerb(const RenderVerbOptions& options);
 
@@ -50,8 +52,7 @@ struct RolloutVerbOptions {
   std::string envs = "0:10";
   std::uint64_t seed = 0;
   bool json = false;
-  std::string objects;        // grasp: a folder of mesh files instead of procedural mugs
-  double object_scale = 1.0;
+  TaskOptions task_options;   // --objects, --object-scale, --task-config
   std::string video;          // an MP4 of every episode, from the studio's default view
 };
 int RunRolloutVerb(const RolloutVerbOptions& options);
@@ -61,8 +62,7 @@ struct ExportVerbOptions {
   std::int64_t env = 0;
   std::uint64_t seed = 0;
   std::string out_dir;
-  std::string objects;  // grasp: a folder of mesh files instead of procedural mugs
-  double object_scale = 1.0;
+  TaskOptions task_options;  // --objects, --object-scale
 };
 // Writes an environment's object as OBJ (drawn mesh and collision pieces) with its properties as JSON.
 int RunExportVerb(const ExportVerbOptions& options);

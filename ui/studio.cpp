@@ -101,6 +101,17 @@ void BeginPanel(const char* name, ImVec2 pos, ImVec2 size, ImGuiWindowFlags extr
 
 }  // namespace
 
+// Key presses and repeats as GLFW reports them, in order (GUI thread only):
+// ImGui sees only the key state at each frame and misses taps between frames.
+std::vector<int>& PressedKeys() {
+  static std::vector<int> keys;
+  return keys;
+}
+
+void QueueKey(GLFWwindow* /*window*/, int key, int /*scancode*/, int action, int /*mods*/) {
+  if (action == GLFW_PRESS || action == GLFW_REPEAT) PressedKeys().push_back(key);
+}
+
 // The studio's state and panels. GUI thread only; the simulation runs on
 // SimRunner's thread and is read through snapshots and driven by intents.
 class Studio {
@@ -113,7 +124,9 @@ class Studio {
       SetScene(sim_->scene());
     } else {
       tasks_ = TaskNames();
-      task_runner_ = std::make_unique<TaskRunner>(MakeTask(options.task), options.seed, options.env);
+      task_options_ = options.task_options;
+      first_task_ = options.task;
+      task_runner_ = std::make_unique<TaskRunner>(MakeTask(options.task, task_options_), options.seed, options.env);
       task_runner_->Sync(task_snap_);
       SetScene(*task_snap_.scene);
       scene_version_ = task_snap_.scene_version;
@@ -127,6 +140,7 @@ class Studio {
     }
     orbit_.target = task_camera_.X_WC.translation();
     orbit_.target.z() = 0.0;
+    if (task_runner_ && task_snap_.has_map) RoomView();
     home_ = orbit_;
     LogInfo("studio: scene '" + scene_.name + "' with " + std::to_string(scene_.bodies.size()) + " bodies; " +
             gl_description_);
@@ -158,6 +172,44 @@ class Studio {
   bool quit_requested() const { return quit_; }
 
  private:
+  enum class ViewMode { kFree, kFollow, kTop };
+
+  // The whole room from above at an angle (nav).
+  void RoomView() {
+    orbit_.target = Eigen::Vector3d(-2.2, 0.25, 0.0);
+    orbit_.distance_m = 8.5;
+    orbit_.pitch_rad = 0.95;
+    orbit_.yaw_rad = -1.2;
+  }
+
+  // The command line's task options, for the task they were given with
+  // (another task in the selector gets its defaults: --objects holds mugs or furniture, not both).
+  TaskOptions OptionsFor(const std::string& name) const { return name == first_task_ ? task_options_ : TaskOptions{}; }
+
+  int RobotBody() const {
+    for (std::size_t i = 0; i < scene_.bodies.size(); ++i) {
+      if (scene_.bodies[i].kinematic) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  // Arrow keys drive a task's primitives (nav): forward, backward, turn left,
+  // right. Every press and repeat counts, even a tap shorter than a frame.
+  void DriveKeys() {
+    std::vector<int> pressed;
+    pressed.swap(PressedKeys());
+    if (!task_runner_ || !task_snap_.has_map || task_snap_.busy) return;
+    for (const int key : pressed) {
+      const int primitive = key == GLFW_KEY_UP ? 0 : key == GLFW_KEY_DOWN ? 1 : key == GLFW_KEY_LEFT ? 2 : key == GLFW_KEY_RIGHT ? 3 : -1;
+      if (primitive < 0) continue;
+      TaskIntent in;
+      in.type = TaskIntent::Type::kAct;
+      in.action = Eigen::VectorXd::Zero(4);
+      in.action[primitive] = 1.0;
+      task_runner_->Post(in);
+    }
+  }
+
   void SetScene(const SceneDesc& scene) {
     scene_ = scene;
     visual_bodies_ = SceneVisualBodies(scene_);
@@ -183,12 +235,19 @@ class Studio {
   // Keys are GLFW key codes (ImGui 1.86's user key indices); none arrive offscreen.
   void Shortcuts() {
     const ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput) return;
+    if (io.WantTextInput) {
+      PressedKeys().clear();  // typed into a field, not meant for the robot
+      return;
+    }
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) PostPlay(!snap_.playing);
     if (sim_ && ImGui::IsKeyPressed(GLFW_KEY_PERIOD, true)) sim_->Post({SimIntent::Type::kStep, 1.0});
     if (sim_ && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Backspace), false)) {
       sim_->Post({SimIntent::Type::kReset, 0.0});
     }
+    if (task_runner_ && !task_snap_.busy && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Backspace), false)) {
+      task_runner_->Post({TaskIntent::Type::kResetEpisode});
+    }
+    DriveKeys();
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home), false)) orbit_ = home_;
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit_ = true;
   }
@@ -200,8 +259,16 @@ class Studio {
     if (ImGui::BeginCombo("##task", ("task: " + current).c_str())) {
       for (const auto& name : tasks_) {
         if (ImGui::Selectable(name.c_str(), name == current) && name != current) {
-          task_runner_ = std::make_unique<TaskRunner>(MakeTask(name), static_cast<std::uint64_t>(seed_), env_index_);
+          task_runner_ = std::make_unique<TaskRunner>(MakeTask(name, OptionsFor(name)), static_cast<std::uint64_t>(seed_), env_index_);
           scene_version_ = 0;  // a new runner counts its scenes from 1 again: upload its bodies next frame
+          task_runner_->Sync(task_snap_);
+          if (task_snap_.has_map) {
+            RoomView();
+          } else {
+            orbit_ = OrbitCamera{};
+            view_mode_ = ViewMode::kFree;
+          }
+          home_ = orbit_;
         }
       }
       ImGui::EndCombo();
@@ -237,7 +304,21 @@ class Studio {
       in.demo = demo_;
       task_runner_->Post(in);
     }
+    if (ImGui::Button("Reset episode", ImVec2(-1, 0))) task_runner_->Post({TaskIntent::Type::kResetEpisode});
     if (busy) ImGui::EndDisabled();
+    if (task_snap_.has_map) {
+      ImGui::TextUnformatted("view");
+      ImGui::SameLine();
+      int mode = static_cast<int>(view_mode_);
+      ImGui::RadioButton("free", &mode, 0);
+      ImGui::SameLine();
+      ImGui::RadioButton("follow", &mode, 1);
+      ImGui::SameLine();
+      ImGui::RadioButton("top", &mode, 2);
+      view_mode_ = static_cast<ViewMode>(mode);
+      ImGui::Text("step %lld of the episode", static_cast<long long>(task_snap_.episode_steps));
+      ImGui::TextDisabled("arrows drive, Backspace resets");
+    }
     if (busy) {
       ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "expert running (demo %d)...", task_snap_.demo);
     } else if (task_snap_.done) {
@@ -343,8 +424,22 @@ class Studio {
     }
     if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f) orbit_.Zoom(io.MouseWheel);
 
+    const int robot = RobotBody();
+    if (view_mode_ == ViewMode::kFollow && robot >= 0 && static_cast<std::size_t>(robot) < snap_.poses.size()) {
+      // Behind and above the robot, looking where it looks.
+      const Eigen::Isometry3d& X = snap_.poses[static_cast<std::size_t>(robot)];
+      orbit_.target = X.translation() + Eigen::Vector3d(0, 0, 0.5);
+      orbit_.yaw_rad = std::atan2(X.linear()(1, 0), X.linear()(0, 0)) + 3.14159265358979;
+      orbit_.pitch_rad = 0.45;
+      orbit_.distance_m = 3.0;
+    } else if (view_mode_ == ViewMode::kTop) {
+      RoomView();
+      orbit_.pitch_rad = 1.5;
+      orbit_.yaw_rad = -1.5707963;
+      orbit_.distance_m = 9.5;
+    }
     RenderOptions opts;
-    opts.draw_grid = true;
+    opts.draw_grid = !task_snap_.has_map;
     opts.grid_z_m = scene_.grid_z_m;
     renderer_.Render(orbit_.ToCamera(w, h), snap_.poses, opts, viewport_target_);
     ImDrawList* draw = ImGui::GetWindowDrawList();
@@ -362,6 +457,7 @@ class Studio {
   void CameraPanel(const Layout& l) {
     BeginPanel("Camera", l.cam_pos, l.cam_size);
     // What the network sees: the task camera's images from this snapshot.
+    if (task_runner_) task_camera_ = task_snap_.task_camera;
     RenderCameraImages(renderer_, task_target_, task_camera_, snap_.poses, task_images_,
                        task_runner_ ? task_snap_.observation_options : RenderOptions{});
     depth_min_ = depth_max_ = 0.0;
@@ -370,16 +466,23 @@ class Studio {
 
     ImGui::Text("task camera %d x %d, fov %.0f deg", task_camera_.width, task_camera_.height,
                 task_camera_.fov_y_rad * 180.0 / 3.14159265358979);
+    const bool map = task_runner_ && task_snap_.has_map;
     const float avail_w = ImGui::GetContentRegionAvail().x;
     const float avail_h = ImGui::GetContentRegionAvail().y - 4.0f * ImGui::GetTextLineHeightWithSpacing();
-    const float side = std::max(32.0f, std::min(avail_w, 0.5f * avail_h));
+    // With a map (nav), RGB and depth sit side by side above it.
+    const float side = map ? 0.5f * avail_w - 4.0f : std::max(32.0f, std::min(avail_w, 0.5f * avail_h));
     const float scale_y = side / static_cast<float>(task_camera_.height);
     const ImVec2 size(static_cast<float>(task_camera_.width) * scale_y, side);
-    ImGui::TextUnformatted("RGB");
+    ImGui::TextUnformatted(map ? "RGB | depth" : "RGB");
     ImGui::Image(ToImTexture(task_target_.color_texture()), size, ImVec2(0, 1), ImVec2(1, 0));
-    ImGui::Text("Depth %.3f m (bright) to %.3f m (dark)", depth_min_, depth_max_);
+    if (map) {
+      ImGui::SameLine();
+    } else {
+      ImGui::Text("Depth %.3f m (bright) to %.3f m (dark)", depth_min_, depth_max_);
+    }
     const ImVec2 depth_origin = ImGui::GetCursorScreenPos();
     ImGui::Image(ToImTexture(depth_texture_.id()), size);
+    if (map) ImGui::Text("Depth %.3f m (bright) to %.3f m (dark)", depth_min_, depth_max_);
     if (ImGui::IsItemHovered()) {
       const ImVec2 m = ImGui::GetIO().MousePos;
       const int u = std::clamp(static_cast<int>((m.x - depth_origin.x) / scale_y), 0, task_camera_.width - 1);
@@ -394,6 +497,20 @@ class Studio {
       ImGui::Text("pixel (%d, %d): %.4f m, %s", hover_u_, hover_v_, d, body);
     } else {
       ImGui::TextDisabled("hover the depth image for values");
+    }
+    if (map) {
+      // The room from above: obstacles, the expert's margin, the target, the trajectory.
+      map_rgba_.Resize(task_snap_.map.width, task_snap_.map.height);
+      for (std::size_t i = 0; i < task_snap_.map.data.size() / 3; ++i) {
+        for (int k = 0; k < 3; ++k) map_rgba_.data[4 * i + static_cast<std::size_t>(k)] = task_snap_.map.data[3 * i + static_cast<std::size_t>(k)];
+        map_rgba_.data[4 * i + 3] = 255;
+      }
+      map_texture_.Upload(map_rgba_);
+      ImGui::Separator();
+      ImGui::TextUnformatted("Map (from above, +x right)");
+      const float mw = ImGui::GetContentRegionAvail().x;
+      const float mh = mw * static_cast<float>(map_rgba_.height) / static_cast<float>(std::max(1, map_rgba_.width));
+      ImGui::Image(ToImTexture(map_texture_.id()), ImVec2(mw, mh));
     }
     ImGui::End();
   }
@@ -447,6 +564,11 @@ class Studio {
   CameraImages task_images_;
   RgbaImage depth_rgba_;
   GlTexture depth_texture_;
+  RgbaImage map_rgba_;
+  GlTexture map_texture_;
+  ViewMode view_mode_ = ViewMode::kFree;
+  TaskOptions task_options_;
+  std::string first_task_;
   double depth_min_ = 0.0, depth_max_ = 0.0;
   int hover_u_ = -1, hover_v_ = -1;
   OrbitCamera orbit_, home_;
@@ -479,6 +601,7 @@ int RunWindowed(const StudioOptions& o) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   SetupImGuiStyle();
+  glfwSetKeyCallback(window.get(), QueueKey);  // ImGui's callback (installed next) calls it too
   ImGui_ImplGlfw_InitForOpenGL(window.get(), true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   int frame = 0;

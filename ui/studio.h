@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/render/gl_context.h"
+#include "core/tasks/task.h"
 
 namespace pac {
 
@@ -19,6 +20,7 @@ struct StudioOptions {
   std::uint64_t seed = 0;    // task mode: the environment stream
   std::int64_t env = 0;      // task mode: the environment index
   int run_expert_demo = -1;  // task mode: >= 0 starts this expert demo at once
+  TaskOptions task_options;  // task mode: --objects, --object-scale, --task-config
   GraphicsMode gfx = GraphicsMode::kWindow;
 };
 

@@ -325,6 +325,7 @@ NavEnvironment::NavEnvironment(const NavRoom& room, EnvSpec spec, Renderer* rend
     if (f.contains("file")) {
       const ImportedFurniture imp = ImportFurniture(f.at("file").get<std::string>(), f.at("scale").get<double>());
       b.shape = Shape::Mesh(imp.mesh, f.at("file").get<std::string>());  // static: its exact triangles collide
+      map_shapes_[scene_.bodies.size()] = imp.collision;                  // its convex pieces on the map
       b.visuals.push_back({Shape::Mesh(imp.mesh), Eigen::Isometry3d::Identity(), Eigen::Vector3f(0.55f, 0.42f, 0.30f)});
     } else {
       const auto pieces = FurniturePieces(f);
@@ -478,9 +479,8 @@ OccupancyGrid NavEnvironment::Map(double inflation_m, double resolution_m) const
   for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
     if (!obstacle_[b]) continue;
     const BodyDesc& body = scene_.bodies[b];
-    if (body.shape.type == ShapeType::kMesh) {
-      // Imported furniture: the footprints of its convex pieces.
-      Footprints(CollisionForMesh(body.shape.mesh, body.shape.mesh_source).shape, body.X_WB, room_.robot_height, polys);
+    if (const auto it = map_shapes_.find(b); it != map_shapes_.end()) {
+      Footprints(it->second, body.X_WB, room_.robot_height, polys);  // imported furniture: its convex pieces
     } else {
       Footprints(body.shape, body.X_WB, room_.robot_height, polys);
     }
@@ -507,6 +507,72 @@ OccupancyGrid NavEnvironment::Map(double inflation_m, double resolution_m) const
     }
   }
   return g;
+}
+
+namespace {
+constexpr double kMapPxPerM = 50.0;
+
+void Dot(RgbImage& img, double px, double py, double r, const Eigen::Vector3i& c) {
+  for (int v = std::max(0, static_cast<int>(py - r)); v <= std::min(img.height - 1, static_cast<int>(py + r)); ++v) {
+    for (int u = std::max(0, static_cast<int>(px - r)); u <= std::min(img.width - 1, static_cast<int>(px + r)); ++u) {
+      if ((u - px) * (u - px) + (v - py) * (v - py) <= r * r) {
+        for (int k = 0; k < 3; ++k) img.at(u, v, k) = static_cast<std::uint8_t>(c[k]);
+      }
+    }
+  }
+}
+}  // namespace
+
+bool NavEnvironment::DrawMap(RgbImage& out) const {
+  const double res = 1.0 / kMapPxPerM;
+  if (!map_obstacles_) {
+    map_obstacles_ = std::make_unique<OccupancyGrid>(Map(0.0, res));
+    map_margin_ = std::make_unique<OccupancyGrid>(Map(room_.robot_radius + kPlanMargin_m, res));
+  }
+  const OccupancyGrid& g = *map_obstacles_;
+  out.Resize(g.nx, g.ny);
+  // Image row 0 is the room's +y edge, column 0 its -x edge: x right, y up.
+  for (int iy = 0; iy < g.ny; ++iy) {
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const Eigen::Vector2d c = g.Centre(ix, iy);
+      Eigen::Vector3i col(235, 232, 224);
+      if (room_.InTarget(c.x(), c.y())) col = Eigen::Vector3i(240, 170, 160);
+      if (map_margin_->Occupied(ix, iy)) col = Eigen::Vector3i(200, 198, 192);
+      if (g.Occupied(ix, iy)) col = Eigen::Vector3i(70, 62, 56);
+      for (int k = 0; k < 3; ++k) out.at(ix, g.ny - 1 - iy, k) = static_cast<std::uint8_t>(col[k]);
+    }
+  }
+  // The expert's two routes, once planned: left green, right orange.
+  if (planned_) {
+    DrawPath(out, routes_[0], Eigen::Vector3i(40, 160, 70));
+    DrawPath(out, routes_[1], Eigen::Vector3i(220, 130, 20));
+  }
+  std::vector<Eigen::Vector2d> driven;
+  for (const auto& p : trajectory_) driven.emplace_back(p.x, p.y);
+  DrawPath(out, driven, Eigen::Vector3i(30, 90, 200));
+  const auto px = [&](double x) { return (x - g.x0) / res; };
+  const auto py = [&](double y) { return g.ny - 1 - (y - g.y0) / res; };
+  // The robot: its disc and a heading tick.
+  const Eigen::Vector3i robot_col = collided_ ? Eigen::Vector3i(220, 40, 30) : Eigen::Vector3i(30, 90, 200);
+  for (double a = 0; a < 2 * kPi; a += 0.05) {
+    Dot(out, px(pose_.x + room_.robot_radius * std::cos(a)), py(pose_.y + room_.robot_radius * std::sin(a)), 1.0, robot_col);
+  }
+  for (double t = 0; t <= room_.robot_radius; t += 0.01) {
+    Dot(out, px(pose_.x + t * std::cos(pose_.yaw)), py(pose_.y + t * std::sin(pose_.yaw)), 1.0, robot_col);
+  }
+  return true;
+}
+
+void NavEnvironment::DrawPath(RgbImage& map, const std::vector<Eigen::Vector2d>& path, const Eigen::Vector3i& color) const {
+  const double res = 1.0 / kMapPxPerM;
+  const double x0 = room_.room[0] - 0.1, y0 = room_.room[2] - 0.1;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const double len = (path[k + 1] - path[k]).norm();
+    for (double t = 0; t <= len; t += 0.01) {
+      const Eigen::Vector2d p = path[k] + (len > 0 ? t / len : 0.0) * (path[k + 1] - path[k]);
+      Dot(map, (p.x() - x0) / res, map.height - 1 - (p.y() - y0) / res, 1.5, color);
+    }
+  }
 }
 
 void NavEnvironment::PlanRoutes() {
@@ -596,15 +662,37 @@ EnvSpec NavTask::Sample(std::uint64_t seed, std::int64_t index) const {
   spec.seed = seed;
   spec.index = index;
   const auto& fr = room_.furniture_range;
+  std::vector<Polygon> placed;
   for (const char* slot : {"table", "chair"}) {
     nlohmann::json f;
+    Shape shape;
     if (objects_.empty()) {
       f = std::string(slot) == "table" ? SampleTable(rng) : SampleChair(rng);
+      shape = Shape::Compound(FurniturePieces(f));
     } else {
       f = {{"file", objects_[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(objects_.size()) - 1))]},
            {"scale", options_.object_scale}};
+      shape = ImportFurniture(f["file"].get<std::string>(), options_.object_scale).collision;
     }
-    f["pose"] = {rng.Uniform(fr[0], fr[1]), rng.Uniform(fr[2], fr[3]), rng.Uniform(fr[4], fr[5])};
+    // The chair does not stand inside the table: up to 50 draws for a pose
+    // whose footprint's hull keeps 5 cm from the table's (then the last one).
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      f["pose"] = {rng.Uniform(fr[0], fr[1]), rng.Uniform(fr[2], fr[3]), rng.Uniform(fr[4], fr[5])};
+      std::vector<Polygon> fp;
+      Footprints(shape, Planar(f["pose"][0], f["pose"][1], f["pose"][2]), room_.robot_height, fp);
+      std::vector<Eigen::Vector2d> all;
+      for (const auto& p : fp) all.insert(all.end(), p.begin(), p.end());
+      const Polygon hull = ConvexHull2(all);
+      bool clear = true;
+      for (const auto& other : placed) {
+        for (const auto& v : hull) clear = clear && DistanceOutside(other, v) > 0.05;
+        for (const auto& v : other) clear = clear && DistanceOutside(hull, v) > 0.05;
+      }
+      if (clear || attempt == 49) {
+        placed.push_back(hull);
+        break;
+      }
+    }
     spec.params[slot] = f;
   }
   return spec;

@@ -7,6 +7,7 @@
 // base's centre inside the target region within 100 steps, never colliding.
 #include <array>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,13 @@ class NavEnvironment : public Environment {
   std::int64_t steps() const override { return steps_; }
   RenderOptions ObservationRenderOptions() const override;
   nlohmann::json Info() const override;
+  Camera TaskCamera() const override { return FrontCamera(); }
+  double time_s() const override { return 0.25 * static_cast<double>(steps_); }
+  // The room from above, 50 px per metre: obstacles dark, the inflated
+  // margin the expert keeps grey, the target region red, the expert's routes
+  // once planned (left green, right orange), the trajectory and the robot's
+  // disc blue.
+  bool DrawMap(RgbImage& out) const override;
 
   const NavRoom& room() const { return room_; }
   Pose2 pose() const { return pose_; }
@@ -114,7 +122,9 @@ class NavEnvironment : public Environment {
   // The room's obstacles (walls, fixed pieces, furniture) on a grid,
   // inflated by `inflation_m`.
   OccupancyGrid Map(double inflation_m, double resolution_m = 0.05) const;
-  // The expert's path for demo 0 or 1 (planned once), and whether each route exists.
+  // Draws a path (e.g. Route(demo)) onto a DrawMap image in `color`.
+  void DrawPath(RgbImage& map, const std::vector<Eigen::Vector2d>& path, const Eigen::Vector3i& color) const;
+  // The expert's path for demo 0 or 1 (both planned on the first call), and whether each route exists.
   const std::vector<Eigen::Vector2d>& Route(int demo);
   int routes_found();
   // Whether demo's route passes all the furniture on one side (not between pieces).
@@ -132,6 +142,7 @@ class NavEnvironment : public Environment {
   std::unique_ptr<World> world_;
   int robot_body_ = 0;
   std::vector<bool> obstacle_;  // per body
+  std::map<std::size_t, Shape> map_shapes_;  // bodies drawn on the map by other shapes (imported meshes: their hulls)
   Pose2 pose_;
   std::vector<Pose2> trajectory_;
   std::int64_t steps_ = 0;
@@ -145,6 +156,7 @@ class NavEnvironment : public Environment {
   std::array<bool, 2> route_found_{};
   std::array<bool, 2> route_around_all_{};  // passing every piece on the same side
   std::array<std::size_t, 2> progress_{};
+  mutable std::unique_ptr<OccupancyGrid> map_obstacles_, map_margin_;  // for DrawMap, built once
 };
 
 }  // namespace pac

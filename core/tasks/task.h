@@ -55,6 +55,13 @@ class Environment {
   virtual RenderOptions ObservationRenderOptions() const { return {}; }
   // Task-specific facts about the episode for result files (nav: the routes).
   virtual nlohmann::json Info() const { return nlohmann::json::object(); }
+  // The task camera now (nav: it rides on the robot).
+  virtual Camera TaskCamera() const { return scene().GetCamera(kTaskCamera); }
+  // The episode's clock: simulated seconds (nav: 0.25 s per primitive).
+  virtual double time_s() const;
+  // A top-down map of the environment with the episode's trajectory, where
+  // the task has one (nav); false otherwise.
+  virtual bool DrawMap(RgbImage& /*out*/) const { return false; }
   // Called after every physics step inside Act (the studio uses it to watch
   // an episode live, pace it and pause it). It may throw to abandon the episode.
   void SetStepObserver(std::function<void()> observer) { step_observer_ = std::move(observer); }

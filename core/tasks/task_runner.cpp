@@ -54,7 +54,7 @@ void TaskRunner::PublishLocked() {
   const World& w = env_->world();
   SimSnapshot& s = snapshot_.sim;
   ++s.version;
-  s.time_s = w.time_s();
+  s.time_s = env_->time_s();
   s.steps = w.steps();
   s.playing = playing_;
   s.target_real_time_factor = rtf_;
@@ -62,13 +62,29 @@ void TaskRunner::PublishLocked() {
   w.VisualPoses(s.poses);
   s.joint_positions.resize(static_cast<std::size_t>(w.num_robots()));
   for (int r = 0; r < w.num_robots(); ++r) s.joint_positions[static_cast<std::size_t>(r)] = w.JointPositions(r);
+  snapshot_.task_camera = env_->TaskCamera();
+  snapshot_.has_map = env_->DrawMap(snapshot_.map);
+  snapshot_.episode_steps = env_->steps();
+}
+
+void TaskRunner::FinishEpisodeLocked(const std::string& who) {
+  snapshot_.busy = false;
+  snapshot_.sim.physics_rate_hz = snapshot_.sim.real_time_factor = 0.0;
+  snapshot_.done = env_->done();
+  snapshot_.success = env_->success();
+  snapshot_.cost = env_->cost();
+  PublishLocked();
+  if (env_->done()) {
+    LogInfo(task_->name() + " " + who + ": " + (env_->success() ? "success" : "failure") + " (cost " +
+            std::to_string(env_->cost()) + ")");
+  }
 }
 
 // After every physics step of an episode: publish, honour pause, keep to real time.
 void TaskRunner::OnStep(std::stop_token& stop) {
   auto& anchor_wall = anchor_wall_;
   auto& anchor_sim = anchor_sim_;
-  const double t = env_->world().time_s();
+  const double t = env_->time_s();
   double rtf = 1.0;
   {
     std::unique_lock lock(mu_);
@@ -144,6 +160,24 @@ void TaskRunner::Run(std::stop_token stop) {
         case TaskIntent::Type::kPlay: playing_ = true; continue;
         case TaskIntent::Type::kPause: playing_ = false; continue;
         case TaskIntent::Type::kSetRealTimeFactor: rtf_ = std::clamp(intent.value, 0.01, 100.0); continue;
+        case TaskIntent::Type::kResetEpisode:
+          env_->Reset();
+          snapshot_.done = snapshot_.success = false;
+          PublishLocked();
+          continue;
+        case TaskIntent::Type::kAct:
+          // One action by hand, at once (no pacing): the user is the clock.
+          if (env_->done()) {
+            LogInfo(task_->name() + ": the episode is over; reset it to drive again");
+            continue;
+          }
+          try {
+            env_->Act(intent.action);
+          } catch (const std::exception& e) {
+            LogError(task_->name() + ": " + e.what());
+          }
+          FinishEpisodeLocked("by hand");
+          continue;
         case TaskIntent::Type::kRunExpert:
           // A fresh episode of the same environment, then the expert, live.
           env_->Reset();
@@ -155,7 +189,7 @@ void TaskRunner::Run(std::stop_token stop) {
       }
     }
     anchor_wall_ = window_start_ = Clock::now();
-    anchor_sim_ = env_->world().time_s();
+    anchor_sim_ = env_->time_s();
     window_steps_ = 0;
     env_->SetStepObserver([this, &stop] { OnStep(stop); });
     try {
@@ -165,14 +199,7 @@ void TaskRunner::Run(std::stop_token stop) {
     }
     env_->SetStepObserver(nullptr);
     std::lock_guard lock(mu_);
-    snapshot_.busy = false;
-    snapshot_.sim.physics_rate_hz = snapshot_.sim.real_time_factor = 0.0;
-    snapshot_.done = true;
-    snapshot_.success = env_->success();
-    snapshot_.cost = env_->cost();
-    PublishLocked();
-    LogInfo(task_->name() + " expert, demo " + std::to_string(intent.demo) + ": " +
-            (env_->success() ? "success" : "failure") + " (cost " + std::to_string(env_->cost()) + ")");
+    FinishEpisodeLocked("expert, demo " + std::to_string(intent.demo));
   }
 }
 

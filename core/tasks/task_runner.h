@@ -17,12 +17,13 @@
 namespace pac {
 
 struct TaskIntent {
-  enum class Type { kSample, kRunExpert, kPlay, kPause, kSetRealTimeFactor };
+  enum class Type { kSample, kRunExpert, kPlay, kPause, kSetRealTimeFactor, kAct, kResetEpisode };
   Type type = Type::kSample;
   std::uint64_t seed = 0;   // kSample
   std::int64_t index = 0;   // kSample
   int demo = 0;             // kRunExpert
   double value = 1.0;       // kSetRealTimeFactor
+  Eigen::VectorXd action{};  // kAct: one action by hand (keyboard, later teleoperation)
 };
 
 struct TaskSnapshot {
@@ -30,6 +31,10 @@ struct TaskSnapshot {
   std::uint64_t scene_version = 0;            // changes when a new environment is built
   std::shared_ptr<const SceneDesc> scene;     // the environment's scene (what to draw)
   RenderOptions observation_options;          // how its task camera is drawn
+  Camera task_camera;                         // where the task camera is now
+  bool has_map = false;                       // the task draws a top-down map (nav)
+  RgbImage map;                               // with the episode's trajectory
+  std::int64_t episode_steps = 0;             // decisions (nav: primitives) or physics steps
   EnvSpec spec;
   bool busy = false;                          // the expert is running
   bool done = false, success = false;
@@ -56,6 +61,7 @@ class TaskRunner {
   void BuildLocked(std::uint64_t seed, std::int64_t index);
   void PublishLocked();
   void OnStep(std::stop_token& stop);
+  void FinishEpisodeLocked(const std::string& who);
 
   std::unique_ptr<Task> task_;
   std::unique_ptr<Environment> env_;       // runner thread only (built under mu_ before it starts)

@@ -96,5 +96,32 @@ TEST(StudioTest, TaskModeRunsTheGraspExpertLive) {
   EXPECT_GT(blue(cv::Rect(950, 40, 330, 270)), 20) << "no mug in the Camera panel";
 }
 
+TEST(StudioTest, NavModeShowsTheRobotsViewAndTheMapWithTheTrajectory) {
+  const auto dir = test::OutputDir("studio_nav");
+  const std::string shot = (dir / "studio.png").string();
+  // Environment 3's right-hand route takes 22 primitives, 5.5 s at 0.25 s each.
+  const auto r = test::RunPacstudio("gui --task nav --env 3 --run-expert 1 --frames 450 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("nav expert, demo 1: success"), std::string::npos) << r.err;
+  const cv::Mat img = cv::imread(shot, cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  auto count = [&](cv::Rect roi, auto pred) {
+    int n = 0;
+    for (int y = roi.y; y < roi.y + roi.height; ++y) {
+      for (int x = roi.x; x < roi.x + roi.width; ++x) n += pred(img.at<cv::Vec3b>(y, x)) ? 1 : 0;
+    }
+    return n;
+  };
+  // The map (lower right): the driven trajectory in blue (30, 90, 200) and the target region (240, 170, 160).
+  const cv::Rect map(950, 260, 330, 300);
+  EXPECT_GT(count(map, [](cv::Vec3b p) { return p[0] > 170 && p[1] < 120 && p[2] < 60; }), 150) << "no trajectory on the map";
+  EXPECT_GT(count(map, [](cv::Vec3b p) { return p[2] > 220 && p[1] > 150 && p[1] < 190 && p[0] > 140 && p[0] < 180; }), 1000)
+      << "no target region on the map";
+  // The red target box in the viewport, and in the robot's RGB image at the end of the route (it looks at it).
+  const auto red = [](cv::Vec3b p) { return p[2] > 90 && p[2] > 3 * p[1] && p[2] > 3 * p[0]; };
+  EXPECT_GT(count(cv::Rect(250, 20, 700, 590), red), 200) << "no red box in the viewport";
+  EXPECT_GT(count(cv::Rect(950, 60, 165, 165), red), 200) << "no red box in the robot's view";
+}
+
 }  // namespace
 }  // namespace pac
