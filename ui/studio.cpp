@@ -322,9 +322,9 @@ class Studio {
     if (busy) {
       ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "expert running (demo %d)...", task_snap_.demo);
     } else if (task_snap_.done) {
+      const std::string who = task_snap_.demo < 0 ? std::string("by hand") : "demo " + std::to_string(task_snap_.demo);
       ImGui::TextColored(task_snap_.success ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.45f, 0.4f, 1.0f),
-                         "demo %d: %s, cost %.3f", task_snap_.demo, task_snap_.success ? "success" : "failure",
-                         task_snap_.cost);
+                         "%s: %s, cost %.3f", who.c_str(), task_snap_.success ? "success" : "failure", task_snap_.cost);
     } else {
       ImGui::TextDisabled("environment %lld ready", static_cast<long long>(task_snap_.spec.index));
     }

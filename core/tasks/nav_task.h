@@ -135,7 +135,7 @@ class NavEnvironment : public Environment {
   bool Collides(const Pose2& p, std::string* with);
   void PlanRoutes();
 
-  const NavRoom& room_;
+  NavRoom room_;  // a copy: an environment may outlive its task
   EnvSpec spec_;
   Renderer* renderer_;
   SceneDesc scene_;

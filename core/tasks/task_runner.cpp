@@ -75,8 +75,9 @@ void TaskRunner::FinishEpisodeLocked(const std::string& who) {
   snapshot_.cost = env_->cost();
   PublishLocked();
   if (env_->done()) {
+    const nlohmann::json info = env_->Info();
     LogInfo(task_->name() + " " + who + ": " + (env_->success() ? "success" : "failure") + " (cost " +
-            std::to_string(env_->cost()) + ")");
+            std::to_string(env_->cost()) + ")" + (info.contains("collision_with") ? ", ran into " + info["collision_with"].get<std::string>() : ""));
   }
 }
 
@@ -171,6 +172,7 @@ void TaskRunner::Run(std::stop_token stop) {
             LogInfo(task_->name() + ": the episode is over; reset it to drive again");
             continue;
           }
+          snapshot_.demo = -1;  // by hand
           try {
             env_->Act(intent.action);
           } catch (const std::exception& e) {

@@ -39,7 +39,7 @@ struct TaskSnapshot {
   bool busy = false;                          // the expert is running
   bool done = false, success = false;
   double cost = 1.0;
-  int demo = 0;
+  int demo = 0;                               // -1: the last episode was driven by hand
   int demos_per_env = 1;
 };
 
