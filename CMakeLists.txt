@@ -24,6 +24,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+# HDF5's C library (serial) for the demonstration datasets.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 # HACD (approximate convex decomposition) ships with Bullet's extras, without a pkg-config file.
 find_path(HACD_INCLUDE_DIR hacdHACD.h PATH_SUFFIXES bullet/HACD REQUIRED)
 find_library(HACD_LIBRARY NAMES HACD REQUIRED)

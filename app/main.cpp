@@ -21,6 +21,8 @@ constexpr const char* kUsage =
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
     "  rollout --task T        run the scripted expert on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
     "  export-object --env I   write grasp environment I's mug as OBJ (drawn and collision) and JSON\n"
+    "  collect --task T --expert --envs A:B --out F.hdf5   expert demonstrations into a dataset\n"
+    "  dataset info|validate F.hdf5                          what a dataset holds; whether it is sound\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -105,6 +107,24 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--objects", export_object.task_options.objects_dir, "a folder of mesh files to use instead of procedural mugs");
   export_cmd->add_option("--object-scale", export_object.task_options.object_scale, "scale for those meshes (0.001 for mm)");
 
+  pac::CollectVerbOptions collect;
+  auto* collect_cmd = app.add_subcommand("collect", "record scripted expert demonstrations into an HDF5 dataset (robomimic layout)");
+  collect_cmd->add_option("--task", collect.task, "grasp, push-easy, push-hard, nav")->capture_default_str();
+  collect_cmd->add_flag("--expert", collect.expert, "the scripted expert demonstrates (required)");
+  collect_cmd->add_option("--envs", collect.envs, "environment indices A:B")->capture_default_str();
+  collect_cmd->add_option("--per-env", collect.per_env, "demos per environment (the expert's modes in turn)")->capture_default_str();
+  collect_cmd->add_option("--seed", collect.seed, "environment stream")->capture_default_str();
+  collect_cmd->add_option("--out", collect.out, "the dataset file (.hdf5)")->required();
+  collect_cmd->add_flag("--resume", collect.resume, "add to an existing dataset, skipping the demos it holds");
+  collect_cmd->add_flag("--keep-failed", collect.keep_failed, "keep failed episodes too (success = 0)");
+  AddTaskOptions(collect_cmd, collect.task_options);
+
+  pac::DatasetVerbOptions dataset;
+  auto* dataset_cmd = app.add_subcommand("dataset", "inspect a dataset: info or validate");
+  dataset_cmd->add_option("action", dataset.action, "info | validate")->required();
+  dataset_cmd->add_option("file", dataset.file, "the dataset file")->required();
+  dataset_cmd->add_flag("--json", dataset.json, "info: one JSON object");
+
   app.require_subcommand(0, 1);
 
   // An unknown verb gets its own message rather than CLI11's "not expected".
@@ -138,6 +158,8 @@ int main(int argc, char** argv) {
     if (*inspect_cmd) return pac::RunInspectVerb(inspect);
     if (*rollout_cmd) return pac::RunRolloutVerb(rollout);
     if (*export_cmd) return pac::RunExportVerb(export_object);
+    if (*collect_cmd) return pac::RunCollectVerb(collect);
+    if (*dataset_cmd) return pac::RunDatasetVerb(dataset);
     studio.gfx = gfx;
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {

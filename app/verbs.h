@@ -57,6 +57,27 @@ struct RolloutVerbOptions {
 };
 int RunRolloutVerb(const RolloutVerbOptions& options);
 
+struct CollectVerbOptions {
+  std::string task = "push-easy";
+  bool expert = false;
+  std::string envs = "0:10";
+  int per_env = 1;
+  std::uint64_t seed = 0;
+  std::string out;
+  bool resume = false;       // add to an existing file, skipping what it holds
+  bool keep_failed = false;  // failed episodes too (marked success = 0)
+  TaskOptions task_options;
+};
+int RunCollectVerb(const CollectVerbOptions& options);
+
+struct DatasetVerbOptions {
+  std::string action;  // info | validate
+  std::string file;
+  bool json = false;
+};
+// validate: exit 0 if valid, 1 with every problem named.
+int RunDatasetVerb(const DatasetVerbOptions& options);
+
 struct ExportVerbOptions {
   std::string task = "grasp";
   std::int64_t env = 0;

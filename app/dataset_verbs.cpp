@@ -1,0 +1,161 @@
+// collect (expert demonstrations into a dataset) and dataset info|validate.
+#include <chrono>
+#include <cstdio>
+#include <set>
+
+#include "app/verbs.h"
+#include "core/render/renderer.h"
+#include "core/sim/world.h"
+#include "core/util/error.h"
+#include "datasets/hdf5_dataset.h"
+
+namespace pac {
+namespace {
+
+// What restores the simulation's moving parts at a step: each moving or
+// kinematic body's position and quaternion (w, x, y, z), then every robot's
+// joint positions and velocities.
+Eigen::VectorXf SimState(const Environment& env) {
+  const World& w = env.world();
+  const SceneDesc& s = env.scene();
+  std::vector<float> v;
+  for (int i = 0; i < w.num_bodies(); ++i) {
+    const BodyDesc& b = s.bodies[static_cast<std::size_t>(i)];
+    if (b.mass_kg == 0.0 && !b.kinematic) continue;
+    const Eigen::Isometry3d X = w.BodyPose(i);
+    const Eigen::Quaterniond q(X.linear());
+    for (const double c : {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()}) {
+      v.push_back(static_cast<float>(c));
+    }
+  }
+  for (int r = 0; r < w.num_robots(); ++r) {
+    for (const double q : w.JointPositions(r)) v.push_back(static_cast<float>(q));
+    for (const double q : w.JointVelocities(r)) v.push_back(static_cast<float>(q));
+  }
+  return Eigen::Map<Eigen::VectorXf>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+}  // namespace
+
+DemoRecord RecordExpertEpisode(const Task& task, Environment& env, int demo) {
+  DemoRecord r;
+  r.env = env.spec();
+  r.demo = demo;
+  while (!env.done()) {
+    const Observation& o = env.Observe();
+    if (o.depth.width > 0) r.depth.push_back(o.depth);
+    if (o.rgb.width > 0) r.rgb.push_back(o.rgb);
+    if (o.state.size() > 0) r.obs_state.push_back(o.state.cast<float>());
+    r.states.push_back(SimState(env));
+    // The action as stored (float32) is the action done, so a replay from the
+    // file re-simulates the episode exactly.
+    const Eigen::VectorXf stored = task.ExpertAction(env, demo).cast<float>();
+    r.actions.push_back(stored);
+    env.Act(stored.cast<double>());
+    // Sparse reward, as robomimic's: 1 on the step that succeeds.
+    r.rewards.push_back(env.done() && env.success() ? 1.0f : 0.0f);
+  }
+  r.success = env.success();
+  r.info = env.Info();
+  r.info["cost"] = env.cost();
+  return r;
+}
+
+int RunCollectVerb(const CollectVerbOptions& o) {
+  if (!o.expert) throw UsageError("collect records the scripted expert: pass --expert (teleoperation records in the studio)");
+  if (o.per_env < 1) throw UsageError("--per-env must be at least 1");
+  const auto task = MakeTask(o.task, o.task_options);
+  const EnvRange range = ParseEnvRange(o.envs);
+  const nlohmann::json env_args{{"task", o.task},
+                                {"task_config", {{"objects", o.task_options.objects_dir},
+                                                 {"object_scale", o.task_options.object_scale},
+                                                 {"config_file", o.task_options.config_file}}},
+                                {"seed", o.seed},
+                                {"envs", {range.begin, range.end}},
+                                {"per_env", o.per_env},
+                                {"source", "scripted expert"},
+                                {"software", "pacstudio 0.1.0"}};
+  Dataset data = [&] {
+    if (!std::filesystem::exists(o.out)) return Dataset::Create(o.out, env_args);
+    if (!o.resume) throw UsageError("dataset " + o.out + " exists: pass --resume to add to it, or remove it");
+    Dataset d = Dataset::Open(o.out);
+    if (d.env_args().value("task", std::string()) != o.task) {
+      throw UsageError("dataset " + o.out + " holds task '" + d.env_args().value("task", std::string()) + "', not '" + o.task + "'");
+    }
+    return d;
+  }();
+  // Resuming skips what the file already holds (by environment and demo mode).
+  std::set<std::pair<std::int64_t, int>> have;
+  for (const auto& d : data.demos()) {
+    if (d.env.seed == o.seed) have.insert({d.env.index, d.demo});
+  }
+  EglContext context;
+  Renderer renderer;
+  const long long todo = (range.end - range.begin) * o.per_env;
+  long long done = 0, kept = static_cast<long long>(data.demos().size()), failed = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t i = range.begin; i < range.end; ++i) {
+    for (int k = 0; k < o.per_env; ++k) {
+      const int demo = k % task->demos_per_env();
+      ++done;
+      if (have.count({i, demo}) != 0) continue;
+      auto env = task->Make(task->Sample(o.seed, i), &renderer);
+      const DemoRecord r = RecordExpertEpisode(*task, *env, demo);
+      if (r.success || o.keep_failed) {
+        data.Append(r);
+        ++kept;
+      }
+      failed += r.success ? 0 : 1;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const int bar = static_cast<int>(30 * done / todo);
+      std::fprintf(stderr, "\rcollect %s [%.*s%.*s] %lld/%lld episodes, %lld demos in the file, %lld failed, %.1f s",
+                   o.task.c_str(), bar, "##############################", 30 - bar, "..............................", done,
+                   todo, kept, failed, s);
+      std::fflush(stderr);
+    }
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("%s: %zu demos, %d samples (%lld episodes failed%s)\n", o.out.c_str(), data.demos().size(),
+              data.total_samples(), failed, o.keep_failed ? ", kept" : ", not kept");
+  return 0;
+}
+
+int RunDatasetVerb(const DatasetVerbOptions& o) {
+  if (o.action == "validate") {
+    const auto problems = ValidateDataset(o.file);
+    for (const auto& p : problems) std::fprintf(stderr, "pacstudio: error: %s\n", p.c_str());
+    if (!problems.empty()) return 1;
+    const Dataset d = Dataset::Open(o.file);
+    std::printf("%s: valid, %zu demos, %d samples\n", o.file.c_str(), d.demos().size(), d.total_samples());
+    return 0;
+  }
+  if (o.action == "info") {
+    Dataset d = [&] {
+      try {
+        return Dataset::Open(o.file);
+      } catch (const DatasetError& e) {
+        throw UsageError(e.what());
+      }
+    }();
+    if (o.json) {
+      nlohmann::json j{{"file", o.file}, {"env_args", d.env_args()}, {"demos", nlohmann::json::array()}, {"total", d.total_samples()}};
+      for (const auto& s : d.demos()) {
+        j["demos"].push_back({{"name", s.name}, {"task", s.env.task}, {"seed", s.env.seed}, {"index", s.env.index},
+                              {"demo", s.demo}, {"num_samples", s.num_samples}, {"success", s.success}});
+      }
+      std::printf("%s\n", j.dump(2).c_str());
+      return 0;
+    }
+    std::printf("%s: %zu demos, %d samples, task %s\n", o.file.c_str(), d.demos().size(), d.total_samples(),
+                d.env_args().value("task", std::string("?")).c_str());
+    for (const auto& s : d.demos()) {
+      std::printf("  %-10s env %lld (seed %llu), demo %d, %d samples, %s\n", s.name.c_str(),
+                  static_cast<long long>(s.env.index), static_cast<unsigned long long>(s.env.seed), s.demo,
+                  s.num_samples, s.success ? "success" : "failure");
+    }
+    return 0;
+  }
+  throw UsageError("dataset: unknown action '" + o.action + "' (info, validate)");
+}
+
+}  // namespace pac

@@ -1,0 +1,408 @@
+#include "datasets/hdf5_dataset.h"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <functional>
+#include <mutex>
+
+namespace pac {
+namespace {
+
+// HDF5 handles closed on scope exit.
+class H {
+ public:
+  H(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~H() {
+    if (id_ >= 0) close_(id_);
+  }
+  H(const H&) = delete;
+  H& operator=(const H&) = delete;
+  H(H&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  H& operator=(H&&) = delete;
+  operator hid_t() const { return id_; }  // NOLINT: used as the C API's handle
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void QuietHdf5() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });  // errors become our messages
+}
+
+[[noreturn]] void Fail(const std::filesystem::path& file, const std::string& what) {
+  throw DatasetError("dataset " + file.string() + ": " + what);
+}
+
+void Check(herr_t r, const std::filesystem::path& file, const std::string& what) {
+  if (r < 0) Fail(file, what);
+}
+
+void WriteStringAttr(hid_t obj, const char* name, const std::string& value, const std::filesystem::path& file) {
+  H type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  H space(H5Screate(H5S_SCALAR), H5Sclose);
+  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+  H attr(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  const char* p = value.c_str();
+  Check(attr.ok() ? H5Awrite(attr, type, &p) : -1, file, std::string("cannot write attribute ") + name);
+}
+
+void WriteIntAttr(hid_t obj, const char* name, long long value, const std::filesystem::path& file) {
+  H space(H5Screate(H5S_SCALAR), H5Sclose);
+  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+  H attr(H5Acreate2(obj, name, H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Check(attr.ok() ? H5Awrite(attr, H5T_NATIVE_LLONG, &value) : -1, file, std::string("cannot write attribute ") + name);
+}
+
+bool ReadStringAttr(hid_t obj, const char* name, std::string& out) {
+  if (H5Aexists(obj, name) <= 0) return false;
+  H attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  H type(H5Aget_type(attr), H5Tclose);
+  if (H5Tget_class(type) != H5T_STRING) return false;
+  if (H5Tis_variable_str(type) > 0) {
+    H mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem, H5T_VARIABLE);
+    H5Tset_cset(mem, H5Tget_cset(type));
+    char* p = nullptr;
+    if (H5Aread(attr, mem, &p) < 0 || p == nullptr) return false;
+    out = p;
+    H5free_memory(p);
+  } else {
+    const std::size_t n = H5Tget_size(type);
+    std::string s(n, '\0');
+    if (H5Aread(attr, type, s.data()) < 0) return false;
+    out = s.substr(0, s.find('\0'));
+  }
+  return true;
+}
+
+bool ReadIntAttr(hid_t obj, const char* name, long long& out) {
+  if (H5Aexists(obj, name) <= 0) return false;
+  H attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  return H5Aread(attr, H5T_NATIVE_LLONG, &out) >= 0;
+}
+
+// A dataset of `dims` from `data` (type: the file's and memory's), chunked per
+// leading index when `chunk_frames` (images), deflated.
+void WriteArray(hid_t group, const char* name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
+                const void* data, bool chunk_frames, const std::filesystem::path& file) {
+  H space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  bool empty = false;
+  for (const hsize_t d : dims) empty = empty || d == 0;
+  if (!empty) {
+    std::vector<hsize_t> chunk = dims;
+    if (chunk_frames) {
+      chunk[0] = 1;
+    } else {
+      chunk[0] = std::min<hsize_t>(dims[0], 1024);
+    }
+    H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+    if (file_type == H5T_IEEE_F32LE) H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, 4);
+  }
+  H set(H5Dcreate2(group, name, file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose);
+  Check(set.ok() ? (empty ? 0 : H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data)) : -1, file,
+        std::string("cannot write ") + name);
+}
+
+std::vector<hsize_t> Dims(hid_t set) {
+  H space(H5Dget_space(set), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  return dims;
+}
+
+template <typename T>
+std::vector<T> ReadAll(hid_t group, const char* name, hid_t mem_type, std::vector<hsize_t>& dims,
+                       const std::filesystem::path& file, const std::string& where) {
+  H set(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+  if (!set.ok()) Fail(file, where + " has no dataset '" + name + "'");
+  dims = Dims(set);
+  hsize_t n = 1;
+  for (const hsize_t d : dims) n *= d;
+  std::vector<T> out(n);
+  if (n > 0) Check(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), file, "cannot read " + where + "/" + name);
+  return out;
+}
+
+std::vector<float> Flatten(const std::vector<Eigen::VectorXf>& rows, std::size_t& width) {
+  width = rows.empty() ? 0 : static_cast<std::size_t>(rows.front().size());
+  std::vector<float> out;
+  out.reserve(rows.size() * width);
+  for (const auto& r : rows) out.insert(out.end(), r.data(), r.data() + r.size());
+  return out;
+}
+
+std::vector<Eigen::VectorXf> Rows(const std::vector<float>& flat, const std::vector<hsize_t>& dims) {
+  std::vector<Eigen::VectorXf> out;
+  const std::size_t n = dims.empty() ? 0 : dims[0], w = dims.size() > 1 ? dims[1] : 1;
+  for (std::size_t i = 0; i < n; ++i) out.emplace_back(Eigen::Map<const Eigen::VectorXf>(flat.data() + i * w, static_cast<Eigen::Index>(w)));
+  return out;
+}
+
+int DemoNumber(const std::string& name) {
+  if (name.rfind("demo_", 0) != 0) return -1;
+  try {
+    return std::stoi(name.substr(5));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+std::vector<std::string> GroupNames(hid_t group) {
+  std::vector<std::string> names;
+  H5G_info_t info{};
+  if (H5Gget_info(group, &info) < 0) return names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t n = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (n <= 0) continue;
+    std::string s(static_cast<std::size_t>(n), '\0');
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), static_cast<std::size_t>(n) + 1, H5P_DEFAULT);
+    names.push_back(s);
+  }
+  return names;
+}
+
+EnvSpec EnvFromJson(const nlohmann::json& j) {
+  EnvSpec e;
+  e.task = j.at("task").get<std::string>();
+  e.seed = j.at("seed").get<std::uint64_t>();
+  e.index = j.at("index").get<std::int64_t>();
+  e.params = j.at("params");
+  return e;
+}
+
+void FsyncFile(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+H OpenFile(const std::filesystem::path& file, unsigned flags) {
+  QuietHdf5();
+  if (!std::filesystem::exists(file)) Fail(file, "does not exist");
+  if (H5Fis_hdf5(file.c_str()) <= 0) Fail(file, "is not an HDF5 file");
+  H f(H5Fopen(file.c_str(), flags, H5P_DEFAULT), H5Fclose);
+  if (!f.ok()) Fail(file, "cannot be opened as HDF5: truncated or damaged");
+  return f;
+}
+
+}  // namespace
+
+Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json& env_args) {
+  QuietHdf5();
+  if (std::filesystem::exists(file)) Fail(file, "exists already (resume it, or remove it first)");
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  {
+    H f(H5Fcreate(file.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!f.ok()) Fail(file, "cannot be created");
+    H data(H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    WriteIntAttr(data, "total", 0, file);
+    WriteStringAttr(data, "env_args", env_args.dump(), file);
+    Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file, "cannot flush");
+  }
+  FsyncFile(file);
+  Dataset d;
+  d.file_ = file;
+  d.env_args_ = env_args;
+  return d;
+}
+
+Dataset Dataset::Open(const std::filesystem::path& file) {
+  const auto problems = ValidateDataset(file);
+  if (!problems.empty()) throw DatasetError(problems.front());
+  H f = OpenFile(file, H5F_ACC_RDONLY);
+  H data(H5Gopen2(f, "data", H5P_DEFAULT), H5Gclose);
+  Dataset d;
+  d.file_ = file;
+  std::string args;
+  ReadStringAttr(data, "env_args", args);
+  d.env_args_ = nlohmann::json::parse(args);
+  std::vector<std::string> names = GroupNames(data);
+  std::sort(names.begin(), names.end(), [](const auto& a, const auto& b) { return DemoNumber(a) < DemoNumber(b); });
+  for (const auto& name : names) {
+    const int k = DemoNumber(name);
+    if (k < 0) continue;
+    H g(H5Gopen2(data, name.c_str(), H5P_DEFAULT), H5Gclose);
+    DemoSummary s;
+    s.name = name;
+    long long n = 0, demo = -1, success = 0;
+    ReadIntAttr(g, "num_samples", n);
+    ReadIntAttr(g, "demo", demo);
+    ReadIntAttr(g, "success", success);
+    std::string env;
+    if (ReadStringAttr(g, "env", env)) s.env = EnvFromJson(nlohmann::json::parse(env));
+    s.num_samples = static_cast<int>(n);
+    s.demo = static_cast<int>(demo);
+    s.success = success != 0;
+    d.demos_.push_back(s);
+    d.next_index_ = std::max(d.next_index_, k + 1);
+  }
+  return d;
+}
+
+int Dataset::total_samples() const {
+  int n = 0;
+  for (const auto& d : demos_) n += d.num_samples;
+  return n;
+}
+
+void Dataset::Append(const DemoRecord& r) {
+  const std::string name = "demo_" + std::to_string(next_index_);
+  const auto n = static_cast<hsize_t>(r.num_samples());
+  if (r.rewards.size() != n || r.states.size() != n) Fail(file_, name + ": actions, rewards and states differ in length");
+  {
+    H f = OpenFile(file_, H5F_ACC_RDWR);
+    H data(H5Gopen2(f, "data", H5P_DEFAULT), H5Gclose);
+    H g(H5Gcreate2(data, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) Fail(file_, "cannot create " + name);
+    std::size_t w = 0;
+    const std::vector<float> actions = Flatten(r.actions, w);
+    WriteArray(g, "actions", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {n, w}, actions.data(), false, file_);
+    WriteArray(g, "rewards", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {n}, r.rewards.data(), false, file_);
+    std::vector<std::uint8_t> dones(n, 0);
+    if (n > 0) dones.back() = 1;
+    WriteArray(g, "dones", H5T_STD_U8LE, H5T_NATIVE_UINT8, {n}, dones.data(), false, file_);
+    const std::vector<float> states = Flatten(r.states, w);
+    WriteArray(g, "states", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {n, w}, states.data(), false, file_);
+    H obs(H5Gcreate2(g, "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!r.depth.empty()) {
+      const auto h = static_cast<hsize_t>(r.depth.front().height), wd = static_cast<hsize_t>(r.depth.front().width);
+      std::vector<float> all;
+      all.reserve(r.depth.size() * h * wd);
+      for (const auto& im : r.depth) all.insert(all.end(), im.data.begin(), im.data.end());
+      WriteArray(obs, "depth", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {r.depth.size(), h, wd, 1}, all.data(), true, file_);
+    }
+    if (!r.rgb.empty()) {
+      const auto h = static_cast<hsize_t>(r.rgb.front().height), wd = static_cast<hsize_t>(r.rgb.front().width);
+      std::vector<std::uint8_t> all;
+      all.reserve(r.rgb.size() * h * wd * 3);
+      for (const auto& im : r.rgb) all.insert(all.end(), im.data.begin(), im.data.end());
+      WriteArray(obs, "rgb", H5T_STD_U8LE, H5T_NATIVE_UINT8, {r.rgb.size(), h, wd, 3}, all.data(), true, file_);
+    }
+    if (!r.obs_state.empty()) {
+      const std::vector<float> s = Flatten(r.obs_state, w);
+      WriteArray(obs, "state", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {r.obs_state.size(), w}, s.data(), false, file_);
+    }
+    WriteIntAttr(g, "num_samples", static_cast<long long>(n), file_);
+    WriteIntAttr(g, "demo", r.demo, file_);
+    WriteIntAttr(g, "success", r.success ? 1 : 0, file_);
+    WriteStringAttr(g, "env", nlohmann::json{{"task", r.env.task}, {"seed", r.env.seed}, {"index", r.env.index}, {"params", r.env.params}}.dump(), file_);
+    WriteStringAttr(g, "info", r.info.dump(), file_);
+    WriteIntAttr(data, "total", total_samples() + static_cast<long long>(n), file_);
+    Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file_, "cannot flush");
+  }
+  FsyncFile(file_);
+  demos_.push_back({name, r.env, r.demo, r.num_samples(), r.success});
+  ++next_index_;
+}
+
+DemoRecord Dataset::Read(const std::string& name) const {
+  H f = OpenFile(file_, H5F_ACC_RDONLY);
+  H g(H5Gopen2(f, ("data/" + name).c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g.ok()) Fail(file_, "has no demo '" + name + "'");
+  DemoRecord r;
+  std::vector<hsize_t> dims;
+  r.actions = Rows(ReadAll<float>(g, "actions", H5T_NATIVE_FLOAT, dims, file_, name), dims);
+  r.rewards = ReadAll<float>(g, "rewards", H5T_NATIVE_FLOAT, dims, file_, name);
+  r.states = Rows(ReadAll<float>(g, "states", H5T_NATIVE_FLOAT, dims, file_, name), dims);
+  H obs(H5Gopen2(g, "obs", H5P_DEFAULT), H5Gclose);
+  if (obs.ok() && H5Lexists(obs, "depth", H5P_DEFAULT) > 0) {
+    const auto all = ReadAll<float>(obs, "depth", H5T_NATIVE_FLOAT, dims, file_, name + "/obs");
+    const std::size_t frame = dims[1] * dims[2];
+    for (std::size_t i = 0; i < dims[0]; ++i) {
+      DepthImage im;
+      im.Resize(static_cast<int>(dims[2]), static_cast<int>(dims[1]));
+      std::copy(all.begin() + static_cast<std::ptrdiff_t>(i * frame), all.begin() + static_cast<std::ptrdiff_t>((i + 1) * frame), im.data.begin());
+      r.depth.push_back(std::move(im));
+    }
+  }
+  if (obs.ok() && H5Lexists(obs, "rgb", H5P_DEFAULT) > 0) {
+    const auto all = ReadAll<std::uint8_t>(obs, "rgb", H5T_NATIVE_UINT8, dims, file_, name + "/obs");
+    const std::size_t frame = dims[1] * dims[2] * 3;
+    for (std::size_t i = 0; i < dims[0]; ++i) {
+      RgbImage im;
+      im.Resize(static_cast<int>(dims[2]), static_cast<int>(dims[1]));
+      std::copy(all.begin() + static_cast<std::ptrdiff_t>(i * frame), all.begin() + static_cast<std::ptrdiff_t>((i + 1) * frame), im.data.begin());
+      r.rgb.push_back(std::move(im));
+    }
+  }
+  if (obs.ok() && H5Lexists(obs, "state", H5P_DEFAULT) > 0) {
+    r.obs_state = Rows(ReadAll<float>(obs, "state", H5T_NATIVE_FLOAT, dims, file_, name + "/obs"), dims);
+  }
+  long long demo = -1, success = 0;
+  ReadIntAttr(g, "demo", demo);
+  ReadIntAttr(g, "success", success);
+  r.demo = static_cast<int>(demo);
+  r.success = success != 0;
+  std::string s;
+  if (ReadStringAttr(g, "env", s)) r.env = EnvFromJson(nlohmann::json::parse(s));
+  if (ReadStringAttr(g, "info", s)) r.info = nlohmann::json::parse(s);
+  return r;
+}
+
+std::vector<std::string> ValidateDataset(const std::filesystem::path& file) {
+  std::vector<std::string> problems;
+  const auto problem = [&](const std::string& p) { problems.push_back("dataset " + file.string() + ": " + p); };
+  try {
+    H f = OpenFile(file, H5F_ACC_RDONLY);
+    H data(H5Gopen2(f, "data", H5P_DEFAULT), H5Gclose);
+    if (!data.ok()) {
+      problem("has no group 'data' (not a robomimic-layout dataset)");
+      return problems;
+    }
+    long long total = -1;
+    std::string args;
+    if (!ReadIntAttr(data, "total", total)) problem("data has no attribute 'total'");
+    if (!ReadStringAttr(data, "env_args", args)) {
+      problem("data has no attribute 'env_args'");
+    } else if (!nlohmann::json::accept(args)) {
+      problem("data's env_args is not JSON");
+    }
+    long long sum = 0;
+    for (const auto& name : GroupNames(data)) {
+      if (DemoNumber(name) < 0) continue;
+      H g(H5Gopen2(data, name.c_str(), H5P_DEFAULT), H5Gclose);
+      long long n = -1;
+      if (!ReadIntAttr(g, "num_samples", n)) problem(name + " has no attribute 'num_samples'");
+      sum += std::max(n, 0LL);
+      for (const char* key : {"actions", "rewards", "dones", "states"}) {
+        if (H5Lexists(g, key, H5P_DEFAULT) <= 0) {
+          problem(name + " has no '" + key + "'");
+          continue;
+        }
+        H set(H5Dopen2(g, key, H5P_DEFAULT), H5Dclose);
+        const auto dims = Dims(set);
+        if (dims.empty() || static_cast<long long>(dims[0]) != n) {
+          problem(name + "/" + key + " has " + (dims.empty() ? std::string("no rows") : std::to_string(dims[0]) + " rows") +
+                  ", num_samples is " + std::to_string(n));
+        }
+      }
+      if (H5Lexists(g, "obs", H5P_DEFAULT) > 0) {
+        H obs(H5Gopen2(g, "obs", H5P_DEFAULT), H5Gclose);
+        for (const auto& key : GroupNames(obs)) {
+          H set(H5Dopen2(obs, key.c_str(), H5P_DEFAULT), H5Dclose);
+          const auto dims = Dims(set);
+          if (dims.empty() || static_cast<long long>(dims[0]) != n) problem(name + "/obs/" + key + " does not have num_samples rows");
+        }
+      }
+    }
+    if (total >= 0 && total != sum) problem("data's total is " + std::to_string(total) + " but the demos hold " + std::to_string(sum) + " samples");
+  } catch (const DatasetError& e) {
+    problems.push_back(e.what());
+  }
+  return problems;
+}
+
+}  // namespace pac

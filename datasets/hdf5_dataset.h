@@ -1,0 +1,88 @@
+#pragma once
+// Demonstration datasets as HDF5 files in robomimic's layout, so that users'
+// tools (h5py, robomimic) read them:
+//   /data                 attrs: total (int), env_args (JSON string)
+//   /data/demo_<k>        attrs: num_samples, env (JSON: task, seed, index,
+//                         params), demo (expert mode or -1), success, info
+//     actions   float32 N x A        rewards  float32 N     dones uint8 N (1 last)
+//     states    float32 N x S (the moving bodies' poses, the robots' joints)
+//     obs/depth float32 N x H x W x 1, obs/rgb uint8 N x H x W x 3,
+//     obs/state float32 N x d        (each where the task observes it)
+//   /mask/train, /mask/valid          demo names (optional)
+// Images are chunked per frame and deflate-compressed.
+//
+// Crash safety: an episode is kept in memory while it runs and written only
+// when it ends, after which the file is flushed, closed and fsync'ed. A
+// killed process loses the episode in flight; the file on disk is only ever
+// being changed during the few milliseconds of that write (HDF5 keeps no
+// journal, so a kill inside exactly that window could still damage it).
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/render/image.h"
+#include "core/tasks/task.h"
+
+namespace pac {
+
+// A bad, foreign or damaged dataset file: the message names it and the problem.
+struct DatasetError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct DemoRecord {
+  EnvSpec env;
+  int demo = -1;      // the expert's demo mode, -1 by hand
+  bool success = false;
+  nlohmann::json info = nlohmann::json::object();
+  std::vector<Eigen::VectorXf> actions;  // one per step
+  std::vector<float> rewards;
+  std::vector<Eigen::VectorXf> states;
+  std::vector<DepthImage> depth;         // empty where the task has none
+  std::vector<RgbImage> rgb;
+  std::vector<Eigen::VectorXf> obs_state;
+  int num_samples() const { return static_cast<int>(actions.size()); }
+};
+
+struct DemoSummary {
+  std::string name;  // demo_<k>
+  EnvSpec env;
+  int demo = -1;
+  int num_samples = 0;
+  bool success = false;
+};
+
+class Dataset {
+ public:
+  // Creates a new file (throws DatasetError if it exists) with env_args.
+  static Dataset Create(const std::filesystem::path& file, const nlohmann::json& env_args);
+  // Opens an existing file, checking it (Validate); throws DatasetError.
+  static Dataset Open(const std::filesystem::path& file);
+
+  const std::filesystem::path& file() const { return file_; }
+  const nlohmann::json& env_args() const { return env_args_; }
+  const std::vector<DemoSummary>& demos() const { return demos_; }
+  int total_samples() const;
+
+  // Writes one finished episode as the next demo_<k>, then flushes, closes and fsyncs.
+  void Append(const DemoRecord& demo);
+  DemoRecord Read(const std::string& name) const;
+
+ private:
+  std::filesystem::path file_;
+  nlohmann::json env_args_;
+  std::vector<DemoSummary> demos_;
+  int next_index_ = 0;
+};
+
+// Every problem found in `file` (empty: valid): opens as HDF5, has /data with
+// total and env_args, each demo has actions, rewards, dones, states and
+// matching lengths, total equals the sum of num_samples.
+std::vector<std::string> ValidateDataset(const std::filesystem::path& file);
+
+}  // namespace pac

@@ -1,0 +1,176 @@
+// Datasets on real HDF5 files: written by `pacstudio collect`, read back,
+// replayed against the simulator, damaged on purpose.
+#include "datasets/hdf5_dataset.h"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <fstream>
+#include <regex>
+
+#include "core/render/gl_context.h"
+#include "core/render/renderer.h"
+#include "tests/support/test_paths.h"
+
+namespace pac {
+namespace {
+
+std::filesystem::path Collect(const std::string& name, const std::string& args) {
+  // A folder per file: tests run in parallel and OutputDir empties its folder.
+  const auto file = test::OutputDir("dataset_" + std::filesystem::path(name).stem().string()) / name;
+  std::filesystem::remove(file);
+  const auto r = test::RunPacstudio("collect --expert --out " + file.string() + " " + args, "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return file;
+}
+
+TEST(DatasetTest, CollectedPushDemosReadBackAndReplayToTheSameObservations) {
+  const auto file = Collect("push.hdf5", "--task push-easy --envs 3:5 --per-env 2");
+  const Dataset d = Dataset::Open(file);
+  ASSERT_EQ(d.demos().size(), 4u);
+  EXPECT_EQ(d.env_args()["task"], "push-easy");
+  const auto task = MakeTask("push-easy");
+  EglContext context;
+  Renderer renderer;
+  for (const auto& s : d.demos()) {
+    const DemoRecord r = d.Read(s.name);
+    // The stored environment is the one the task samples for that seed and index.
+    const EnvSpec spec = task->Sample(r.env.seed, r.env.index);
+    EXPECT_EQ(r.env.params, spec.params) << s.name;
+    ASSERT_EQ(r.num_samples(), s.num_samples);
+    ASSERT_EQ(r.depth.size(), r.actions.size());
+    ASSERT_EQ(r.obs_state.size(), r.actions.size());
+    EXPECT_EQ(r.rewards.back(), 1.0f);  // the expert succeeded on its last step
+    // Replay: rebuild the environment from the file alone, re-simulate the
+    // stored actions, re-render each observation.
+    auto env = task->Make(r.env, &renderer);
+    double worst = 0.0;
+    for (int t = 0; t < r.num_samples(); ++t) {
+      const Observation& o = env->Observe();
+      for (std::size_t p = 0; p < o.depth.data.size(); ++p) {
+        worst = std::max(worst, static_cast<double>(std::abs(o.depth.data[p] - r.depth[static_cast<std::size_t>(t)].data[p])));
+      }
+      EXPECT_TRUE(o.state.cast<float>().isApprox(r.obs_state[static_cast<std::size_t>(t)], 1e-6f)) << s.name << " step " << t;
+      env->Act(r.actions[static_cast<std::size_t>(t)].cast<double>());
+    }
+    EXPECT_LT(worst, 1e-5) << s.name << ": re-rendered depth differs from the stored";
+    EXPECT_TRUE(env->done() && env->success()) << s.name;
+  }
+}
+
+TEST(DatasetTest, NavAndGraspDemosStoreTheirObservations) {
+  const auto nav = Dataset::Open(Collect("nav.hdf5", "--task nav --envs 0:1 --per-env 2"));
+  ASSERT_EQ(nav.demos().size(), 2u);
+  const DemoRecord r = nav.Read("demo_1");
+  ASSERT_EQ(r.rgb.size(), r.actions.size());
+  EXPECT_EQ(r.rgb.front().width, 200);
+  EXPECT_EQ(r.depth.front().height, 200);
+  EXPECT_EQ(r.actions.front().size(), 4);
+  EXPECT_EQ(r.demo, 1);
+  const auto grasp = Dataset::Open(Collect("grasp.hdf5", "--task grasp --envs 0:1 --per-env 5"));
+  ASSERT_EQ(grasp.demos().size(), 5u);
+  for (const auto& s : grasp.demos()) EXPECT_EQ(s.num_samples, 1);  // T = 1: one image, one grasp
+  EXPECT_EQ(grasp.Read("demo_4").depth.front().width, 128);
+}
+
+TEST(DatasetTest, H5pyReadsTheRobomimicLayout) {
+  const auto file = Collect("for_h5py.hdf5", "--task push-easy --envs 0:1");
+  const std::string script =
+      "import h5py, json\n"
+      "f = h5py.File('" + file.string() + "', 'r')\n"
+      "d = f['data']\n"
+      "assert json.loads(d.attrs['env_args'])['task'] == 'push-easy'\n"
+      "g = d['demo_0']\n"
+      "n = int(g.attrs['num_samples'])\n"
+      "assert d.attrs['total'] == n and g['actions'].shape == (n, 2) and g['actions'].dtype == 'float32'\n"
+      "assert g['dones'][-1] == 1 and g['dones'][:-1].sum() == 0\n"
+      "assert g['obs/depth'].shape == (n, 150, 150, 1) and g['obs/depth'].chunks == (1, 150, 150, 1)\n"
+      "assert g['obs/depth'].compression == 'gzip'\n"
+      "assert json.loads(g.attrs['env'])['index'] == 0\n"
+      "print('h5py ok', n)\n";
+  const auto py = file.parent_path() / "check.py";
+  std::ofstream(py) << script;
+  const int rc = std::system(("/usr/bin/python3 " + py.string()).c_str());
+  EXPECT_EQ(rc, 0) << "h5py could not read the file as robomimic's layout";
+}
+
+TEST(DatasetTest, ResumingAddsOnlyWhatIsMissingAndAnExistingFileIsNotOverwritten) {
+  const auto file = Collect("resume.hdf5", "--task push-easy --envs 0:2");
+  ASSERT_EQ(Dataset::Open(file).demos().size(), 2u);
+  const auto again = test::RunPacstudio("collect --expert --task push-easy --envs 0:2 --out " + file.string(), "env -u DISPLAY");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find(file.string() + " exists"), std::string::npos) << again.err;
+  const auto resumed = test::RunPacstudio("collect --expert --task push-easy --envs 0:4 --resume --out " + file.string(), "env -u DISPLAY");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const Dataset d = Dataset::Open(file);
+  ASSERT_EQ(d.demos().size(), 4u);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(d.demos()[static_cast<std::size_t>(k)].env.index, k);
+}
+
+TEST(DatasetTest, AKilledCollectLeavesAValidFileWithEveryCompletedDemo) {
+  const auto dir = test::OutputDir("datasets_kill");
+  const auto file = dir / "killed.hdf5";
+  const auto log = dir / "collect.log";
+  std::filesystem::remove(file);
+  // Kill -9 once at least 5 demos are reported written, whatever is in flight.
+  const auto script = dir / "kill.sh";
+  std::ofstream(script) << "env -u DISPLAY " PACSTUDIO_BINARY " collect --expert --task push-easy --envs 0:1000 --out '"
+                        << file.string() << "' 2> '" << log.string() << "' &\n"
+                        << "P=$!\n"
+                        << "while [ \"$(tr '\\r' '\\n' < '" << log.string() << "' | grep -c 'demos in the file')\" -lt 5 ]; do\n"
+                        << "  kill -0 $P || exit 1\n  sleep 0.02\ndone\n"
+                        << "sleep 0.05\nkill -9 $P\nwait $P\nexit 0\n";
+  ASSERT_EQ(std::system(("sh '" + script.string() + "'").c_str()), 0) << "collect ended before it could be killed";
+  // What the log last reported is what the file must hold (or one more, written before the kill).
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::smatch m;
+  int reported = 0;
+  for (auto it = text.cbegin(); std::regex_search(it, text.cend(), m, std::regex("(\\d+) demos in the file")); it = m.suffix().first) {
+    reported = std::stoi(m[1]);
+  }
+  ASSERT_GE(reported, 5);
+  EXPECT_TRUE(ValidateDataset(file).empty()) << ValidateDataset(file).front();
+  const Dataset d = Dataset::Open(file);
+  EXPECT_GE(static_cast<int>(d.demos().size()), reported);
+  EXPECT_LE(static_cast<int>(d.demos().size()), reported + 1);
+  for (const auto& s : d.demos()) EXPECT_EQ(d.Read(s.name).num_samples(), s.num_samples);
+  // dataset validate, as a user runs it, agrees.
+  const auto r = test::RunPacstudio("dataset validate " + file.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(DatasetTest, ValidateNamesTruncatedForeignAndIncompleteFiles) {
+  const auto good = Collect("good.hdf5", "--task push-easy --envs 0:2");
+  const auto dir = test::OutputDir("datasets_bad");
+  auto expect_rejected = [](const std::filesystem::path& f, const std::string& what) {
+    const auto r = test::RunPacstudio("dataset validate " + f.string());
+    EXPECT_EQ(r.exit_code, 1) << f;
+    EXPECT_NE(r.err.find(f.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  };
+  // Truncated: the first 60% of a good file.
+  const auto truncated = dir / "truncated.hdf5";
+  std::filesystem::copy_file(good, truncated, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(truncated, std::filesystem::file_size(good) * 6 / 10);
+  expect_rejected(truncated, "truncated or damaged");
+  // Not HDF5 at all.
+  std::ofstream(dir / "notes.hdf5") << "these are my notes, not a dataset\n";
+  expect_rejected(dir / "notes.hdf5", "is not an HDF5 file");
+  // A demo without its actions.
+  const auto missing = dir / "no_actions.hdf5";
+  std::filesystem::copy_file(good, missing, std::filesystem::copy_options::overwrite_existing);
+  {
+    const hid_t f = H5Fopen(missing.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "data/demo_1/actions", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  expect_rejected(missing, "demo_1 has no 'actions'");
+  const auto ok = test::RunPacstudio("dataset validate " + good.string());
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("valid, 2 demos"), std::string::npos) << ok.out;
+}
+
+}  // namespace
+}  // namespace pac
