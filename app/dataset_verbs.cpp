@@ -1,6 +1,7 @@
 // collect (expert demonstrations into a dataset) and dataset info|validate.
 #include <chrono>
 #include <cstdio>
+#include <algorithm>
 #include <set>
 
 #include "app/verbs.h"
@@ -155,7 +156,60 @@ int RunDatasetVerb(const DatasetVerbOptions& o) {
     }
     return 0;
   }
-  throw UsageError("dataset: unknown action '" + o.action + "' (info, validate)");
+  if (o.action == "delete") {
+    if (o.demos.empty()) throw UsageError("dataset delete: name the demos (--demo 3 --demo 7, by index)");
+    Dataset d = Dataset::Open(o.file);
+    std::vector<std::string> names;
+    for (const int k : o.demos) names.push_back("demo_" + std::to_string(k));
+    try {
+      const int removed = d.Delete(names);
+      std::printf("%s: removed %d demos, %zu left (renumbered demo_0..)\n", o.file.c_str(), removed, d.demos().size());
+    } catch (const DatasetError& e) {
+      throw UsageError(e.what());
+    }
+    return 0;
+  }
+  if (o.action == "replay") {
+    // Rebuild each demo's environment from the file, re-simulate its actions
+    // and compare the re-rendered observations with the stored ones.
+    const Dataset d = Dataset::Open(o.file);
+    const nlohmann::json& cfg = d.env_args().value("task_config", nlohmann::json::object());
+    TaskOptions options;
+    options.objects_dir = cfg.value("objects", std::string());
+    options.object_scale = cfg.value("object_scale", 1.0);
+    options.config_file = cfg.value("config_file", std::string());
+    const auto task = MakeTask(d.env_args().at("task").get<std::string>(), options);
+    EglContext context;
+    Renderer renderer;
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& s : d.demos()) {
+      if (!o.demos.empty() && std::find(o.demos.begin(), o.demos.end(), std::stoi(s.name.substr(5))) == o.demos.end()) continue;
+      const DemoRecord r = d.Read(s.name);
+      auto env = task->Make(r.env, &renderer);
+      double depth_err = 0.0, rgb_err = 0.0;
+      for (int t = 0; t < r.num_samples() && !env->done(); ++t) {
+        const Observation& ob = env->Observe();
+        const auto st = static_cast<std::size_t>(t);
+        if (st < r.depth.size()) {
+          for (std::size_t p = 0; p < ob.depth.data.size(); ++p) depth_err = std::max(depth_err, static_cast<double>(std::abs(ob.depth.data[p] - r.depth[st].data[p])));
+        }
+        if (st < r.rgb.size()) {
+          for (std::size_t p = 0; p < ob.rgb.data.size(); ++p) rgb_err = std::max(rgb_err, std::abs(static_cast<double>(ob.rgb.data[p]) - r.rgb[st].data[p]));
+        }
+        env->Act(r.actions[st].cast<double>());
+      }
+      out.push_back({{"demo", s.name}, {"num_samples", r.num_samples()}, {"stored_success", r.success},
+                     {"replayed_success", env->success()}, {"max_depth_difference_m", depth_err}, {"max_rgb_difference", rgb_err}});
+      if (!o.json) {
+        std::printf("%-10s %4d samples: stored %s, replayed %s; observations differ by at most %.2g m depth, %.0f RGB levels\n",
+                    s.name.c_str(), r.num_samples(), r.success ? "success" : "failure", env->success() ? "success" : "failure",
+                    depth_err, rgb_err);
+      }
+    }
+    if (o.json) std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  throw UsageError("dataset: unknown action '" + o.action + "' (info, validate, replay, delete)");
 }
 
 }  // namespace pac

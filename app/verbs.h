@@ -71,9 +71,10 @@ struct CollectVerbOptions {
 int RunCollectVerb(const CollectVerbOptions& options);
 
 struct DatasetVerbOptions {
-  std::string action;  // info | validate
+  std::string action;  // info | validate | replay | delete
   std::string file;
   bool json = false;
+  std::vector<int> demos;  // replay: only these (default all); delete: these
 };
 // validate: exit 0 if valid, 1 with every problem named.
 int RunDatasetVerb(const DatasetVerbOptions& options);

@@ -308,6 +308,40 @@ void Dataset::Append(const DemoRecord& r) {
   ++next_index_;
 }
 
+int Dataset::Delete(const std::vector<std::string>& names) {
+  std::vector<DemoSummary> keep;
+  for (const auto& d : demos_) {
+    if (std::find(names.begin(), names.end(), d.name) == names.end()) keep.push_back(d);
+  }
+  for (const auto& n : names) {
+    if (std::none_of(demos_.begin(), demos_.end(), [&](const DemoSummary& d) { return d.name == n; })) Fail(file_, "has no demo '" + n + "'");
+  }
+  const int removed = static_cast<int>(demos_.size() - keep.size());
+  const std::filesystem::path tmp = file_.string() + ".compacting";
+  std::filesystem::remove(tmp);
+  {
+    H src = OpenFile(file_, H5F_ACC_RDONLY);
+    H dst(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!dst.ok()) Fail(tmp, "cannot be created");
+    H data(H5Gcreate2(dst, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    WriteStringAttr(data, "env_args", env_args_.dump(), tmp);
+    long long total = 0;
+    for (std::size_t k = 0; k < keep.size(); ++k) {
+      const std::string to = "demo_" + std::to_string(k);
+      Check(H5Ocopy(src, ("data/" + keep[k].name).c_str(), data, to.c_str(), H5P_DEFAULT, H5P_DEFAULT), tmp, "cannot copy " + keep[k].name);
+      total += keep[k].num_samples;
+      keep[k].name = to;
+    }
+    WriteIntAttr(data, "total", total, tmp);
+    Check(H5Fflush(dst, H5F_SCOPE_GLOBAL), tmp, "cannot flush");
+  }
+  FsyncFile(tmp);
+  std::filesystem::rename(tmp, file_);
+  demos_ = keep;
+  next_index_ = static_cast<int>(keep.size());
+  return removed;
+}
+
 DemoRecord Dataset::Read(const std::string& name) const {
   H f = OpenFile(file_, H5F_ACC_RDONLY);
   H g(H5Gopen2(f, ("data/" + name).c_str(), H5P_DEFAULT), H5Gclose);

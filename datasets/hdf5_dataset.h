@@ -72,6 +72,10 @@ class Dataset {
   // Writes one finished episode as the next demo_<k>, then flushes, closes and fsyncs.
   void Append(const DemoRecord& demo);
   DemoRecord Read(const std::string& name) const;
+  // Removes demos (by name), compacting: the rest are copied into a new file
+  // as demo_0.. in order, fsync'ed, and renamed over this one (a kill leaves
+  // either the old file or the new one). Returns how many were removed.
+  int Delete(const std::vector<std::string>& names);
 
  private:
   std::filesystem::path file_;

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "core/render/gl_context.h"
@@ -138,6 +139,30 @@ TEST(DatasetTest, AKilledCollectLeavesAValidFileWithEveryCompletedDemo) {
   // dataset validate, as a user runs it, agrees.
   const auto r = test::RunPacstudio("dataset validate " + file.string());
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(DatasetTest, ReplayAndDeleteAsAUserRunsThem) {
+  const auto file = Collect("edit.hdf5", "--task push-hard --envs 5:8 --keep-failed");
+  const auto replay = test::RunPacstudio("dataset replay --json " + file.string(), "env -u DISPLAY");
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  const auto j = nlohmann::json::parse(replay.out);
+  ASSERT_EQ(j.size(), 3u);
+  for (const auto& d : j) {
+    EXPECT_EQ(d["replayed_success"], d["stored_success"]) << d;
+    EXPECT_EQ(d["max_depth_difference_m"].get<double>(), 0.0) << d;  // the same renderer, the same simulation
+  }
+  const auto del = test::RunPacstudio("dataset delete " + file.string() + " --demo 1");
+  ASSERT_EQ(del.exit_code, 0) << del.err;
+  const Dataset d = Dataset::Open(file);
+  ASSERT_EQ(d.demos().size(), 2u);
+  EXPECT_EQ(d.demos()[1].name, "demo_1");
+  EXPECT_EQ(d.demos()[1].env.index, 7);  // environment 7's demo moved up
+  EXPECT_EQ(d.Read("demo_1").num_samples(), d.demos()[1].num_samples);
+  EXPECT_TRUE(ValidateDataset(file).empty());
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".compacting"));
+  const auto missing = test::RunPacstudio("dataset delete " + file.string() + " --demo 9");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("no demo 'demo_9'"), std::string::npos) << missing.err;
 }
 
 TEST(DatasetTest, ValidateNamesTruncatedForeignAndIncompleteFiles) {
