@@ -67,6 +67,11 @@ int RunCollectVerb(const CollectVerbOptions& o) {
   if (o.per_env < 1) throw UsageError("--per-env must be at least 1");
   const auto task = MakeTask(o.task, o.task_options);
   const EnvRange range = ParseEnvRange(o.envs);
+  // The scripted expert is deterministic: a mode repeated in one environment would record the same demo twice.
+  if (o.per_env > task->demos_per_env()) {
+    throw UsageError("--per-env " + std::to_string(o.per_env) + ": the " + o.task + " expert has " +
+                     std::to_string(task->demos_per_env()) + " distinct demos per environment");
+  }
   const nlohmann::json env_args{{"task", o.task},
                                 {"task_config", {{"objects", o.task_options.objects_dir},
                                                  {"object_scale", o.task_options.object_scale},
