@@ -1,5 +1,6 @@
 // collect (expert demonstrations into a dataset) and dataset info|validate.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <algorithm>
 #include <set>
@@ -8,6 +9,7 @@
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
 #include "core/util/error.h"
+#include "core/util/rng.h"
 #include "datasets/hdf5_dataset.h"
 
 namespace pac {
@@ -214,7 +216,25 @@ int RunDatasetVerb(const DatasetVerbOptions& o) {
     if (o.json) std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  throw UsageError("dataset: unknown action '" + o.action + "' (info, validate, replay, delete)");
+  if (o.action == "split") {
+    // robomimic's filter keys: mask/train and mask/valid, a seeded shuffle of the demos.
+    if (!(o.valid_fraction >= 0.0 && o.valid_fraction < 1.0)) throw UsageError("--valid-fraction must be in [0, 1)");
+    Dataset d = Dataset::Open(o.file);
+    std::vector<std::string> names;
+    for (const auto& s : d.demos()) names.push_back(s.name);
+    Rng rng(DeriveSeed(o.seed, 0, HashString("split")));
+    for (std::size_t i = names.size(); i > 1; --i) std::swap(names[i - 1], names[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(i) - 1))]);
+    const auto n_valid = static_cast<std::size_t>(std::ceil(o.valid_fraction * static_cast<double>(names.size())));
+    std::vector<std::string> valid(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(n_valid)), train(names.begin() + static_cast<std::ptrdiff_t>(n_valid), names.end());
+    const auto by_number = [](const std::string& a, const std::string& b) { return std::stoi(a.substr(5)) < std::stoi(b.substr(5)); };
+    std::sort(valid.begin(), valid.end(), by_number);
+    std::sort(train.begin(), train.end(), by_number);
+    d.SetMask("train", train);
+    d.SetMask("valid", valid);
+    std::printf("%s: mask/train %zu demos, mask/valid %zu demos\n", o.file.c_str(), train.size(), valid.size());
+    return 0;
+  }
+  throw UsageError("dataset: unknown action '" + o.action + "' (info, validate, replay, delete, split)");
 }
 
 }  // namespace pac

@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "  rollout --task T        run the scripted expert on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
     "  export-object --env I   write grasp environment I's mug as OBJ (drawn and collision) and JSON\n"
     "  collect --task T --expert --envs A:B --out F.hdf5   expert demonstrations into a dataset\n"
-    "  dataset info|validate|replay|delete F.hdf5            what a dataset holds, whether it is sound, re-simulate, remove demos\n"
+    "  dataset info|validate|replay|delete|split F.hdf5      what a dataset holds, whether it is sound, re-simulate, remove demos, train/valid masks\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -120,10 +120,12 @@ int main(int argc, char** argv) {
   AddTaskOptions(collect_cmd, collect.task_options);
 
   pac::DatasetVerbOptions dataset;
-  auto* dataset_cmd = app.add_subcommand("dataset", "a dataset: info, validate, replay (re-simulate and compare), delete demos");
-  dataset_cmd->add_option("action", dataset.action, "info | validate | replay | delete")->required();
+  auto* dataset_cmd = app.add_subcommand("dataset", "a dataset: info, validate, replay (re-simulate and compare), delete demos, split into mask/train and mask/valid");
+  dataset_cmd->add_option("action", dataset.action, "info | validate | replay | delete | split")->required();
   dataset_cmd->add_option("file", dataset.file, "the dataset file")->required();
   dataset_cmd->add_flag("--json", dataset.json, "info, replay: JSON");
+  dataset_cmd->add_option("--valid-fraction", dataset.valid_fraction, "split: the share of demos in mask/valid")->capture_default_str();
+  dataset_cmd->add_option("--seed", dataset.seed, "split: which demos go to mask/valid")->capture_default_str();
   dataset_cmd->add_option("--demo", dataset.demos, "replay: only these demos; delete: the demos to remove (indices, repeatable)");
 
   app.require_subcommand(0, 1);

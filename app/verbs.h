@@ -75,6 +75,8 @@ struct DatasetVerbOptions {
   std::string file;
   bool json = false;
   std::vector<int> demos;  // replay: only these (default all); delete: these
+  double valid_fraction = 0.1;  // split: the share of demos in mask/valid
+  std::uint64_t seed = 0;       // split: which demos
 };
 // validate: exit 0 if valid, 1 with every problem named.
 int RunDatasetVerb(const DatasetVerbOptions& options);

@@ -198,6 +198,40 @@ H OpenFile(const std::filesystem::path& file, unsigned flags) {
   return f;
 }
 
+// A 1-D dataset of fixed-length strings, as robomimic writes its masks.
+void WriteNames(hid_t group, const std::string& name, const std::vector<std::string>& names, const std::filesystem::path& file) {
+  std::size_t width = 1;
+  for (const auto& n : names) width = std::max(width, n.size());
+  std::vector<char> buf(names.size() * width, '\0');
+  for (std::size_t i = 0; i < names.size(); ++i) std::copy(names[i].begin(), names[i].end(), buf.begin() + static_cast<std::ptrdiff_t>(i * width));
+  H type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, width);
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  const hsize_t n = names.size();
+  H space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(group, name.c_str(), H5P_DEFAULT);
+  H set(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  Check(set.ok() && (n == 0 || H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) >= 0) ? 0 : -1, file,
+        "cannot write mask " + name);
+}
+
+std::vector<std::string> ReadNames(hid_t group, const std::string& name) {
+  std::vector<std::string> out;
+  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) return out;
+  H set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
+  H type(H5Dget_type(set), H5Tclose);
+  const auto dims = Dims(set);
+  if (dims.size() != 1 || H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0) return out;
+  const std::size_t width = H5Tget_size(type);
+  std::vector<char> buf(dims[0] * width + 1, '\0');
+  if (dims[0] > 0 && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) return out;
+  for (std::size_t i = 0; i < dims[0]; ++i) {
+    const std::string s(buf.data() + i * width, width);
+    out.push_back(s.substr(0, s.find('\0')));
+  }
+  return out;
+}
+
 }  // namespace
 
 Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json& env_args) {
@@ -308,6 +342,30 @@ void Dataset::Append(const DemoRecord& r) {
   ++next_index_;
 }
 
+std::vector<std::string> Dataset::Mask(const std::string& name) const {
+  H f = OpenFile(file_, H5F_ACC_RDONLY);
+  if (H5Lexists(f, "mask", H5P_DEFAULT) <= 0) return {};
+  H mask(H5Gopen2(f, "mask", H5P_DEFAULT), H5Gclose);
+  return ReadNames(mask, name);
+}
+
+void Dataset::SetMask(const std::string& name, const std::vector<std::string>& demos) {
+  for (const auto& d : demos) {
+    if (std::none_of(demos_.begin(), demos_.end(), [&](const DemoSummary& s) { return s.name == d; })) {
+      Fail(file_, "mask " + name + " names '" + d + "', which is not a demo of the file");
+    }
+  }
+  {
+    H f = OpenFile(file_, H5F_ACC_RDWR);
+    H mask(H5Lexists(f, "mask", H5P_DEFAULT) > 0 ? H5Gopen2(f, "mask", H5P_DEFAULT)
+                                                 : H5Gcreate2(f, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Gclose);
+    WriteNames(mask, name, demos, file_);
+    Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file_, "cannot flush");
+  }
+  FsyncFile(file_);
+}
+
 int Dataset::Delete(const std::vector<std::string>& names) {
   std::vector<DemoSummary> keep;
   for (const auto& d : demos_) {
@@ -333,6 +391,23 @@ int Dataset::Delete(const std::vector<std::string>& names) {
       keep[k].name = to;
     }
     WriteIntAttr(data, "total", total, tmp);
+    // Masks follow the demos' new names; deleted demos leave them.
+    if (H5Lexists(src, "mask", H5P_DEFAULT) > 0) {
+      std::map<std::string, std::string> renamed;
+      std::size_t k = 0;
+      for (const auto& d : demos_) {
+        if (std::find(names.begin(), names.end(), d.name) == names.end()) renamed[d.name] = "demo_" + std::to_string(k++);
+      }
+      H src_mask(H5Gopen2(src, "mask", H5P_DEFAULT), H5Gclose);
+      H dst_mask(H5Gcreate2(dst, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      for (const auto& key : GroupNames(src_mask)) {
+        std::vector<std::string> kept;
+        for (const auto& n : ReadNames(src_mask, key)) {
+          if (renamed.count(n) != 0) kept.push_back(renamed[n]);
+        }
+        WriteNames(dst_mask, key, kept, tmp);
+      }
+    }
     Check(H5Fflush(dst, H5F_SCOPE_GLOBAL), tmp, "cannot flush");
   }
   FsyncFile(tmp);
@@ -429,6 +504,15 @@ std::vector<std::string> ValidateDataset(const std::filesystem::path& file) {
           H set(H5Dopen2(obs, key.c_str(), H5P_DEFAULT), H5Dclose);
           const auto dims = Dims(set);
           if (dims.empty() || static_cast<long long>(dims[0]) != n) problem(name + "/obs/" + key + " does not have num_samples rows");
+        }
+      }
+    }
+    if (H5Lexists(f, "mask", H5P_DEFAULT) > 0) {
+      H mask(H5Gopen2(f, "mask", H5P_DEFAULT), H5Gclose);
+      const auto demo_names = GroupNames(data);
+      for (const auto& key : GroupNames(mask)) {
+        for (const auto& n : ReadNames(mask, key)) {
+          if (std::find(demo_names.begin(), demo_names.end(), n) == demo_names.end()) problem("mask/" + key + " names '" + n + "', which is not a demo");
         }
       }
     }

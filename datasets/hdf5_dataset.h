@@ -72,7 +72,12 @@ class Dataset {
   // Writes one finished episode as the next demo_<k>, then flushes, closes and fsyncs.
   void Append(const DemoRecord& demo);
   DemoRecord Read(const std::string& name) const;
-  // Removes demos (by name), compacting: the rest are copied into a new file
+  // The demo names under /mask/<name> (robomimic's filter keys, e.g. train
+  // and valid); empty if there is none.
+  std::vector<std::string> Mask(const std::string& name) const;
+  // Writes /mask/<name> (replacing it); every name must be a demo of the file.
+  void SetMask(const std::string& name, const std::vector<std::string>& demos);
+  // Removes demos (by name), compacting (masks follow the renumbering): the rest are copied into a new file
   // as demo_0.. in order, fsync'ed, and renamed over this one (a kill leaves
   // either the old file or the new one). Returns how many were removed.
   int Delete(const std::vector<std::string>& names);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -163,6 +164,44 @@ TEST(DatasetTest, ReplayAndDeleteAsAUserRunsThem) {
   const auto missing = test::RunPacstudio("dataset delete " + file.string() + " --demo 9");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("no demo 'demo_9'"), std::string::npos) << missing.err;
+}
+
+TEST(DatasetTest, SplitWritesRobomimicMasksThatFollowDeletions) {
+  const auto file = Collect("split.hdf5", "--task push-easy --envs 0:10");
+  const auto r = test::RunPacstudio("dataset split " + file.string() + " --valid-fraction 0.2 --seed 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Dataset d = Dataset::Open(file);
+  auto train = d.Mask("train"), valid = d.Mask("valid");
+  ASSERT_EQ(valid.size(), 2u);
+  ASSERT_EQ(train.size(), 8u);
+  std::vector<std::string> all = train;
+  all.insert(all.end(), valid.begin(), valid.end());
+  std::sort(all.begin(), all.end());
+  EXPECT_EQ(std::unique(all.begin(), all.end()), all.end());  // disjoint, and together every demo
+  // h5py reads the masks as robomimic does (fixed-length byte strings).
+  const auto py = file.parent_path() / "masks.py";
+  std::ofstream(py) << "import h5py\nf = h5py.File('" << file.string() << "', 'r')\n"
+                    << "v = [x.decode() for x in f['mask/valid'][:]]\nassert v == " << "['" << valid[0] << "', '" << valid[1] << "']\n";
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + py.string()).c_str()), 0);
+  // Deleting a validation demo renumbers the rest; the masks follow: the
+  // other validation demo is still the same episode under its new name.
+  const auto env_of = [](const Dataset& ds, const std::string& name) {
+    for (const auto& s : ds.demos()) {
+      if (s.name == name) return s.env.index;
+    }
+    return std::int64_t{-1};
+  };
+  const std::int64_t other_env = env_of(d, valid[1]);
+  const int gone = std::stoi(valid[0].substr(5));
+  ASSERT_EQ(test::RunPacstudio("dataset delete " + file.string() + " --demo " + std::to_string(gone)).exit_code, 0);
+  d = Dataset::Open(file);
+  train = d.Mask("train");
+  valid = d.Mask("valid");
+  EXPECT_EQ(train.size(), 8u);
+  ASSERT_EQ(valid.size(), 1u);
+  EXPECT_EQ(env_of(d, valid[0]), other_env);
+  EXPECT_NE(valid[0], "demo_9");  // ten demos less one: demo_0..demo_8
+  EXPECT_TRUE(ValidateDataset(file).empty());
 }
 
 TEST(DatasetTest, ValidateNamesTruncatedForeignAndIncompleteFiles) {
