@@ -22,15 +22,7 @@ int RunExportVerb(const ExportVerbOptions& o) {
   // What is drawn, and what collides: every convex piece, in the same mug frame.
   const std::filesystem::path dir = std::filesystem::absolute(o.out_dir);
   WriteObj(dir / "object.obj", mug.mesh);
-  TriangleMesh collision;
-  for (const CompoundChild& piece : mug.pieces) {
-    TriangleMesh m = Tessellate(piece.shape);
-    const Eigen::Isometry3f X = piece.X_BC.cast<float>();
-    for (auto& v : m.vertices) v = X * v;
-    for (auto& n : m.normals) n = X.linear() * n;
-    collision.Append(m);
-  }
-  WriteObj(dir / "collision.obj", collision);
+  WriteObj(dir / "collision.obj", Tessellate(Shape::Compound(mug.pieces)));
   const auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
   nlohmann::json j{{"task", spec.task},
                    {"seed", spec.seed},

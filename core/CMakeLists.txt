@@ -4,6 +4,7 @@ add_library(pacstudio_core
   util/log.cpp
   util/assets.cpp
   util/rng.cpp
+  tasks/task.cpp
   tasks/mug.cpp
   tasks/tabletop_setup.cpp
   tasks/grasp_task.cpp

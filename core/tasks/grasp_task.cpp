@@ -184,20 +184,7 @@ MugModel GraspObjectModel(const EnvSpec& spec, double* mass_kg) {
 
 GraspTask::GraspTask(const TaskOptions& options) : options_(options) {
   if (options_.objects_dir.empty()) return;
-  const std::filesystem::path dir(options_.objects_dir);
-  if (!std::filesystem::is_directory(dir)) throw UsageError("--objects " + dir.string() + " is not a folder");
-  if (!(options_.object_scale > 0.0)) throw UsageError("--object-scale must be positive");
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    static const std::vector<std::string> kMeshTypes = {".obj", ".stl", ".dae", ".ply", ".off", ".gltf", ".glb", ".fbx", ".3ds"};
-    if (std::find(kMeshTypes.begin(), kMeshTypes.end(), ext) != kMeshTypes.end()) objects_.push_back(e.path().string());
-  }
-  std::sort(objects_.begin(), objects_.end());
-  if (objects_.empty()) {
-    throw UsageError("--objects " + dir.string() + " holds no mesh files (.obj, .stl, .dae, .ply, .off, .gltf, .glb, .fbx, .3ds)");
-  }
+  objects_ = ObjectFiles(options_);
   // Read and decompose every object now, so a bad file is named before any rollout.
   for (const auto& f : objects_) ImportMug(f, options_.object_scale, 1.0);
 }

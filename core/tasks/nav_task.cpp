@@ -369,7 +369,6 @@ void NavEnvironment::Reset() {
   steps_ = 0;
   done_ = success_ = collided_ = false;
   collision_with_.clear();
-  progress_ = {0, 0};
 }
 
 void NavEnvironment::SetPose(const Pose2& pose) {
@@ -639,19 +638,7 @@ NavTask::NavTask(const TaskOptions& options)
       room_(NavRoom::Load(options.config_file.empty() ? AssetDir() / "tasks" / "nav_room.json"
                                                       : std::filesystem::path(options.config_file))) {
   if (options_.objects_dir.empty()) return;
-  const std::filesystem::path dir(options_.objects_dir);
-  if (!std::filesystem::is_directory(dir)) throw UsageError("--objects " + dir.string() + " is not a folder");
-  if (!(options_.object_scale > 0.0)) throw UsageError("--object-scale must be positive");
-  static const std::vector<std::string> kMeshTypes = {".obj", ".stl", ".dae", ".ply", ".off", ".gltf", ".glb", ".fbx", ".3ds"};
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (e.is_regular_file() && std::find(kMeshTypes.begin(), kMeshTypes.end(), ext) != kMeshTypes.end()) {
-      objects_.push_back(e.path().string());
-    }
-  }
-  std::sort(objects_.begin(), objects_.end());
-  if (objects_.empty()) throw UsageError("--objects " + dir.string() + " holds no mesh files");
+  objects_ = ObjectFiles(options_);
   for (const auto& f : objects_) ImportFurniture(f, options_.object_scale);  // a bad file is named now
 }
 

@@ -155,7 +155,6 @@ class NavEnvironment : public Environment {
   std::array<std::vector<Eigen::Vector2d>, 2> routes_;
   std::array<bool, 2> route_found_{};
   std::array<bool, 2> route_around_all_{};  // passing every piece on the same side
-  std::array<std::size_t, 2> progress_{};
   mutable std::unique_ptr<OccupancyGrid> map_obstacles_, map_margin_;  // for DrawMap, built once
 };
 

@@ -61,8 +61,6 @@ ArmTaskEnvironment::~ArmTaskEnvironment() = default;
 
 std::int64_t ArmTaskEnvironment::steps() const { return world_->steps(); }
 
-double Environment::time_s() const { return world().time_s(); }
-
 void ArmTaskEnvironment::BuildWorld(const ArmController::Config& config) {
   world_ = std::make_unique<World>(scene_);
   arm_ = std::make_unique<ArmController>(*world_, config);

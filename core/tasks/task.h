@@ -97,7 +97,11 @@ struct TaskOptions {
   std::string config_file;   // nav: a room JSON instead of assets/tasks/nav_room.json
 };
 
-// "grasp" (more to come); throws UsageError listing the tasks.
+// The mesh files in options.objects_dir (any format assimp reads), sorted;
+// throws UsageError naming a missing or empty folder or a bad scale.
+std::vector<std::string> ObjectFiles(const TaskOptions& options);
+
+// grasp, push-easy, push-hard, nav; throws UsageError listing the tasks.
 std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& options = {});
 std::vector<std::string> TaskNames();
 
