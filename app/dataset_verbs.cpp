@@ -11,58 +11,9 @@
 #include "core/util/error.h"
 #include "core/util/rng.h"
 #include "datasets/hdf5_dataset.h"
+#include "datasets/recording.h"
 
 namespace pac {
-namespace {
-
-// What restores the simulation's moving parts at a step: each moving or
-// kinematic body's position and quaternion (w, x, y, z), then every robot's
-// joint positions and velocities.
-Eigen::VectorXf SimState(const Environment& env) {
-  const World& w = env.world();
-  const SceneDesc& s = env.scene();
-  std::vector<float> v;
-  for (int i = 0; i < w.num_bodies(); ++i) {
-    const BodyDesc& b = s.bodies[static_cast<std::size_t>(i)];
-    if (b.mass_kg == 0.0 && !b.kinematic) continue;
-    const Eigen::Isometry3d X = w.BodyPose(i);
-    const Eigen::Quaterniond q(X.linear());
-    for (const double c : {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()}) {
-      v.push_back(static_cast<float>(c));
-    }
-  }
-  for (int r = 0; r < w.num_robots(); ++r) {
-    for (const double q : w.JointPositions(r)) v.push_back(static_cast<float>(q));
-    for (const double q : w.JointVelocities(r)) v.push_back(static_cast<float>(q));
-  }
-  return Eigen::Map<Eigen::VectorXf>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
-}  // namespace
-
-DemoRecord RecordExpertEpisode(const Task& task, Environment& env, int demo) {
-  DemoRecord r;
-  r.env = env.spec();
-  r.demo = demo;
-  while (!env.done()) {
-    const Observation& o = env.Observe();
-    if (o.depth.width > 0) r.depth.push_back(o.depth);
-    if (o.rgb.width > 0) r.rgb.push_back(o.rgb);
-    if (o.state.size() > 0) r.obs_state.push_back(o.state.cast<float>());
-    r.states.push_back(SimState(env));
-    // The action as stored (float32) is the action done, so a replay from the
-    // file re-simulates the episode exactly.
-    const Eigen::VectorXf stored = task.ExpertAction(env, demo).cast<float>();
-    r.actions.push_back(stored);
-    env.Act(stored.cast<double>());
-    // Sparse reward, as robomimic's: 1 on the step that succeeds.
-    r.rewards.push_back(env.done() && env.success() ? 1.0f : 0.0f);
-  }
-  r.success = env.success();
-  r.info = env.Info();
-  r.info["cost"] = env.cost();
-  return r;
-}
 
 int RunCollectVerb(const CollectVerbOptions& o) {
   if (!o.expert) throw UsageError("collect records the scripted expert: pass --expert (teleoperation records in the studio)");
@@ -74,24 +25,17 @@ int RunCollectVerb(const CollectVerbOptions& o) {
     throw UsageError("--per-env " + std::to_string(o.per_env) + ": the " + o.task + " expert has " +
                      std::to_string(task->demos_per_env()) + " distinct demos per environment");
   }
-  const nlohmann::json env_args{{"task", o.task},
-                                {"task_config", {{"objects", o.task_options.objects_dir},
-                                                 {"object_scale", o.task_options.object_scale},
-                                                 {"config_file", o.task_options.config_file}}},
-                                {"seed", o.seed},
-                                {"envs", {range.begin, range.end}},
-                                {"per_env", o.per_env},
-                                {"source", "scripted expert"},
-                                {"software", "pacstudio 0.1.0"}};
-  Dataset data = [&] {
-    if (!std::filesystem::exists(o.out)) return Dataset::Create(o.out, env_args);
-    if (!o.resume) throw UsageError("dataset " + o.out + " exists: pass --resume to add to it, or remove it");
-    Dataset d = Dataset::Open(o.out);
-    if (d.env_args().value("task", std::string()) != o.task) {
-      throw UsageError("dataset " + o.out + " holds task '" + d.env_args().value("task", std::string()) + "', not '" + o.task + "'");
-    }
-    return d;
-  }();
+  RecordingPlan plan;
+  plan.task = o.task;
+  plan.options = o.task_options;
+  plan.seed = o.seed;
+  plan.env_begin = range.begin;
+  plan.env_end = range.end;
+  plan.per_env = o.per_env;
+  plan.source = "scripted expert";
+  plan.file = o.out;
+  plan.resume = o.resume;
+  Dataset data = OpenForRecording(plan);
   // Resuming skips what the file already holds (by environment and demo mode).
   std::set<std::pair<std::int64_t, int>> have;
   for (const auto& d : data.demos()) {

@@ -128,6 +128,21 @@ int main(int argc, char** argv) {
   dataset_cmd->add_option("--seed", dataset.seed, "split: which demos go to mask/valid")->capture_default_str();
   dataset_cmd->add_option("--demo", dataset.demos, "replay: only these demos; delete: the demos to remove (indices, repeatable)");
 
+  pac::TeleopVerbOptions teleop;
+  auto* teleop_cmd = app.add_subcommand("teleop", "drive a task from a SpaceMouse or a scripted keyboard, headless, and print the end effector's poses");
+  teleop_cmd->add_flag("--headless", teleop.headless, "without a window (the studio teleoperates with one)");
+  teleop_cmd->add_option("--task", teleop.task, "grasp, push-easy, push-hard, nav")->capture_default_str();
+  teleop_cmd->add_option("--device", teleop.device, "spacemouse | keyboard")->capture_default_str();
+  teleop_cmd->add_option("--duration", teleop.duration_s, "seconds of teleoperation")->capture_default_str();
+  teleop_cmd->add_option("--keys", teleop.keys, "keyboard: a script of 'START END KEY...' lines");
+  teleop_cmd->add_option("--spacemouse-config", teleop.spacemouse_config, "SpaceMouse settings (JSON: dead_zone, axis_map, invert, ...)");
+  teleop_cmd->add_flag("--json", teleop.json, "print one JSON object");
+  teleop_cmd->add_option("--env", teleop.env, "environment index")->check(CLI::Range(0, 1000000000))->capture_default_str();
+  teleop_cmd->add_option("--seed", teleop.seed, "environment stream")->capture_default_str();
+  teleop_cmd->add_option("--out", teleop.out, "record the episodes into this dataset (added to if it exists)");
+  teleop_cmd->add_flag("--keep-failed", teleop.keep_failed, "record failed episodes too");
+  AddTaskOptions(teleop_cmd, teleop.task_options);
+
   app.require_subcommand(0, 1);
 
   // An unknown verb gets its own message rather than CLI11's "not expected".
@@ -163,6 +178,7 @@ int main(int argc, char** argv) {
     if (*export_cmd) return pac::RunExportVerb(export_object);
     if (*collect_cmd) return pac::RunCollectVerb(collect);
     if (*dataset_cmd) return pac::RunDatasetVerb(dataset);
+    if (*teleop_cmd) return pac::RunTeleopVerb(teleop);
     studio.gfx = gfx;
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {

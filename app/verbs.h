@@ -92,3 +92,23 @@ struct ExportVerbOptions {
 int RunExportVerb(const ExportVerbOptions& options);
 
 }  // namespace pac
+
+namespace pac {
+
+struct TeleopVerbOptions {
+  bool headless = false;
+  std::string task = "grasp";
+  std::string device = "keyboard";   // spacemouse | keyboard
+  double duration_s = 5.0;
+  std::string keys;                  // keyboard: the key script (devices/keyboard_jog.h's KeyScript)
+  std::string spacemouse_config;     // a SpaceMouse config JSON (dead zone, axes, ...)
+  bool json = false;
+  std::int64_t env = 0;
+  std::uint64_t seed = 0;
+  std::string out;                   // record the episodes into this dataset (added to if it exists)
+  bool keep_failed = false;
+  TaskOptions task_options;
+};
+int RunTeleopVerb(const TeleopVerbOptions& options);
+
+}  // namespace pac

@@ -1,6 +1,6 @@
 # Reading and writing what the studio records: camera images, calibration,
 # (later) demonstration datasets.
-add_library(pacstudio_datasets image_io.cpp video_io.cpp hdf5_dataset.cpp)
+add_library(pacstudio_datasets image_io.cpp video_io.cpp hdf5_dataset.cpp recording.cpp)
 add_library(pacstudio::datasets ALIAS pacstudio_datasets)
 target_include_directories(pacstudio_datasets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pacstudio_datasets

@@ -2,6 +2,7 @@
 // Every input device (SpaceMouse, keyboard, gamepad, viewport gizmo) becomes
 // one stream of these: a 6-dof twist plus buttons.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 
 namespace pac {

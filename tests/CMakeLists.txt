@@ -31,8 +31,8 @@ pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp datasets/hdf5_d
   LIBS pacstudio::datasets PkgConfig::HDF5)
 add_dependencies(datasets_tests pacstudio)
 pacstudio_test(task_tests SOURCES core/tasks/grasp_task_test.cpp core/tasks/push_task_test.cpp core/tasks/nav_task_test.cpp LIBS pacstudio::core pacstudio::datasets)
-pacstudio_test(devices_tests SOURCES devices/keyboard_jog_test.cpp LIBS pacstudio::devices)
-pacstudio_test(app_tests SOURCES app/cli_test.cpp LIBS pacstudio::datasets opencv_core opencv_videoio)
+pacstudio_test(devices_tests SOURCES devices/keyboard_jog_test.cpp devices/spacemouse_test.cpp LIBS pacstudio::devices pacstudio::core)
+pacstudio_test(app_tests SOURCES app/cli_test.cpp app/teleop_test.cpp LIBS pacstudio::datasets opencv_core opencv_videoio)
 add_dependencies(app_tests pacstudio)
 if(PACSTUDIO_BUILD_UI)
   pacstudio_test(ui_tests XVFB

@@ -87,7 +87,22 @@ class GraspEnvironment : public ArmTaskEnvironment {
     Run(0.1);
     z0_ = world_->BodyPose(mug_body_).translation().z();
     done_ = success_ = palm_touched_ = false;
+    // The jog setpoint starts where the gripper is, pointing down, at its yaw.
+    const Eigen::Isometry3d X = arm_->ToolPose(*world_);
+    jog_ << X.translation(), WrapHalfPi(std::atan2(X.linear()(1, 0), X.linear()(0, 0)));
   }
+
+  // Free motion before the grasp: position and yaw (the grasp is top-down;
+  // roll and pitch are not the task's), within the workspace above the table.
+  bool Jog(const Twist& twist, double dt_s) override {
+    if (done_ || dt_s <= 0.0) return true;
+    jog_.head<3>() = (jog_.head<3>() + dt_s * twist.linear).cwiseMax(kJogMin).cwiseMin(kJogMax);
+    jog_[3] = WrapHalfPi(jog_[3] + dt_s * twist.angular.z());
+    arm_->MoveTo(*world_, GraspPose(jog_), dt_s);
+    StepArm(std::max(1, StepsFor(dt_s)));
+    return true;
+  }
+  Eigen::VectorXd JogAction() const override { return jog_; }
 
   // The arm is out of view: only the scene's bodies are drawn, none of the arm's links.
   RenderOptions ObservationRenderOptions() const override {
@@ -144,6 +159,9 @@ class GraspEnvironment : public ArmTaskEnvironment {
   int StepsFor(double seconds) const { return static_cast<int>(std::lround(seconds / scene_.world.time_step_s)); }
   void Run(double seconds) { StepArm(StepsFor(seconds)); }
 
+  // The jog workspace (m): over the table in front of the arm, fingers above the top.
+  inline static const Eigen::Vector3d kJogMin{0.25, -0.35, 0.005}, kJogMax{0.80, 0.35, 0.55};
+  Eigen::Vector4d jog_ = Eigen::Vector4d::Zero();  // x, y, z, yaw of the setpoint
   RimGeometry rim_;
   std::shared_ptr<TriangleMesh> mesh_;
   Eigen::Isometry3d X_WM_;

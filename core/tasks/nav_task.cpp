@@ -466,6 +466,16 @@ void NavEnvironment::Act(const Eigen::VectorXd& action) {
   NotifyStep();
 }
 
+Eigen::VectorXd NavEnvironment::TwistAction(const Twist& twist) const {
+  // A turn at 1 rad/s weighs as much as 0.25 m/s forward; below 2 cm/s (0.08 rad/s) nothing.
+  const double forward = twist.linear.x(), turn = 0.25 * twist.angular.z();
+  if (std::max(std::abs(forward), std::abs(turn)) < 0.02) return {};
+  if (std::abs(forward) >= std::abs(turn)) return NavAction(forward > 0 ? NavPrimitive::kForward : NavPrimitive::kBackward);
+  return NavAction(turn > 0 ? NavPrimitive::kLeft : NavPrimitive::kRight);
+}
+
+Eigen::Isometry3d NavEnvironment::EndEffectorPose() const { return world_->BodyPose(robot_body_); }
+
 OccupancyGrid NavEnvironment::Map(double inflation_m, double resolution_m) const {
   OccupancyGrid g;
   g.x0 = room_.room[0] - 0.1;

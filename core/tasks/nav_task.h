@@ -100,6 +100,11 @@ class NavEnvironment : public Environment {
   nlohmann::json Info() const override;
   Camera TaskCamera() const override { return FrontCamera(); }
   double time_s() const override { return 0.25 * static_cast<double>(steps_); }
+  double decision_period_s() const override { return 0.25; }
+  // Forward or backward from the twist's x, a turn from its yaw rate, whichever
+  // is larger; the twist is in the robot's frame (driving is robot-centric).
+  Eigen::VectorXd TwistAction(const Twist& twist) const override;
+  Eigen::Isometry3d EndEffectorPose() const override;
   // The room from above, 50 px per metre: obstacles dark, the inflated
   // margin the expert keeps grey, the target region red, the expert's routes
   // once planned (left green, right orange), the trajectory and the robot's

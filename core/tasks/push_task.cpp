@@ -19,6 +19,7 @@ constexpr double kFingerZ = 0.025;        // tool point height above the table, 
 constexpr double kGripperOpening = 0.03;  // SPEC.md
 constexpr double kMaxStep = 0.02;         // per action (5 Hz): at most 10 cm/s
 constexpr int kStepsPerAction = 48;       // 240 Hz / 5 Hz
+constexpr double kDecision_s = 0.2;       // 5 Hz
 constexpr int kMaxActions = 60;           // 2880 physics steps, inside the authors' 3000
 constexpr double kCostScale = 0.2;        // m of distance from the region that costs 1
 
@@ -108,6 +109,14 @@ class PushEnvironment : public ArmTaskEnvironment {
     for (int k = 0; k < 5; ++k) observation_.state.segment<2>(2 + 2 * k) = history_[static_cast<std::size_t>(k)];
     return observation_;
   }
+
+  // Planar: the twist's x and y over one decision, at most the action's step.
+  Eigen::VectorXd TwistAction(const Twist& twist) const override {
+    const Eigen::Vector2d d = (kDecision_s * twist.linear.head<2>()).cwiseMax(-kMaxStep).cwiseMin(kMaxStep);
+    if (d.norm() < 5e-4) return {};
+    return d;
+  }
+  double decision_period_s() const override { return kDecision_s; }
 
   void Act(const Eigen::VectorXd& action) override {
     if (action.size() != 2) throw UsageError(spec_.task + " actions are (dx, dy)");

@@ -59,6 +59,8 @@ ArmTaskEnvironment::ArmTaskEnvironment(EnvSpec spec, Renderer* renderer)
 
 ArmTaskEnvironment::~ArmTaskEnvironment() = default;
 
+Eigen::Isometry3d ArmTaskEnvironment::EndEffectorPose() const { return arm_->ToolPose(*world_); }
+
 std::int64_t ArmTaskEnvironment::steps() const { return world_->steps(); }
 
 void ArmTaskEnvironment::BuildWorld(const ArmController::Config& config) {

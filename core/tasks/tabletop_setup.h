@@ -32,6 +32,7 @@ class ArmTaskEnvironment : public Environment {
   const SceneDesc& scene() const override { return scene_; }
   std::int64_t steps() const override;
   void RenderObservation(CameraImages& out) override;
+  Eigen::Isometry3d EndEffectorPose() const override;
 
  protected:
   ArmTaskEnvironment(EnvSpec spec, Renderer* renderer);

@@ -6,6 +6,7 @@
 // observations render with a Renderer the caller owns (one per thread, in that
 // thread's GL context).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -32,6 +33,12 @@ struct Observation {
   DepthImage depth;       // metres, the task camera's
   RgbImage rgb;           // the task camera's colour image, where the task observes it (nav)
   Eigen::VectorXd state;  // task-specific low-dimensional state (e.g. the end effector's x, y)
+};
+
+// A teleoperation command in the world frame: m/s and rad/s (docs/TELEOP.md).
+struct Twist {
+  Eigen::Vector3d linear = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular = Eigen::Vector3d::Zero();
 };
 
 class Environment {
@@ -62,6 +69,20 @@ class Environment {
   // A top-down map of the environment with the episode's trajectory, where
   // the task has one (nav); false otherwise.
   virtual bool DrawMap(RgbImage& /*out*/) const { return false; }
+  // Teleoperation (docs/TELEOP.md). Tasks with free motion before their
+  // decision (grasp) move the end effector's setpoint by the twist for dt
+  // seconds of simulated time, within the task's workspace, and run the
+  // physics; false where the task has none (its decisions are the motion).
+  virtual bool Jog(const Twist& /*twist*/, double /*dt_s*/) { return false; }
+  // The action the jogged setpoint stands for (grasp: x, y, z, yaw); empty if none.
+  virtual Eigen::VectorXd JogAction() const { return {}; }
+  // The decision a twist held for one decision period stands for (push: dx,
+  // dy; nav: a primitive); empty where it is too small to move (no decision).
+  virtual Eigen::VectorXd TwistAction(const Twist& /*twist*/) const { return {}; }
+  // Simulated seconds between decisions (push 0.2, nav 0.25; grasp: one decision).
+  virtual double decision_period_s() const { return 0.0; }
+  // The end effector in the world (nav: the base).
+  virtual Eigen::Isometry3d EndEffectorPose() const { return Eigen::Isometry3d::Identity(); }
   // Called after every physics step inside Act (the studio uses it to watch
   // an episode live, pace it and pause it). It may throw to abandon the episode.
   void SetStepObserver(std::function<void()> observer) { step_observer_ = std::move(observer); }

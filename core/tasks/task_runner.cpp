@@ -34,6 +34,7 @@ void TaskRunner::Post(const TaskIntent& intent) {
 void TaskRunner::Sync(TaskSnapshot& out) const {
   std::lock_guard lock(mu_);
   out = snapshot_;
+  out.pending_intents = intents_.size();
 }
 
 void TaskRunner::BuildLocked(std::uint64_t seed, std::int64_t index) {
@@ -46,6 +47,9 @@ void TaskRunner::BuildLocked(std::uint64_t seed, std::int64_t index) {
   snapshot_.busy = snapshot_.done = snapshot_.success = false;
   snapshot_.cost = 1.0;
   snapshot_.demos_per_env = task_->demos_per_env();
+  snapshot_.jog = env_->JogAction().size() > 0;
+  recording_ = false;
+  episode_ = {};
   PublishLocked();
   LogInfo(task_->name() + ": environment " + std::to_string(index) + " of seed " + std::to_string(seed));
 }
@@ -63,6 +67,10 @@ void TaskRunner::PublishLocked() {
   s.joint_positions.resize(static_cast<std::size_t>(w.num_robots()));
   for (int r = 0; r < w.num_robots(); ++r) s.joint_positions[static_cast<std::size_t>(r)] = w.JointPositions(r);
   snapshot_.task_camera = env_->TaskCamera();
+  snapshot_.end_effector = env_->EndEffectorPose();
+  snapshot_.jog_action = env_->JogAction();
+  snapshot_.recording = recording_;
+  snapshot_.recorded_actions = static_cast<int>(episode_.actions.size());
   snapshot_.has_map = env_->DrawMap(snapshot_.map);
   snapshot_.episode_steps = env_->steps();
 }
@@ -145,63 +153,179 @@ void TaskRunner::OnStep(std::stop_token& stop) {
   std::this_thread::sleep_until(due);
 }
 
+void TaskRunner::SetTwist(const Twist& twist) {
+  {
+    std::lock_guard lock(mu_);
+    twist_ = twist;
+    twist_time_ = Clock::now();
+    if (twist.linear.squaredNorm() + twist.angular.squaredNorm() > 0.0) moving_time_ = twist_time_;
+  }
+  cv_.notify_all();
+}
+
+std::vector<HandEpisode> TaskRunner::TakeEpisodes() {
+  std::lock_guard lock(mu_);
+  std::vector<HandEpisode> out;
+  out.swap(finished_);
+  return out;
+}
+
+// Real-time pacing restarts from now (after an idle spell, nothing is owed).
+void TaskRunner::Anchor() {
+  anchor_wall_ = Clock::now();
+  anchor_sim_ = env_->time_s();
+}
+
+void TaskRunner::ActByHand(const Eigen::VectorXd& action, std::stop_token& stop) {
+  // The action as a dataset stores it (float32) is the action done: a replay is exact.
+  const Eigen::VectorXf stored = action.cast<float>();
+  env_->SetStepObserver([this, &stop] { OnStep(stop); });
+  env_->Act(stored.cast<double>());
+  env_->SetStepObserver(nullptr);
+  std::lock_guard lock(mu_);
+  snapshot_.demo = -1;
+  if (recording_) {
+    episode_.actions.push_back(stored);
+    if (env_->done()) {
+      episode_.success = env_->success();
+      episode_.cost = env_->cost();
+      finished_.push_back(std::move(episode_));
+      episode_ = {};
+      recording_ = false;
+      ++snapshot_.episodes_finished;
+    }
+  }
+  FinishEpisodeLocked("by hand");
+}
+
 void TaskRunner::Run(std::stop_token stop) {
+  enum class Plan { kNone, kExpert, kAct, kJog };
   while (!stop.stop_requested()) {
+    Plan plan = Plan::kNone;
     TaskIntent intent;
+    Eigen::VectorXd action;
+    Twist twist;
+    double jog_dt = 0.0;
     {
       std::unique_lock lock(mu_);
-      cv_.wait(lock, stop, [&] { return !intents_.empty(); });
+      // Teleoperation keeps the thread ticking for a second after the last motion (the arm settles).
+      const auto teleop_active = [&] {
+        return playing_ && !env_->done() && Clock::now() - moving_time_ < std::chrono::seconds(1);
+      };
+      if (!teleop_active()) {
+        cv_.wait(lock, stop, [&] { return !intents_.empty() || teleop_active(); });
+      } else if (!snapshot_.jog) {
+        // Decisions wait for a twist large enough to move; a jog paces itself in its steps.
+        cv_.wait_for(lock, stop, std::chrono::milliseconds(16), [&] { return !intents_.empty(); });
+      }
       if (stop.stop_requested()) return;
-      intent = intents_.front();
-      intents_.pop_front();
-      switch (intent.type) {
-        case TaskIntent::Type::kSample:
-          BuildLocked(intent.seed, intent.index);
-          continue;
-        case TaskIntent::Type::kPlay: playing_ = true; continue;
-        case TaskIntent::Type::kPause: playing_ = false; continue;
-        case TaskIntent::Type::kSetRealTimeFactor: rtf_ = std::clamp(intent.value, 0.01, 100.0); continue;
-        case TaskIntent::Type::kResetEpisode:
-          env_->Reset();
-          snapshot_.done = snapshot_.success = false;
-          PublishLocked();
-          continue;
-        case TaskIntent::Type::kAct:
-          // One action by hand, at once (no pacing): the user is the clock.
-          if (env_->done()) {
-            LogInfo(task_->name() + ": the episode is over; reset it to drive again");
+      if (!intents_.empty()) {
+        intent = intents_.front();
+        intents_.pop_front();
+        switch (intent.type) {
+          case TaskIntent::Type::kSample:
+            BuildLocked(intent.seed, intent.index);
             continue;
-          }
-          snapshot_.demo = -1;  // by hand
-          try {
-            env_->Act(intent.action);
-          } catch (const std::exception& e) {
-            LogError(task_->name() + ": " + e.what());
-          }
-          FinishEpisodeLocked("by hand");
-          continue;
-        case TaskIntent::Type::kRunExpert:
-          // A fresh episode of the same environment, then the expert, live.
-          env_->Reset();
+          case TaskIntent::Type::kPlay: playing_ = true; continue;
+          case TaskIntent::Type::kPause: playing_ = false; continue;
+          case TaskIntent::Type::kSetRealTimeFactor: rtf_ = std::clamp(intent.value, 0.01, 100.0); continue;
+          case TaskIntent::Type::kResetEpisode:
+            env_->Reset();
+            episode_.actions.clear();
+            snapshot_.done = snapshot_.success = false;
+            PublishLocked();
+            continue;
+          case TaskIntent::Type::kRecord:
+            // A fresh episode of this environment, every decision recorded.
+            env_->Reset();
+            recording_ = true;
+            episode_ = {};
+            episode_.spec = env_->spec();
+            snapshot_.done = snapshot_.success = false;
+            PublishLocked();
+            continue;
+          case TaskIntent::Type::kStopRecording:
+            recording_ = false;
+            episode_ = {};
+            PublishLocked();
+            continue;
+          case TaskIntent::Type::kAct:
+            // One action by hand (the keyboard's primitives), paced like every other.
+            if (env_->done()) {
+              LogInfo(task_->name() + ": the episode is over; reset it to drive again");
+              continue;
+            }
+            plan = Plan::kAct;
+            action = intent.action;
+            snapshot_.busy = true;
+            break;
+          case TaskIntent::Type::kExecute:
+            // The jogged decision, executed from a fresh episode of the environment,
+            // so that what is recorded replays exactly from the stored environment.
+            action = env_->JogAction();
+            if (action.size() == 0) {
+              LogInfo(task_->name() + ": nothing to execute (its decisions are the motion itself)");
+              continue;
+            }
+            env_->Reset();
+            episode_.actions.clear();
+            snapshot_.busy = true;
+            plan = Plan::kAct;
+            break;
+          case TaskIntent::Type::kRunExpert:
+            // A fresh episode of the same environment, then the expert, live.
+            env_->Reset();
+            recording_ = false;
+            snapshot_.busy = true;
+            snapshot_.done = false;
+            snapshot_.demo = intent.demo;
+            PublishLocked();
+            plan = Plan::kExpert;
+            break;
+        }
+      } else if (teleop_active()) {
+        if (Clock::now() - twist_time_ < std::chrono::milliseconds(300)) twist = twist_;
+        if (snapshot_.jog) {
+          // Simulated time of the jog: the wall time since the last one (at most 50 ms) times the factor.
+          const double since = std::chrono::duration<double>(Clock::now() - last_jog_).count();
+          jog_dt = std::min(since, 0.05) * rtf_;
+          last_jog_ = Clock::now();
+          plan = Plan::kJog;
+        } else {
+          action = env_->TwistAction(twist);
+          if (action.size() == 0) continue;
           snapshot_.busy = true;
-          snapshot_.done = false;
-          snapshot_.demo = intent.demo;
-          PublishLocked();
-          break;
+          plan = Plan::kAct;
+        }
       }
     }
-    anchor_wall_ = window_start_ = Clock::now();
-    anchor_sim_ = env_->time_s();
-    window_steps_ = 0;
-    env_->SetStepObserver([this, &stop] { OnStep(stop); });
+    if (plan == Plan::kNone) continue;
+    if (plan != Plan::kJog) window_start_ = Clock::now(), window_steps_ = 0;
+    Anchor();
     try {
-      while (!env_->done()) env_->Act(task_->ExpertAction(*env_, intent.demo));
+      if (plan == Plan::kAct) {
+        ActByHand(action, stop);
+        continue;
+      }
+      env_->SetStepObserver([this, &stop] { OnStep(stop); });
+      if (plan == Plan::kJog) {
+        env_->Jog(twist, jog_dt);
+      } else {
+        while (!env_->done()) env_->Act(task_->ExpertAction(*env_, intent.demo));
+      }
+      env_->SetStepObserver(nullptr);
     } catch (const Stopped&) {
       return;
+    } catch (const std::exception& e) {
+      env_->SetStepObserver(nullptr);
+      LogError(task_->name() + ": " + e.what());
     }
-    env_->SetStepObserver(nullptr);
     std::lock_guard lock(mu_);
-    FinishEpisodeLocked("expert, demo " + std::to_string(intent.demo));
+    if (plan != Plan::kExpert) {
+      PublishLocked();
+    } else {
+      FinishEpisodeLocked("expert, demo " + std::to_string(intent.demo));
+    }
   }
 }
 

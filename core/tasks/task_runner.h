@@ -17,13 +17,25 @@
 namespace pac {
 
 struct TaskIntent {
-  enum class Type { kSample, kRunExpert, kPlay, kPause, kSetRealTimeFactor, kAct, kResetEpisode };
+  // kExecute: the jogged decision (grasp: the grasp at the setpoint, from a fresh episode).
+  // kRecord: a fresh episode whose decisions are recorded; kStopRecording: drop it.
+  enum class Type { kSample, kRunExpert, kPlay, kPause, kSetRealTimeFactor, kAct, kResetEpisode, kExecute,
+                    kRecord, kStopRecording };
   Type type = Type::kSample;
   std::uint64_t seed = 0;   // kSample
   std::int64_t index = 0;   // kSample
   int demo = 0;             // kRunExpert
   double value = 1.0;       // kSetRealTimeFactor
   Eigen::VectorXd action{};  // kAct: one action by hand (keyboard, later teleoperation)
+};
+
+// A finished episode driven by hand: the environment and the actions done
+// (float32, as a dataset stores them), enough to re-simulate it exactly.
+struct HandEpisode {
+  EnvSpec spec;
+  std::vector<Eigen::VectorXf> actions;
+  bool success = false;
+  double cost = 1.0;
 };
 
 struct TaskSnapshot {
@@ -36,11 +48,18 @@ struct TaskSnapshot {
   RgbImage map;                               // with the episode's trajectory
   std::int64_t episode_steps = 0;             // decisions (nav: primitives) or physics steps
   EnvSpec spec;
-  bool busy = false;                          // the expert is running
+  bool busy = false;                          // an episode or a decision is running
+  std::size_t pending_intents = 0;            // posted, not yet taken (busy or not: idle when both are 0)
   bool done = false, success = false;
   double cost = 1.0;
   int demo = 0;                               // -1: the last episode was driven by hand
   int demos_per_env = 1;
+  Eigen::Isometry3d end_effector = Eigen::Isometry3d::Identity();  // nav: the base
+  Eigen::VectorXd jog_action;                 // grasp: the action at the jogged setpoint
+  bool jog = false;                           // the task has free motion (grasp)
+  bool recording = false;                     // this episode's decisions are being recorded
+  int recorded_actions = 0;
+  std::uint64_t episodes_finished = 0;        // hand episodes handed out by TakeEpisodes
 };
 
 class TaskRunner {
@@ -53,6 +72,11 @@ class TaskRunner {
 
   void Post(const TaskIntent& intent);
   void Sync(TaskSnapshot& out) const;
+  // Teleoperation: the latest twist (world frame) replaces the previous one;
+  // one older than 0.3 s counts as zero (a stalled sender stops the robot).
+  void SetTwist(const Twist& twist);
+  // Recorded episodes that ended since the last call, oldest first.
+  std::vector<HandEpisode> TakeEpisodes();
   const Task& task() const { return *task_; }
 
  private:
@@ -62,6 +86,9 @@ class TaskRunner {
   void PublishLocked();
   void OnStep(std::stop_token& stop);
   void FinishEpisodeLocked(const std::string& who);
+  // One decision by hand, recorded when recording; runs unlocked, paced by OnStep.
+  void ActByHand(const Eigen::VectorXd& action, std::stop_token& stop);
+  void Anchor();
 
   std::unique_ptr<Task> task_;
   std::unique_ptr<Environment> env_;       // runner thread only (built under mu_ before it starts)
@@ -71,6 +98,12 @@ class TaskRunner {
   TaskSnapshot snapshot_;                   // guarded by mu_
   bool playing_ = true;                     // guarded by mu_
   double rtf_ = 1.0;                        // guarded by mu_
+  Twist twist_;                                            // guarded by mu_
+  std::chrono::steady_clock::time_point twist_time_{}, moving_time_{};  // guarded by mu_
+  bool recording_ = false;                                 // guarded by mu_
+  HandEpisode episode_;                                    // guarded by mu_: the one being recorded
+  std::vector<HandEpisode> finished_;                      // guarded by mu_
+  std::chrono::steady_clock::time_point last_jog_{};       // runner thread only
   std::chrono::steady_clock::time_point anchor_wall_;  // runner thread only: real-time pacing
   double anchor_sim_ = 0.0;                            // runner thread only
   std::chrono::steady_clock::time_point window_start_;  // runner thread only: rate measurement

@@ -1,0 +1,163 @@
+#include "datasets/recording.h"
+
+#include "core/sim/world.h"
+#include "core/util/error.h"
+#include "core/util/log.h"
+
+namespace pac {
+
+Eigen::VectorXf SimState(const Environment& env) {
+  const World& w = env.world();
+  const SceneDesc& s = env.scene();
+  std::vector<float> v;
+  for (int i = 0; i < w.num_bodies(); ++i) {
+    const BodyDesc& b = s.bodies[static_cast<std::size_t>(i)];
+    if (b.mass_kg == 0.0 && !b.kinematic) continue;
+    const Eigen::Isometry3d X = w.BodyPose(i);
+    const Eigen::Quaterniond q(X.linear());
+    for (const double c : {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()}) {
+      v.push_back(static_cast<float>(c));
+    }
+  }
+  for (int r = 0; r < w.num_robots(); ++r) {
+    for (const double q : w.JointPositions(r)) v.push_back(static_cast<float>(q));
+    for (const double q : w.JointVelocities(r)) v.push_back(static_cast<float>(q));
+  }
+  return Eigen::Map<Eigen::VectorXf>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+DemoRecord RecordEpisode(Environment& env, const std::function<Eigen::VectorXd(Environment&)>& policy, int demo) {
+  DemoRecord r;
+  r.env = env.spec();
+  r.demo = demo;
+  while (!env.done()) {
+    const Observation& o = env.Observe();
+    if (o.depth.width > 0) r.depth.push_back(o.depth);
+    if (o.rgb.width > 0) r.rgb.push_back(o.rgb);
+    if (o.state.size() > 0) r.obs_state.push_back(o.state.cast<float>());
+    r.states.push_back(SimState(env));
+    const Eigen::VectorXf stored = policy(env).cast<float>();
+    r.actions.push_back(stored);
+    env.Act(stored.cast<double>());
+    r.rewards.push_back(env.done() && env.success() ? 1.0f : 0.0f);
+  }
+  r.success = env.success();
+  r.info = env.Info();
+  r.info["cost"] = env.cost();
+  return r;
+}
+
+DemoRecord RecordExpertEpisode(const Task& task, Environment& env, int demo) {
+  return RecordEpisode(env, [&](Environment& e) { return task.ExpertAction(e, demo); }, demo);
+}
+
+DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Renderer& renderer) {
+  auto env = task.Make(episode.spec, &renderer);
+  std::size_t t = 0;
+  DemoRecord r = RecordEpisode(*env, [&](Environment&) -> Eigen::VectorXd {
+    if (t >= episode.actions.size()) {
+      throw std::runtime_error("the hand episode of environment " + std::to_string(episode.spec.index) +
+                               " ended after " + std::to_string(episode.actions.size()) +
+                               " actions but its re-simulation did not: the simulation is not deterministic");
+    }
+    return episode.actions[t++].cast<double>();
+  }, -1);
+  if (t != episode.actions.size() || r.success != episode.success) {
+    LogWarning("hand episode of environment " + std::to_string(episode.spec.index) +
+               ": the re-simulation differs from the live run (" + std::to_string(t) + " of " +
+               std::to_string(episode.actions.size()) + " actions, " + (r.success ? "success" : "failure") +
+               "); the file keeps the re-simulation");
+  }
+  r.info["source"] = "teleoperation";
+  return r;
+}
+
+nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
+  return {{"task", p.task},
+          {"task_config", {{"objects", p.options.objects_dir}, {"object_scale", p.options.object_scale},
+                           {"config_file", p.options.config_file}}},
+          {"seed", p.seed},
+          {"envs", {p.env_begin, p.env_end}},
+          {"per_env", p.per_env},
+          {"source", p.source},
+          {"software", "pacstudio 0.1.0"}};
+}
+
+Dataset OpenForRecording(const RecordingPlan& p) {
+  if (!std::filesystem::exists(p.file)) return Dataset::Create(p.file, RecordingEnvArgs(p));
+  if (!p.resume) throw UsageError("dataset " + p.file.string() + " exists: pass --resume to add to it, or remove it");
+  Dataset d = [&] {
+    try {
+      return Dataset::Open(p.file);
+    } catch (const DatasetError& e) {
+      throw UsageError(e.what());
+    }
+  }();
+  const std::string task = d.env_args().value("task", std::string());
+  if (task != p.task) throw UsageError("dataset " + p.file.string() + " holds task '" + task + "', not '" + p.task + "'");
+  return d;
+}
+
+DemoRecorder::DemoRecorder(RecordingPlan plan) : plan_(std::move(plan)), data_(OpenForRecording(plan_)) {
+  if (plan_.per_env < 1) throw UsageError("demos per environment must be at least 1");
+  if (plan_.env_end <= plan_.env_begin) throw UsageError("the environment range is empty");
+  cursor_ = plan_.env_begin;
+  Count();
+}
+
+void DemoRecorder::Count() {
+  kept_.clear();
+  for (const auto& d : data_.demos()) {
+    if (d.env.seed == plan_.seed) ++kept_[d.env.index];
+  }
+}
+
+int DemoRecorder::kept_in(std::int64_t env) const {
+  const auto it = kept_.find(env);
+  return it == kept_.end() ? 0 : it->second;
+}
+
+int DemoRecorder::kept() const {
+  int n = 0;
+  for (std::int64_t i = plan_.env_begin; i < plan_.env_end; ++i) n += std::min(kept_in(i), plan_.per_env);
+  return n;
+}
+
+std::optional<std::int64_t> DemoRecorder::current_env() const {
+  for (std::int64_t i = cursor_; i < plan_.env_end; ++i) {
+    if (kept_in(i) < plan_.per_env) return i;
+  }
+  return std::nullopt;
+}
+
+bool DemoRecorder::Save(const Task& task, const HandEpisode& episode, Renderer& renderer) {
+  const DemoRecord r = RecordHandEpisode(task, episode, renderer);
+  if (!r.success && !plan_.keep_failed) return false;
+  data_.Append(r);
+  written_.push_back(data_.demos().back().name);
+  ++saved_;
+  Count();
+  return true;
+}
+
+bool DemoRecorder::DiscardLast() {
+  if (written_.empty()) return false;
+  const std::string name = written_.back();
+  written_.pop_back();
+  // Compacting renumbers the demos after it: this session's later names shift down by one.
+  data_.Delete({name});
+  const int removed = std::stoi(name.substr(5));
+  for (auto& w : written_) {
+    const int k = std::stoi(w.substr(5));
+    if (k > removed) w = "demo_" + std::to_string(k - 1);
+  }
+  --saved_;
+  Count();
+  return true;
+}
+
+void DemoRecorder::SkipEnvironment() {
+  if (const auto e = current_env()) cursor_ = *e + 1;
+}
+
+}  // namespace pac
