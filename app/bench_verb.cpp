@@ -5,12 +5,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <unistd.h>
 
 #include "app/verbs.h"
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
 #include "core/tasks/task.h"
 #include "core/util/error.h"
+#include "datasets/recording.h"
 
 namespace pac {
 namespace {
@@ -128,6 +130,41 @@ nlohmann::json BenchRollout(const std::string& task_name, int rollouts) {
   return out;
 }
 
+// Headless expert collection as 'collect' does it: `demos` demos (the
+// expert's modes in turn over environments) written to a scratch dataset
+// file, timed from the first environment to the last fsync.
+nlohmann::json BenchCollect(const std::string& task_name, int demos) {
+  const auto task = MakeTask(task_name);
+  const auto file = std::filesystem::temp_directory_path() / ("pacstudio-bench-collect-" + std::to_string(::getpid()) + ".hdf5");
+  std::filesystem::remove(file);
+  RecordingPlan plan;
+  plan.task = task_name;
+  plan.env_end = (demos + task->demos_per_env() - 1) / task->demos_per_env();
+  plan.per_env = task->demos_per_env();
+  plan.source = "benchmark";
+  plan.file = file;
+  EglContext context;
+  Renderer renderer;
+  const double c0 = CpuSeconds();
+  const auto w0 = Clock::now();
+  Dataset data = OpenForRecording(plan);
+  int written = 0;
+  for (int i = 0; i < demos; ++i) {
+    auto env = task->Make(task->Sample(0, i / task->demos_per_env()), &renderer);
+    const DemoRecord r = RecordExpertEpisode(*task, *env, i % task->demos_per_env());
+    if (r.success) {
+      data.Append(r);
+      ++written;
+    }
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - w0).count();
+  const double cpu = CpuSeconds() - c0;
+  const double mb = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
+  std::filesystem::remove(file);
+  return {{"task", task_name}, {"episodes", demos}, {"demos_written", written}, {"wall_seconds", wall},
+          {"core_seconds", cpu}, {"demos_per_minute", 60.0 * written / wall}, {"file_mb", mb}};
+}
+
 }  // namespace
 
 int RunBenchVerb(const BenchVerbOptions& o) {
@@ -135,8 +172,12 @@ int RunBenchVerb(const BenchVerbOptions& o) {
     std::printf("%s\n", nlohmann::json{{"rollout", BenchRollout(o.task, o.rollouts)}}.dump(2).c_str());
     return 0;
   }
+  if (o.which == "collect") {
+    std::printf("%s\n", nlohmann::json{{"collect", BenchCollect(o.task, o.rollouts)}}.dump(2).c_str());
+    return 0;
+  }
   if (o.which != "all" && o.which != "render" && o.which != "physics") {
-    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, or none for all)");
+    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, or none for all)");
   }
   nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
                    {"seconds_per_figure", o.seconds}};

@@ -61,6 +61,17 @@ int main(int argc, char** argv) {
   gui->add_option("--run-expert", studio.run_expert_demo, "task mode: start the expert's demo K at once (tests)")
       ->check(CLI::Range(0, 100));
   AddTaskOptions(gui, studio.task_options);
+  gui->add_option("--spacemouse-config", studio.spacemouse_config, "SpaceMouse settings (JSON: dead_zone, axis_map, invert, ...)");
+  gui->add_option("--keys", studio.key_script, "task mode: scripted keys ('START END KEY...' lines, as teleop --keys)");
+  gui->add_option("--record", studio.record_file, "task mode: the recording panel's dataset file");
+  std::string record_envs;
+  gui->add_option("--record-envs", record_envs, "task mode: environments A:B to record");
+  gui->add_option("--per-env", studio.record_per_env, "task mode: demos per environment (default: the task's)")->check(CLI::Range(1, 100));
+  gui->add_flag("--keep-failed", studio.record_keep_failed, "task mode: record failed demos too");
+  gui->add_flag("--start-recording", studio.record_start, "task mode: start recording at once");
+  gui->add_option("--dataset", studio.dataset_file, "task mode: the dataset panel's file (default: the recording file)");
+  gui->add_option("--replay", studio.replay_demo, "task mode: replay this demo of the dataset at once")->check(CLI::Range(0, 10000000));
+  gui->add_option("--quit-after", studio.quit_after_s, "quit after this many seconds (tests; with --screenshot)")->check(CLI::Range(0.1, 1e6));
 
   pac::RenderVerbOptions render;
   auto* render_cmd = app.add_subcommand("render", "render a scene's camera headless");
@@ -77,9 +88,9 @@ int main(int argc, char** argv) {
 
   pac::BenchVerbOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
-  bench_cmd->add_option("which", bench.which, "render, physics, rollout (default: all but rollout)");
+  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect (default: all but rollout and collect)");
   bench_cmd->add_option("--task", bench.task, "rollout: the task")->capture_default_str();
-  bench_cmd->add_option("--rollouts", bench.rollouts, "rollout: how many")->check(CLI::Range(1, 100000))->capture_default_str();
+  bench_cmd->add_option("--rollouts", bench.rollouts, "rollout, collect: how many episodes")->check(CLI::Range(1, 100000))->capture_default_str();
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
 
   pac::InspectVerbOptions inspect;
@@ -180,6 +191,11 @@ int main(int argc, char** argv) {
     if (*dataset_cmd) return pac::RunDatasetVerb(dataset);
     if (*teleop_cmd) return pac::RunTeleopVerb(teleop);
     studio.gfx = gfx;
+    if (!record_envs.empty()) {
+      const pac::EnvRange r = pac::ParseEnvRange(record_envs);
+      studio.record_begin = r.begin;
+      studio.record_end = r.end;
+    }
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {
     return UsageFailure(e.what());

@@ -27,7 +27,7 @@ pacstudio_test(core_tests
           core/sim/sim_runner_test.cpp core/render/depth_test.cpp core/util/log_test.cpp
           core/robot/robot_test.cpp core/robot/arm_controller_test.cpp
   LIBS pacstudio::core)
-pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp datasets/hdf5_dataset_test.cpp
+pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp datasets/hdf5_dataset_test.cpp datasets/recording_test.cpp
   LIBS pacstudio::datasets PkgConfig::HDF5)
 add_dependencies(datasets_tests pacstudio)
 pacstudio_test(task_tests SOURCES core/tasks/grasp_task_test.cpp core/tasks/push_task_test.cpp core/tasks/nav_task_test.cpp LIBS pacstudio::core pacstudio::datasets)

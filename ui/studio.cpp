@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "core/render/colormap.h"
@@ -21,38 +22,17 @@
 #include "core/util/error.h"
 #include "core/util/log.h"
 #include "datasets/image_io.h"
+#include "devices/keyboard_jog.h"
+#include "ui/dataset_panel.h"
+#include "ui/gizmo.h"
+#include "ui/gl_texture.h"
+#include "ui/recording_panel.h"
+#include "ui/teleop_input.h"
 #include "ui/orbit_camera.h"
 #include "ui/window.h"
 
 namespace pac {
 namespace {
-
-ImTextureID ToImTexture(unsigned texture) { return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture)); }
-
-// An RGBA texture the GUI uploads CPU images into.
-class GlTexture {
- public:
-  GlTexture() { glGenTextures(1, &id_); }
-  ~GlTexture() { glDeleteTextures(1, &id_); }
-  GlTexture(const GlTexture&) = delete;
-  GlTexture& operator=(const GlTexture&) = delete;
-
-  void Upload(const RgbaImage& image) {
-    glBindTexture(GL_TEXTURE_2D, id_);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 image.data.data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glBindTexture(GL_TEXTURE_2D, 0);
-  }
-  unsigned id() const { return id_; }
-
- private:
-  GLuint id_ = 0;
-};
 
 // Reads the bound framebuffer (colour attachment 0 or the back buffer) into a PNG, row 0 at the top.
 void SaveFramebufferPng(int width, int height, const std::string& path) {
@@ -73,7 +53,7 @@ struct Layout {
   ImVec2 sim_pos, sim_size, view_pos, view_size, cam_pos, cam_size, log_pos, log_size, status_pos, status_size;
 
   static Layout For(float w, float h) {
-    constexpr float kLeft = 250.0f, kRight = 330.0f, kLog = 160.0f, kStatus = 26.0f;
+    constexpr float kLeft = 300.0f, kRight = 330.0f, kLog = 160.0f, kStatus = 26.0f;
     const float top_h = std::max(100.0f, h - kLog - kStatus);
     Layout l;
     l.sim_pos = {0, 0};
@@ -130,6 +110,19 @@ class Studio {
       task_runner_->Sync(task_snap_);
       SetScene(*task_snap_.scene);
       scene_version_ = task_snap_.scene_version;
+      teleop_ = std::make_unique<TeleopInput>(
+          options.spacemouse_config.empty() ? SpaceMouseConfig{} : SpaceMouseConfig::Load(options.spacemouse_config),
+          options.gfx == GraphicsMode::kWindow, options.key_script);
+      RecordingDefaults rec;
+      rec.file = options.record_file;
+      rec.env_begin = options.record_begin;
+      rec.env_end = options.record_end;
+      rec.per_env = options.record_per_env;
+      rec.keep_failed = options.record_keep_failed;
+      rec.start = options.record_start;
+      recording_ = std::make_unique<RecordingPanel>(rec);
+      dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
+      if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
         demo_ = options.run_expert_demo;
         TaskIntent in;
@@ -159,6 +152,7 @@ class Studio {
         SetScene(*task_snap_.scene);
         scene_version_ = task_snap_.scene_version;
       }
+      recording_->Update(*task_runner_, task_snap_, static_cast<std::uint64_t>(seed_), OptionsFor(task_runner_->task().name()));
     }
     const Layout l = Layout::For(width, height);
     SimulationPanel(l);
@@ -167,6 +161,7 @@ class Studio {
     LogPanel(l);
     StatusBar(l);
     Shortcuts();
+    if (task_runner_) Teleoperate();
   }
 
   bool quit_requested() const { return quit_; }
@@ -198,15 +193,10 @@ class Studio {
   void DriveKeys() {
     std::vector<int> pressed;
     pressed.swap(PressedKeys());
-    if (!task_runner_ || !task_snap_.has_map || task_snap_.busy) return;
+    if (!task_runner_ || !task_snap_.has_map) return;
     for (const int key : pressed) {
       const int primitive = key == GLFW_KEY_UP ? 0 : key == GLFW_KEY_DOWN ? 1 : key == GLFW_KEY_LEFT ? 2 : key == GLFW_KEY_RIGHT ? 3 : -1;
-      if (primitive < 0) continue;
-      TaskIntent in;
-      in.type = TaskIntent::Type::kAct;
-      in.action = Eigen::VectorXd::Zero(4);
-      in.action[primitive] = 1.0;
-      task_runner_->Post(in);
+      if (primitive >= 0) PostPrimitive(primitive);
     }
   }
 
@@ -249,7 +239,65 @@ class Studio {
     }
     DriveKeys();
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home), false)) orbit_ = home_;
+    if (ImGui::IsKeyPressed(GLFW_KEY_H, false)) show_help_ = !show_help_;
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit_ = true;
+  }
+
+  // Every frame in task mode: the devices' command to the runner, their buttons to their actions.
+  void Teleoperate() {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
+    const bool keyboard = !ImGui::GetIO().WantTextInput;
+    TeleopCommand cmd = teleop_->Poll(keyboard, t);
+    const bool nav = task_snap_.has_map;
+    // Driving is robot-centric; the arm's command is in the world's or the viewer's frame.
+    if (!nav && frame_viewport_) cmd = RotateAboutVertical(cmd, ViewHeading());
+    cmd.linear += gizmo_twist_;
+    gizmo_twist_.setZero();
+    last_command_ = cmd;
+    task_runner_->SetTwist({cmd.linear, cmd.angular});
+    for (const int p : teleop_->scripted_primitives()) PostPrimitive(p);
+    if (cmd.toggle_gripper) task_runner_->Post({TaskIntent::Type::kExecute});
+    if (cmd.toggle_record) recording_->Toggle(*task_runner_, static_cast<std::uint64_t>(seed_), OptionsFor(task_runner_->task().name()));
+  }
+
+  // The viewport camera's heading: where it looks, in the horizontal plane.
+  double ViewHeading() const {
+    const Eigen::Vector3d forward = orbit_.ToCamera(16, 16).X_WC.linear().col(2);
+    return std::atan2(forward.y(), forward.x());
+  }
+
+  void PostPrimitive(int primitive) {
+    TaskIntent in;
+    in.type = TaskIntent::Type::kAct;
+    in.action = Eigen::VectorXd::Zero(4);
+    in.action[primitive] = 1.0;
+    task_runner_->Post(in);
+  }
+
+  void TeleopControls() {
+    const SpaceMouse& mouse = teleop_->spacemouse();
+    ImGui::TextColored(mouse.connected() ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(0.7f, 0.7f, 0.7f, 1.0f), "SpaceMouse: %s",
+                       mouse.connected() ? "connected" : "not connected");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", mouse.status().c_str());
+    ImGui::TextWrapped("%s", mouse.status().c_str());
+    ImGui::Text("gamepad: %s", teleop_->gamepad_name().empty() ? "none" : teleop_->gamepad_name().c_str());
+    if (!task_snap_.has_map) {
+      ImGui::TextUnformatted("frame");
+      ImGui::SameLine();
+      int f = frame_viewport_ ? 1 : 0;
+      ImGui::RadioButton("world", &f, 0);
+      ImGui::SameLine();
+      ImGui::RadioButton("viewport", &f, 1);
+      frame_viewport_ = f == 1;
+    }
+    const Eigen::Vector3d& v = last_command_.linear;
+    ImGui::Text("twist %+.2f %+.2f %+.2f m/s, yaw %+.2f", v.x(), v.y(), v.z(), last_command_.angular.z());
+    const Eigen::Vector3d p = task_snap_.end_effector.translation();
+    ImGui::Text("%s %.3f %.3f %.3f", task_snap_.has_map ? "base" : "gripper", p.x(), p.y(), p.z());
+    if (task_snap_.jog) {
+      if (ImGui::Button("Execute grasp (G, button 1)", ImVec2(-1, 0))) task_runner_->Post({TaskIntent::Type::kExecute});
+    }
+    if (ImGui::Button(show_help_ ? "Hide keys (H)" : "Keys (H)", ImVec2(-1, 0))) show_help_ = !show_help_;
   }
 
   // Task mode: pick the task and the environment, run the expert live.
@@ -319,8 +367,12 @@ class Studio {
       ImGui::Text("step %lld of the episode", static_cast<long long>(task_snap_.episode_steps));
       ImGui::TextDisabled("arrows drive, Backspace resets");
     }
-    if (busy) {
+    if (task_snap_.replay_step >= 0) {
+      ImGui::TextColored(ImVec4(0.5f, 0.8f, 1.0f, 1.0f), "replaying: action %d", task_snap_.replay_step);
+    } else if (busy && task_snap_.demo >= 0) {
       ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "expert running (demo %d)...", task_snap_.demo);
+    } else if (busy) {
+      ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "executing...");
     } else if (task_snap_.done) {
       const std::string who = task_snap_.demo < 0 ? std::string("by hand") : "demo " + std::to_string(task_snap_.demo);
       ImGui::TextColored(task_snap_.success ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.45f, 0.4f, 1.0f),
@@ -335,7 +387,20 @@ class Studio {
     BeginPanel("Simulation", l.sim_pos, l.sim_size);
     ImGui::Text("Scene: %s", scene_.name.c_str());
     ImGui::Separator();
-    if (task_runner_) TaskControls();
+    if (task_runner_) {
+      TaskControls();
+      if (ImGui::CollapsingHeader("Teleoperation", ImGuiTreeNodeFlags_DefaultOpen)) TeleopControls();
+      if (ImGui::CollapsingHeader("Recording", ImGuiTreeNodeFlags_DefaultOpen)) {
+        recording_->Draw(*task_runner_, task_snap_, static_cast<std::uint64_t>(seed_), OptionsFor(task_runner_->task().name()));
+      }
+      if (ImGui::CollapsingHeader("Dataset", ImGuiTreeNodeFlags_DefaultOpen)) {
+        dataset_->Draw(*task_runner_, task_snap_, recording_->file(), recording_->active(), recording_->file_version());
+      }
+      if (!ImGui::CollapsingHeader("Simulation")) {
+        ImGui::End();
+        return;
+      }
+    }
     if (ImGui::Button(snap_.playing ? "Pause" : "Play", ImVec2(70, 0))) PostPlay(!snap_.playing);
     if (sim_) {
       ImGui::SameLine();
@@ -415,9 +480,26 @@ class Studio {
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                ImGuiButtonFlags_MouseButtonMiddle);
     const ImGuiIO& io = ImGui::GetIO();
+    const Camera view = orbit_.ToCamera(w, h);
+    // The end effector's gizmo (arm tasks; push moves in the plane only).
+    const bool gizmo = task_runner_ && !task_snap_.has_map;
+    const Eigen::Vector3d ee = task_snap_.end_effector.translation();
+    const auto handles = GizmoHandles(view, ee, 0.12);
+    const Eigen::Vector2d mouse(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
+    if (gizmo && ImGui::IsItemActivated() && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      gizmo_axis_ = PickGizmoHandle(handles, mouse, 10.0);
+      if (gizmo_axis_ && *gizmo_axis_ == 2 && !task_snap_.jog) gizmo_axis_.reset();  // push: no height
+    }
+    if (!ImGui::IsItemActive()) gizmo_axis_.reset();
     // Skip the press frame: its delta is wherever the mouse came from.
     if (ImGui::IsItemActive() && !ImGui::IsItemActivated()) {
-      if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) orbit_.Orbit(io.MouseDelta.x, io.MouseDelta.y);
+      if (gizmo_axis_) {
+        // Dragging a handle commands the speed of the drag along its axis.
+        const double m = GizmoDragMetres(view, ee, *gizmo_axis_, Eigen::Vector2d(io.MouseDelta.x, io.MouseDelta.y));
+        gizmo_twist_[*gizmo_axis_] = std::clamp(m / std::max(1e-3f, io.DeltaTime), -0.3, 0.3);
+      } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        orbit_.Orbit(io.MouseDelta.x, io.MouseDelta.y);
+      }
       if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
         orbit_.Pan(io.MouseDelta.x, io.MouseDelta.y, h);
       }
@@ -446,11 +528,46 @@ class Studio {
     draw->AddImage(ToImTexture(viewport_target_.color_texture()), origin,
                    ImVec2(origin.x + static_cast<float>(w), origin.y + static_cast<float>(h)), ImVec2(0, 1),
                    ImVec2(1, 0));
-    // Overlay: reset button and a hint.
+    if (gizmo) {
+      static const ImU32 colors[3] = {IM_COL32(230, 70, 60, 255), IM_COL32(80, 200, 90, 255), IM_COL32(70, 130, 240, 255)};
+      for (int a = 0; a < (task_snap_.jog ? 3 : 2); ++a) {
+        const auto& g = handles[static_cast<std::size_t>(a)];
+        if (!g.visible) continue;
+        const ImVec2 b(origin.x + static_cast<float>(g.base_px.x()), origin.y + static_cast<float>(g.base_px.y()));
+        const ImVec2 t(origin.x + static_cast<float>(g.tip_px.x()), origin.y + static_cast<float>(g.tip_px.y()));
+        const bool hot = gizmo_axis_ == a || (!gizmo_axis_ && PickGizmoHandle(handles, mouse, 10.0) == a);
+        draw->AddLine(b, t, colors[a], hot ? 4.0f : 2.5f);
+        draw->AddCircleFilled(t, hot ? 7.0f : 5.0f, colors[a]);
+      }
+    }
+    // Overlay: reset button, a hint, the keys.
     ImGui::SetCursorScreenPos(ImVec2(origin.x + 8, origin.y + 8));
     if (ImGui::Button("Reset view")) orbit_ = home_;
     draw->AddText(ImVec2(origin.x + 8, origin.y + static_cast<float>(h) - 20), IM_COL32(220, 220, 220, 200),
-                  "left drag: orbit   right drag: pan   wheel: zoom");
+                  gizmo ? "drag a gizmo handle: move the gripper   left drag: orbit   right drag: pan   wheel: zoom   H: keys"
+                        : "left drag: orbit   right drag: pan   wheel: zoom");
+    if (show_help_) KeysOverlay(ImVec2(origin.x + 8, origin.y + 40));
+    ImGui::End();
+  }
+
+  // The keys of the studio and of teleoperation, over the viewport.
+  void KeysOverlay(ImVec2 pos) {
+    ImGui::SetNextWindowPos(pos, ImGuiCond_Always);
+    ImGui::SetNextWindowBgAlpha(0.8f);
+    ImGui::Begin("Keys", &show_help_, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove);
+    ImGui::TextUnformatted("Teleoperation (gripper jog, push, drive)");
+    for (const auto& line : KeyboardJogHelp()) ImGui::TextUnformatted(line.c_str());
+    ImGui::TextUnformatted("G          execute the grasp");
+    ImGui::TextUnformatted("Enter      start / stop recording");
+    ImGui::TextUnformatted("arrows     nav primitives");
+    ImGui::Separator();
+    ImGui::TextUnformatted("Space      play / pause");
+    ImGui::TextUnformatted("Backspace  reset the episode");
+    ImGui::TextUnformatted("Home       reset the view");
+    ImGui::TextUnformatted("H          this help   Ctrl+Q quit");
+    ImGui::Separator();
+    ImGui::TextUnformatted("SpaceMouse: push/pull, twist; button 1 grasp, 2 record");
+    ImGui::TextUnformatted("Gamepad: sticks, triggers up/down; A grasp, B record");
     ImGui::End();
   }
 
@@ -468,7 +585,9 @@ class Studio {
                 task_camera_.fov_y_rad * 180.0 / 3.14159265358979);
     const bool map = task_runner_ && task_snap_.has_map;
     const float avail_w = ImGui::GetContentRegionAvail().x;
-    const float avail_h = ImGui::GetContentRegionAvail().y - 4.0f * ImGui::GetTextLineHeightWithSpacing();
+    const bool replaying = task_runner_ && dataset_->replaying(task_snap_) != nullptr;
+    // Replaying leaves room below for the stored observation beside the drawn one.
+    const float avail_h = (replaying ? 0.62f : 1.0f) * ImGui::GetContentRegionAvail().y - 4.0f * ImGui::GetTextLineHeightWithSpacing();
     // With a map (nav), RGB and depth sit side by side above it.
     const float side = map ? 0.5f * avail_w - 4.0f : std::max(32.0f, std::min(avail_w, 0.5f * avail_h));
     const float scale_y = side / static_cast<float>(task_camera_.height);
@@ -498,13 +617,27 @@ class Studio {
     } else {
       ImGui::TextDisabled("hover the depth image for values");
     }
+    if (const DemoRecord* r = task_runner_ ? dataset_->replaying(task_snap_) : nullptr) {
+      // Replaying: the stored observation of this step beside the one drawn now.
+      // After k actions the state is the one observation k was taken in.
+      const std::size_t n = std::max(r->depth.size(), r->rgb.size());
+      const auto step = std::min(static_cast<std::size_t>(task_snap_.replay_step), n - 1);
+      ImGui::Separator();
+      ImGui::Text("stored in the file (step %zu) | drawn now", step);
+      const float half = 0.5f * ImGui::GetContentRegionAvail().x - 4.0f;
+      if (step < r->rgb.size()) {
+        stored_texture_.Upload(ToRgba(r->rgb[step]));
+      } else if (step < r->depth.size()) {
+        stored_texture_.Upload(ToRgba(r->depth[step]));
+      }
+      ImGui::Image(ToImTexture(stored_texture_.id()), ImVec2(half, half));
+      ImGui::SameLine();
+      ImGui::Image(ToImTexture(r->rgb.empty() ? depth_texture_.id() : task_target_.color_texture()), ImVec2(half, half),
+                   r->rgb.empty() ? ImVec2(0, 0) : ImVec2(0, 1), r->rgb.empty() ? ImVec2(1, 1) : ImVec2(1, 0));
+    }
     if (map) {
       // The room from above: obstacles, the expert's margin, the target, the trajectory.
-      map_rgba_.Resize(task_snap_.map.width, task_snap_.map.height);
-      for (std::size_t i = 0; i < task_snap_.map.data.size() / 3; ++i) {
-        for (int k = 0; k < 3; ++k) map_rgba_.data[4 * i + static_cast<std::size_t>(k)] = task_snap_.map.data[3 * i + static_cast<std::size_t>(k)];
-        map_rgba_.data[4 * i + 3] = 255;
-      }
+      map_rgba_ = ToRgba(task_snap_.map);
       map_texture_.Upload(map_rgba_);
       ImGui::Separator();
       ImGui::TextUnformatted("Map (from above, +x right)");
@@ -547,6 +680,15 @@ class Studio {
   }
 
   std::string gl_description_;
+  std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
+  // Teleoperation, recording and datasets (task mode).
+  std::unique_ptr<TeleopInput> teleop_;
+  std::unique_ptr<RecordingPanel> recording_;
+  std::unique_ptr<DatasetPanel> dataset_;
+  TeleopCommand last_command_;
+  Eigen::Vector3d gizmo_twist_ = Eigen::Vector3d::Zero();
+  std::optional<int> gizmo_axis_;  // the handle being dragged
+  bool frame_viewport_ = false, show_help_ = false;
   // Exactly one of the two drives the view: a scene's simulation or a task's environment.
   std::unique_ptr<SimRunner> sim_;
   std::unique_ptr<TaskRunner> task_runner_;
@@ -566,6 +708,7 @@ class Studio {
   GlTexture depth_texture_;
   RgbaImage map_rgba_;
   GlTexture map_texture_;
+  GlTexture stored_texture_;
   ViewMode view_mode_ = ViewMode::kFree;
   TaskOptions task_options_;
   std::string first_task_;
@@ -605,6 +748,7 @@ int RunWindowed(const StudioOptions& o) {
   ImGui_ImplGlfw_InitForOpenGL(window.get(), true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   int frame = 0;
+  const auto t0 = std::chrono::steady_clock::now();
   {
     Studio studio(o, "GLFW window: " + CurrentGlDescription());
     while (!window.ShouldClose() && !studio.quit_requested()) {
@@ -623,7 +767,7 @@ int RunWindowed(const StudioOptions& o) {
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       ++frame;
-      const bool last = o.frames > 0 && frame >= o.frames;
+      const bool last = (o.frames > 0 && frame >= o.frames) || (o.quit_after_s > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(o.quit_after_s));
       if (last && !o.screenshot.empty()) {
         glReadBuffer(GL_BACK);
         SaveFramebufferPng(fb_w, fb_h, o.screenshot);

@@ -22,6 +22,17 @@ struct StudioOptions {
   int run_expert_demo = -1;  // task mode: >= 0 starts this expert demo at once
   TaskOptions task_options;  // task mode: --objects, --object-scale, --task-config
   GraphicsMode gfx = GraphicsMode::kWindow;
+  double quit_after_s = 0.0; // > 0: quit (after the screenshot) once this much wall time has passed
+  // Teleoperation and recording (task mode).
+  std::string spacemouse_config;  // SpaceMouse settings JSON (devices/spacemouse.h)
+  std::string key_script;         // scripted keys, as 'teleop --keys' reads them (tests, demos)
+  std::string record_file;        // the recording panel's file; with record_start, recording begins at once
+  bool record_start = false;
+  std::int64_t record_begin = 0, record_end = 10;
+  int record_per_env = 0;         // 0: the task's
+  bool record_keep_failed = false;
+  std::string dataset_file;       // the dataset panel's file (default: the recording file)
+  int replay_demo = -1;           // >= 0: replay this demo of it at once
 };
 
 // Runs until the window closes (or `frames` frames); returns the exit code.

@@ -13,7 +13,7 @@ using Clock = std::chrono::steady_clock;
 TaskRunner::TaskRunner(std::unique_ptr<Task> task, std::uint64_t seed, std::int64_t index) : task_(std::move(task)) {
   {
     std::lock_guard lock(mu_);
-    BuildLocked(seed, index);
+    BuildLocked(task_->Sample(seed, index));
   }
   thread_ = std::jthread([this](std::stop_token st) { Run(st); });
 }
@@ -37,8 +37,7 @@ void TaskRunner::Sync(TaskSnapshot& out) const {
   out.pending_intents = intents_.size();
 }
 
-void TaskRunner::BuildLocked(std::uint64_t seed, std::int64_t index) {
-  const EnvSpec spec = task_->Sample(seed, index);
+void TaskRunner::BuildLocked(const EnvSpec& spec) {
   env_ = task_->Make(spec, nullptr);
   snapshot_.spec = spec;
   snapshot_.scene = std::make_shared<const SceneDesc>(env_->scene());
@@ -51,7 +50,8 @@ void TaskRunner::BuildLocked(std::uint64_t seed, std::int64_t index) {
   recording_ = false;
   episode_ = {};
   PublishLocked();
-  LogInfo(task_->name() + ": environment " + std::to_string(index) + " of seed " + std::to_string(seed));
+  snapshot_.replay_step = -1;
+  LogInfo(task_->name() + ": environment " + std::to_string(spec.index) + " of seed " + std::to_string(spec.seed));
 }
 
 void TaskRunner::PublishLocked() {
@@ -199,7 +199,7 @@ void TaskRunner::ActByHand(const Eigen::VectorXd& action, std::stop_token& stop)
 }
 
 void TaskRunner::Run(std::stop_token stop) {
-  enum class Plan { kNone, kExpert, kAct, kJog };
+  enum class Plan { kNone, kExpert, kAct, kJog, kReplay };
   while (!stop.stop_requested()) {
     Plan plan = Plan::kNone;
     TaskIntent intent;
@@ -222,10 +222,24 @@ void TaskRunner::Run(std::stop_token stop) {
       if (!intents_.empty()) {
         intent = intents_.front();
         intents_.pop_front();
+        if (intent.type != TaskIntent::Type::kPlay && intent.type != TaskIntent::Type::kPause &&
+            intent.type != TaskIntent::Type::kSetRealTimeFactor) {
+          snapshot_.replay_step = -1;  // anything else ends a replay's display
+        }
         switch (intent.type) {
           case TaskIntent::Type::kSample:
-            BuildLocked(intent.seed, intent.index);
+            BuildLocked(task_->Sample(intent.seed, intent.index));
             continue;
+          case TaskIntent::Type::kReplay:
+            if (intent.spec.task != task_->name()) {
+              LogError("cannot replay a " + intent.spec.task + " demo in the " + task_->name() + " task");
+              continue;
+            }
+            BuildLocked(intent.spec);
+            snapshot_.busy = true;
+            snapshot_.replay_step = 0;
+            plan = Plan::kReplay;
+            break;
           case TaskIntent::Type::kPlay: playing_ = true; continue;
           case TaskIntent::Type::kPause: playing_ = false; continue;
           case TaskIntent::Type::kSetRealTimeFactor: rtf_ = std::clamp(intent.value, 0.01, 100.0); continue;
@@ -310,6 +324,12 @@ void TaskRunner::Run(std::stop_token stop) {
       env_->SetStepObserver([this, &stop] { OnStep(stop); });
       if (plan == Plan::kJog) {
         env_->Jog(twist, jog_dt);
+      } else if (plan == Plan::kReplay) {
+        for (std::size_t t = 0; t < intent.actions.size() && !env_->done(); ++t) {
+          env_->Act(intent.actions[t].cast<double>());
+          std::lock_guard lock(mu_);
+          snapshot_.replay_step = static_cast<int>(t + 1);
+        }
       } else {
         while (!env_->done()) env_->Act(task_->ExpertAction(*env_, intent.demo));
       }
@@ -321,10 +341,11 @@ void TaskRunner::Run(std::stop_token stop) {
       LogError(task_->name() + ": " + e.what());
     }
     std::lock_guard lock(mu_);
-    if (plan != Plan::kExpert) {
+    if (plan == Plan::kJog || plan == Plan::kAct) {
       PublishLocked();
     } else {
-      FinishEpisodeLocked("expert, demo " + std::to_string(intent.demo));
+      snapshot_.demo = plan == Plan::kReplay ? -1 : intent.demo;
+      FinishEpisodeLocked(plan == Plan::kReplay ? "replay" : "expert, demo " + std::to_string(intent.demo));
     }
   }
 }

@@ -19,14 +19,17 @@ namespace pac {
 struct TaskIntent {
   // kExecute: the jogged decision (grasp: the grasp at the setpoint, from a fresh episode).
   // kRecord: a fresh episode whose decisions are recorded; kStopRecording: drop it.
+  // kReplay: builds `spec`'s environment and does `actions` live (a dataset's demo).
   enum class Type { kSample, kRunExpert, kPlay, kPause, kSetRealTimeFactor, kAct, kResetEpisode, kExecute,
-                    kRecord, kStopRecording };
+                    kRecord, kStopRecording, kReplay };
   Type type = Type::kSample;
   std::uint64_t seed = 0;   // kSample
   std::int64_t index = 0;   // kSample
   int demo = 0;             // kRunExpert
   double value = 1.0;       // kSetRealTimeFactor
   Eigen::VectorXd action{};  // kAct: one action by hand (keyboard, later teleoperation)
+  EnvSpec spec{};                        // kReplay
+  std::vector<Eigen::VectorXf> actions{};  // kReplay
 };
 
 // A finished episode driven by hand: the environment and the actions done
@@ -60,6 +63,7 @@ struct TaskSnapshot {
   bool recording = false;                     // this episode's decisions are being recorded
   int recorded_actions = 0;
   std::uint64_t episodes_finished = 0;        // hand episodes handed out by TakeEpisodes
+  int replay_step = -1;                       // replaying: actions done so far; -1 otherwise
 };
 
 class TaskRunner {
@@ -82,7 +86,7 @@ class TaskRunner {
  private:
   struct Stopped {};  // thrown from the step observer to abandon an episode at shutdown
   void Run(std::stop_token stop);
-  void BuildLocked(std::uint64_t seed, std::int64_t index);
+  void BuildLocked(const EnvSpec& spec);
   void PublishLocked();
   void OnStep(std::stop_token& stop);
   void FinishEpisodeLocked(const std::string& who);

@@ -3,6 +3,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "datasets/hdf5_dataset.h"
+#include "tests/support/fake_spacenavd.h"
 #include "tests/support/test_paths.h"
 
 namespace pac {
@@ -121,6 +123,60 @@ TEST(StudioTest, NavModeShowsTheRobotsViewAndTheMapWithTheTrajectory) {
   const auto red = [](cv::Vec3b p) { return p[2] > 90 && p[2] > 3 * p[1] && p[2] > 3 * p[0]; };
   EXPECT_GT(count(cv::Rect(250, 20, 700, 590), red), 200) << "no red box in the viewport";
   EXPECT_GT(count(cv::Rect(950, 60, 165, 165), red), 200) << "no red box in the robot's view";
+}
+
+// The recording workflow as a user meets it: a SpaceMouse (a fake spacenavd
+// speaking libspnav's protocol) pushes boxes in the studio while it records;
+// the studio is closed, reopened on the same file and resumes; a demo replays.
+TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysThem) {
+  const auto dir = test::OutputDir("studio_record");
+  const auto file = dir / "push.hdf5";
+  const auto record = [&](const std::string& envs, double seconds) {
+    const auto socket = test::FakeSpacenavd::SocketPath("studio_record");
+    test::FakeSpacenavd daemon(socket);
+    daemon.AddMotion(1.0, seconds - 0.5, {0, 0, -350, 0, 0, 0});  // the puck pushed away from the user
+    daemon.Start();
+    const auto r = test::RunPacstudio("gui --task push-easy --record '" + file.string() + "' --record-envs " + envs +
+                                          " --per-env 1 --start-recording --quit-after " + std::to_string(seconds),
+                                      "env SPNAV_SOCKET='" + socket.string() + "'");
+    daemon.Stop();
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("SpaceMouse: spacenavd at"), std::string::npos) << r.err;
+    return r;
+  };
+  record("0:2", 11.0);
+  {
+    const Dataset d = Dataset::Open(file);
+    ASSERT_EQ(d.demos().size(), 2u);
+    for (const auto& s : d.demos()) {
+      const DemoRecord r = d.Read(s.name);
+      EXPECT_TRUE(r.success) << s.name;
+      EXPECT_EQ(r.demo, -1);
+      EXPECT_EQ(r.env.index, s.name == "demo_0" ? 0 : 1);
+      // Full deflection forward: the largest step straight ahead (+x) at every 5 Hz decision.
+      for (const auto& a : r.actions) {
+        EXPECT_FLOAT_EQ(a[0], 0.02f);
+        EXPECT_EQ(a[1], 0.0f);
+      }
+    }
+  }
+  // Reopened on the same file with one more environment: only that one is recorded.
+  const auto again = record("0:3", 7.0);
+  EXPECT_NE(again.err.find("resuming: 2 demos there"), std::string::npos) << again.err;
+  const Dataset d = Dataset::Open(file);
+  ASSERT_EQ(d.demos().size(), 3u);
+  EXPECT_EQ(d.demos()[2].env.index, 2);
+  EXPECT_TRUE(ValidateDataset(file).empty());
+  // Browse and replay: the panel lists the file and re-simulates demo 2 beside its stored observations.
+  const auto shot = (dir / "replay.png").string();
+  const auto r = test::RunPacstudio("gui --task push-easy --dataset '" + file.string() + "' --replay 2 --quit-after 2.5 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("replaying demo_2 of"), std::string::npos) << r.err;
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty());
+  // The Camera panel's lower part holds the stored and the drawn depth images (the colour map's near yellow).
+  const int w = img.cols;
+  EXPECT_GT(Count(img, cv::Rect(w - 330, img.rows / 2, 330, img.rows / 2 - 190)).depth_map, 400);
 }
 
 }  // namespace
