@@ -63,12 +63,12 @@ int main(int argc, char** argv) {
   AddTaskOptions(gui, studio.task_options);
   gui->add_option("--spacemouse-config", studio.spacemouse_config, "SpaceMouse settings (JSON: dead_zone, axis_map, invert, ...)");
   gui->add_option("--keys", studio.key_script, "task mode: scripted keys ('START END KEY...' lines, as teleop --keys)");
-  gui->add_option("--record", studio.record_file, "task mode: the recording panel's dataset file");
+  gui->add_option("--record", studio.record.file, "task mode: the recording panel's dataset file");
   std::string record_envs;
   gui->add_option("--record-envs", record_envs, "task mode: environments A:B to record");
-  gui->add_option("--per-env", studio.record_per_env, "task mode: demos per environment (default: the task's)")->check(CLI::Range(1, 100));
-  gui->add_flag("--keep-failed", studio.record_keep_failed, "task mode: record failed demos too");
-  gui->add_flag("--start-recording", studio.record_start, "task mode: start recording at once");
+  gui->add_option("--per-env", studio.record.per_env, "task mode: demos per environment (default: the task's)")->check(CLI::Range(1, 100));
+  gui->add_flag("--keep-failed", studio.record.keep_failed, "task mode: record failed demos too");
+  gui->add_flag("--start-recording", studio.record.start, "task mode: start recording at once");
   gui->add_option("--dataset", studio.dataset_file, "task mode: the dataset panel's file (default: the recording file)");
   gui->add_option("--replay", studio.replay_demo, "task mode: replay this demo of the dataset at once")->check(CLI::Range(0, 10000000));
   gui->add_option("--quit-after", studio.quit_after_s, "quit after this many seconds (tests; with --screenshot)")->check(CLI::Range(0.1, 1e6));
@@ -193,8 +193,8 @@ int main(int argc, char** argv) {
     studio.gfx = gfx;
     if (!record_envs.empty()) {
       const pac::EnvRange r = pac::ParseEnvRange(record_envs);
-      studio.record_begin = r.begin;
-      studio.record_end = r.end;
+      studio.record.env_begin = r.begin;
+      studio.record.env_end = r.end;
     }
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {

@@ -113,14 +113,7 @@ class Studio {
       teleop_ = std::make_unique<TeleopInput>(
           options.spacemouse_config.empty() ? SpaceMouseConfig{} : SpaceMouseConfig::Load(options.spacemouse_config),
           options.gfx == GraphicsMode::kWindow, options.key_script);
-      RecordingDefaults rec;
-      rec.file = options.record_file;
-      rec.env_begin = options.record_begin;
-      rec.env_end = options.record_end;
-      rec.per_env = options.record_per_env;
-      rec.keep_failed = options.record_keep_failed;
-      rec.start = options.record_start;
-      recording_ = std::make_unique<RecordingPanel>(rec);
+      recording_ = std::make_unique<RecordingPanel>(options.record);
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
@@ -191,10 +184,8 @@ class Studio {
   // Arrow keys drive a task's primitives (nav): forward, backward, turn left,
   // right. Every press and repeat counts, even a tap shorter than a frame.
   void DriveKeys() {
-    std::vector<int> pressed;
-    pressed.swap(PressedKeys());
     if (!task_runner_ || !task_snap_.has_map) return;
-    for (const int key : pressed) {
+    for (const int key : pressed_) {
       const int primitive = key == GLFW_KEY_UP ? 0 : key == GLFW_KEY_DOWN ? 1 : key == GLFW_KEY_LEFT ? 2 : key == GLFW_KEY_RIGHT ? 3 : -1;
       if (primitive >= 0) PostPrimitive(primitive);
     }
@@ -225,8 +216,10 @@ class Studio {
   // Keys are GLFW key codes (ImGui 1.86's user key indices); none arrive offscreen.
   void Shortcuts() {
     const ImGuiIO& io = ImGui::GetIO();
+    pressed_.clear();
+    pressed_.swap(PressedKeys());
     if (io.WantTextInput) {
-      PressedKeys().clear();  // typed into a field, not meant for the robot
+      pressed_.clear();  // typed into a field, not meant for the robot
       return;
     }
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) PostPlay(!snap_.playing);
@@ -239,7 +232,7 @@ class Studio {
     }
     DriveKeys();
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home), false)) orbit_ = home_;
-    if (ImGui::IsKeyPressed(GLFW_KEY_H, false)) show_help_ = !show_help_;
+    if (std::find(pressed_.begin(), pressed_.end(), GLFW_KEY_H) != pressed_.end()) show_help_ = !show_help_;
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit_ = true;
   }
 
@@ -247,7 +240,7 @@ class Studio {
   void Teleoperate() {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
     const bool keyboard = !ImGui::GetIO().WantTextInput;
-    TeleopCommand cmd = teleop_->Poll(keyboard, t);
+    TeleopCommand cmd = teleop_->Poll(keyboard, pressed_, t);
     const bool nav = task_snap_.has_map;
     // Driving is robot-centric; the arm's command is in the world's or the viewer's frame.
     if (!nav && frame_viewport_) cmd = RotateAboutVertical(cmd, ViewHeading());
@@ -327,7 +320,8 @@ class Studio {
     ImGui::InputInt("environment", &env_index_);
     seed_ = std::max(seed_, 0);
     env_index_ = std::max(env_index_, 0);
-    const bool busy = task_snap_.busy;
+    // An expert, a replay or a grasp holds the controls; a driven decision (0.2 s) does not.
+    const bool busy = task_snap_.busy && (task_snap_.demo >= 0 || task_snap_.replay_step >= 0 || task_snap_.jog);
     if (busy) ImGui::BeginDisabled();
     if (ImGui::Button("Sample", ImVec2(70, 0))) {
       TaskIntent in;
@@ -371,8 +365,8 @@ class Studio {
       ImGui::TextColored(ImVec4(0.5f, 0.8f, 1.0f, 1.0f), "replaying: action %d", task_snap_.replay_step);
     } else if (busy && task_snap_.demo >= 0) {
       ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "expert running (demo %d)...", task_snap_.demo);
-    } else if (busy) {
-      ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "executing...");
+    } else if (busy && task_snap_.jog) {
+      ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "executing the grasp...");
     } else if (task_snap_.done) {
       const std::string who = task_snap_.demo < 0 ? std::string("by hand") : "demo " + std::to_string(task_snap_.demo);
       ImGui::TextColored(task_snap_.success ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.45f, 0.4f, 1.0f),
@@ -689,6 +683,7 @@ class Studio {
   Eigen::Vector3d gizmo_twist_ = Eigen::Vector3d::Zero();
   std::optional<int> gizmo_axis_;  // the handle being dragged
   bool frame_viewport_ = false, show_help_ = false;
+  std::vector<int> pressed_;  // this frame's key presses (GLFW's queue)
   // Exactly one of the two drives the view: a scene's simulation or a task's environment.
   std::unique_ptr<SimRunner> sim_;
   std::unique_ptr<TaskRunner> task_runner_;

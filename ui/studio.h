@@ -6,6 +6,7 @@
 
 #include "core/render/gl_context.h"
 #include "core/tasks/task.h"
+#include "ui/recording_panel.h"
 
 namespace pac {
 
@@ -26,11 +27,7 @@ struct StudioOptions {
   // Teleoperation and recording (task mode).
   std::string spacemouse_config;  // SpaceMouse settings JSON (devices/spacemouse.h)
   std::string key_script;         // scripted keys, as 'teleop --keys' reads them (tests, demos)
-  std::string record_file;        // the recording panel's file; with record_start, recording begins at once
-  bool record_start = false;
-  std::int64_t record_begin = 0, record_end = 10;
-  int record_per_env = 0;         // 0: the task's
-  bool record_keep_failed = false;
+  RecordingDefaults record;       // the recording panel's file, environments, demos per environment
   std::string dataset_file;       // the dataset panel's file (default: the recording file)
   int replay_demo = -1;           // >= 0: replay this demo of it at once
 };

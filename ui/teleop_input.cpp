@@ -4,6 +4,8 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include <algorithm>
+
 namespace pac {
 
 TeleopInput::TeleopInput(const SpaceMouseConfig& spacemouse, bool gamepads, const std::string& key_script)
@@ -14,7 +16,7 @@ TeleopInput::TeleopInput(const SpaceMouseConfig& spacemouse, bool gamepads, cons
   }
 }
 
-TeleopCommand TeleopInput::Poll(bool keyboard, double t_s) {
+TeleopCommand TeleopInput::Poll(bool keyboard, const std::vector<int>& pressed, double t_s) {
   TeleopCommand cmd = mouse_.Poll();
   const auto add = [&](const TeleopCommand& c) {
     cmd.linear += c.linear;
@@ -30,8 +32,9 @@ TeleopCommand TeleopInput::Poll(bool keyboard, double t_s) {
     for (std::size_t k = 0; k < held.held.size(); ++k) held.held[k] = ImGui::IsKeyDown(keys[k]);
     held.fast = ImGui::GetIO().KeyShift;
     TeleopCommand c = KeyboardJogCommand(held, keyboard_config);
-    c.toggle_gripper = ImGui::IsKeyPressed(GLFW_KEY_G, false);
-    c.toggle_record = ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_KP_ENTER, false);
+    const auto tapped = [&](int key) { return std::find(pressed.begin(), pressed.end(), key) != pressed.end(); };
+    c.toggle_gripper = tapped(GLFW_KEY_G);
+    c.toggle_record = tapped(GLFW_KEY_ENTER) || tapped(GLFW_KEY_KP_ENTER);
     add(c);
   }
   primitives_.clear();

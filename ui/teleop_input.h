@@ -17,8 +17,10 @@ class TeleopInput {
   // gamepads: GLFW is initialised (a window), so its joysticks can be read.
   TeleopInput(const SpaceMouseConfig& spacemouse, bool gamepads, const std::string& key_script);
 
-  // Once per frame; `keyboard`: the jog keys are the robot's (no text field has them).
-  TeleopCommand Poll(bool keyboard, double t_s);
+  // Once per frame; `keyboard`: the jog keys are the robot's (no text field
+  // has them); `pressed`: the frame's key presses in order (GLFW key codes),
+  // so that a tap shorter than a frame still counts.
+  TeleopCommand Poll(bool keyboard, const std::vector<int>& pressed, double t_s);
   const SpaceMouse& spacemouse() const { return mouse_; }
   const std::string& gamepad_name() const { return gamepad_name_; }
   bool scripted() const { return has_script_; }

@@ -77,7 +77,7 @@ void TaskRunner::PublishLocked() {
 
 void TaskRunner::FinishEpisodeLocked(const std::string& who) {
   snapshot_.busy = false;
-  snapshot_.sim.physics_rate_hz = snapshot_.sim.real_time_factor = 0.0;
+  if (env_->done()) snapshot_.sim.physics_rate_hz = snapshot_.sim.real_time_factor = 0.0;
   snapshot_.done = env_->done();
   snapshot_.success = env_->success();
   snapshot_.cost = env_->cost();
@@ -137,7 +137,11 @@ void TaskRunner::OnStep(std::stop_token& stop) {
   ++window_steps_;
   const auto now = Clock::now();
   const double window_s = std::chrono::duration<double>(now - window_start_).count();
-  if (window_s >= 0.25) {
+  if (window_s >= 1.0) {
+    // After an idle spell (the hand rested): start measuring again.
+    window_start_ = now;
+    window_steps_ = 0;
+  } else if (window_s >= 0.25) {
     std::lock_guard lock(mu_);
     snapshot_.sim.physics_rate_hz = window_steps_ / window_s;
     snapshot_.sim.real_time_factor = window_steps_ * env_->scene().world.time_step_s / window_s;
@@ -214,8 +218,9 @@ void TaskRunner::Run(std::stop_token stop) {
       };
       if (!teleop_active()) {
         cv_.wait(lock, stop, [&] { return !intents_.empty() || teleop_active(); });
-      } else if (!snapshot_.jog) {
-        // Decisions wait for a twist large enough to move; a jog paces itself in its steps.
+      } else if (!snapshot_.jog && !twist_decided_) {
+        // Decisions wait for a twist large enough to move (one after another
+        // while it is); a jog paces itself in its steps.
         cv_.wait_for(lock, stop, std::chrono::milliseconds(16), [&] { return !intents_.empty(); });
       }
       if (stop.stop_requested()) return;
@@ -307,14 +312,15 @@ void TaskRunner::Run(std::stop_token stop) {
           plan = Plan::kJog;
         } else {
           action = env_->TwistAction(twist);
-          if (action.size() == 0) continue;
+          twist_decided_ = action.size() > 0;
+          if (!twist_decided_) continue;
           snapshot_.busy = true;
           plan = Plan::kAct;
         }
       }
     }
     if (plan == Plan::kNone) continue;
-    if (plan != Plan::kJog) window_start_ = Clock::now(), window_steps_ = 0;
+    if (plan == Plan::kExpert || plan == Plan::kReplay) window_start_ = Clock::now(), window_steps_ = 0;
     Anchor();
     try {
       if (plan == Plan::kAct) {

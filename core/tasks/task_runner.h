@@ -108,6 +108,7 @@ class TaskRunner {
   HandEpisode episode_;                                    // guarded by mu_: the one being recorded
   std::vector<HandEpisode> finished_;                      // guarded by mu_
   std::chrono::steady_clock::time_point last_jog_{};       // runner thread only
+  bool twist_decided_ = false;                             // runner thread only: the last tick made a decision
   std::chrono::steady_clock::time_point anchor_wall_;  // runner thread only: real-time pacing
   double anchor_sim_ = 0.0;                            // runner thread only
   std::chrono::steady_clock::time_point window_start_;  // runner thread only: rate measurement
