@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
   gui->add_flag("--start-recording", studio.record.start, "task mode: start recording at once");
   gui->add_option("--dataset", studio.dataset_file, "task mode: the dataset panel's file (default: the recording file)");
   gui->add_option("--replay", studio.replay_demo, "task mode: replay this demo of the dataset at once")->check(CLI::Range(0, 10000000));
+  gui->add_option("--prior", studio.prior_folder, "task mode: a train-prior folder for the Prior section, latent explorer on");
   gui->add_option("--quit-after", studio.quit_after_s, "quit after this many seconds (tests; with --screenshot)")->check(CLI::Range(0.1, 1e6));
 
   pac::RenderVerbOptions render;
@@ -102,9 +103,10 @@ int main(int argc, char** argv) {
   pac::RolloutVerbOptions rollout;
   auto* rollout_cmd = app.add_subcommand("rollout", "run a policy on environments A..B-1 and report success and cost");
   rollout_cmd->add_option("--task", rollout.task, "grasp, push-easy, push-hard, nav")->capture_default_str();
-  rollout_cmd->add_option("--policy", rollout.policy, "expert")->capture_default_str();
+  rollout_cmd->add_option("--policy", rollout.policy, "expert | prior (the cVAE decoder, one z ~ N(0, I) per episode)")->capture_default_str();
   rollout_cmd->add_option("--envs", rollout.envs, "environment indices A:B (A included, B not)")->capture_default_str();
-  rollout_cmd->add_option("--seed", rollout.seed, "environment stream")->capture_default_str();
+  auto* rollout_seed = rollout_cmd->add_option("--seed", rollout.seed, "environment stream (default 0; --policy prior: 2, the test stream)");
+  rollout_cmd->add_option("--checkpoint", rollout.checkpoint, "--policy prior: the folder train-prior wrote");
   rollout_cmd->add_flag("--json", rollout.json, "print one JSON object");
   AddTaskOptions(rollout_cmd, rollout.task_options);
   rollout_cmd->add_option("--video", rollout.video, "write the episodes, one after another, to this MP4 (30 fps, 640 x 480)");
@@ -138,6 +140,26 @@ int main(int argc, char** argv) {
   dataset_cmd->add_option("--valid-fraction", dataset.valid_fraction, "split: the share of demos in mask/valid")->capture_default_str();
   dataset_cmd->add_option("--seed", dataset.seed, "split: which demos go to mask/valid")->capture_default_str();
   dataset_cmd->add_option("--demo", dataset.demos, "replay: only these demos; delete: the demos to remove (indices, repeatable)");
+
+  pac::TrainPriorVerbOptions train_prior;
+  auto* train_prior_cmd = app.add_subcommand("train-prior", "train the cVAE prior on a dataset (resumes a folder that has a checkpoint)");
+  train_prior_cmd->add_option("--task", train_prior.task, "the dataset's task (checked)");
+  train_prior_cmd->add_option("--dataset", train_prior.dataset, "the demonstrations (.hdf5)")->required();
+  train_prior_cmd->add_option("--out", train_prior.out, "the checkpoint folder")->required();
+  train_prior_cmd->add_option("--epochs", train_prior.epochs, "epochs in all")->check(CLI::Range(1, 100000))->capture_default_str();
+  train_prior_cmd->add_option("--seed", train_prior.seed, "initialisation, order and noise")->capture_default_str();
+  train_prior_cmd->add_option("--batch-size", train_prior.batch_size, "samples (grasp) or demos/windows per batch")->check(CLI::Range(1, 100000))->capture_default_str();
+  train_prior_cmd->add_option("--kl-weight", train_prior.kl_weight, "lambda, the KL term's weight")->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  train_prior_cmd->add_option("--kl-anneal", train_prior.kl_anneal_epochs, "lambda ramps up over this many epochs")->check(CLI::Range(0, 100000));
+  train_prior_cmd->add_flag("--json", train_prior.json, "print the final losses as JSON");
+
+  pac::SamplePriorVerbOptions sample_prior;
+  auto* sample_prior_cmd = app.add_subcommand("sample-prior", "decode K latents from N(0, I) for one environment (grasp: the rim angles and their spread)");
+  sample_prior_cmd->add_option("--checkpoint", sample_prior.checkpoint, "the folder train-prior wrote")->required();
+  sample_prior_cmd->add_option("--env", sample_prior.env, "environment index")->capture_default_str();
+  sample_prior_cmd->add_option("--seed", sample_prior.seed, "environment stream (2: the test stream)")->capture_default_str();
+  sample_prior_cmd->add_option("--samples", sample_prior.samples, "how many latents")->check(CLI::Range(1, 100000))->capture_default_str();
+  sample_prior_cmd->add_flag("--json", sample_prior.json, "indented JSON");
 
   pac::TeleopVerbOptions teleop;
   auto* teleop_cmd = app.add_subcommand("teleop", "drive a task from a SpaceMouse or a scripted keyboard, headless, and print the end effector's poses");
@@ -185,7 +207,12 @@ int main(int argc, char** argv) {
     }
     if (*bench_cmd) return pac::RunBenchVerb(bench);
     if (*inspect_cmd) return pac::RunInspectVerb(inspect);
-    if (*rollout_cmd) return pac::RunRolloutVerb(rollout);
+    if (*rollout_cmd) {
+      if (rollout.policy == "prior" && rollout_seed->count() == 0) rollout.seed = pac::kTestStream;
+      return pac::RunRolloutVerb(rollout);
+    }
+    if (*train_prior_cmd) return pac::RunTrainPriorVerb(train_prior);
+    if (*sample_prior_cmd) return pac::RunSamplePriorVerb(sample_prior);
     if (*export_cmd) return pac::RunExportVerb(export_object);
     if (*collect_cmd) return pac::RunCollectVerb(collect);
     if (*dataset_cmd) return pac::RunDatasetVerb(dataset);

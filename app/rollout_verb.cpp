@@ -4,6 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/verbs.h"
+#include "core/learn/prior.h"
+#include "core/util/rng.h"
+
+#include <optional>
 #include "core/render/renderer.h"
 #include "core/tasks/task.h"
 #include "core/sim/world.h"
@@ -104,8 +108,27 @@ EnvRange ParseEnvRange(const std::string& text) {
 }
 
 int RunRolloutVerb(const RolloutVerbOptions& o) {
-  if (o.policy != "expert") throw UsageError("unknown policy '" + o.policy + "' (expert)");
+  if (o.policy != "expert" && o.policy != "prior") throw UsageError("unknown policy '" + o.policy + "' (expert, prior)");
   const auto task = MakeTask(o.task, o.task_options);
+  // The prior: its decoder with one z ~ N(0, I) per episode, on environments of a stream the demonstrations did not use.
+  std::optional<PriorPolicy> prior;
+  if (o.policy == "prior") {
+    if (o.checkpoint.empty()) throw UsageError("--policy prior needs --checkpoint DIR (from 'pacstudio train-prior')");
+    try {
+      prior.emplace(PriorPolicy::Load(o.checkpoint));
+    } catch (const PriorError& e) {
+      throw UsageError(e.what());
+    }
+    if (prior->arch().task != o.task) {
+      throw UsageError("checkpoint " + o.checkpoint + " is a " + prior->arch().task + " prior, not " + o.task);
+    }
+    for (const auto& s : prior->metadata()["dataset"].value("env_seeds", std::vector<std::uint64_t>{})) {
+      if (s == o.seed) {
+        throw UsageError("--seed " + std::to_string(o.seed) + " is the stream the prior's demonstrations came from; evaluate on another (" +
+                         std::to_string(kTestStream) + ", the test stream, by default)");
+      }
+    }
+  }
   const EnvRange range = ParseEnvRange(o.envs);
   EglContext context;
   Renderer renderer;
@@ -122,20 +145,31 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     const EnvSpec spec = task->Sample(o.seed, i);
     auto env = task->Make(spec, &renderer);
     const int demo = static_cast<int>(i % task->demos_per_env());
-    if (video) video->Attach(*env, o.task + "  env " + std::to_string(i) + "  demo " + std::to_string(demo));
+    Eigen::VectorXd z;
+    if (prior) {
+      Rng rng(DeriveSeed(o.seed, static_cast<std::uint64_t>(i), HashString("prior-z")));
+      z.resize(prior->arch().latent_dim);
+      for (Eigen::Index k = 0; k < z.size(); ++k) z[k] = rng.Normal();
+    }
+    if (video) video->Attach(*env, o.task + "  env " + std::to_string(i) + (prior ? "  prior" : "  demo " + std::to_string(demo)));
     while (!env->done()) {
-      env->Observe();
-      env->Act(task->ExpertAction(*env, demo));
+      const Observation& ob = env->Observe();
+      env->Act(prior ? prior->Act(ob, z) : task->ExpertAction(*env, demo));
     }
     if (video) video->Finish(*env);
     successes += env->success() ? 1 : 0;
     cost_sum += env->cost();
     steps += env->steps();
-    nlohmann::json episode{{"index", i}, {"demo", demo}, {"success", env->success()}, {"cost", env->cost()}};
+    nlohmann::json episode{{"index", i}, {"success", env->success()}, {"cost", env->cost()}};
+    if (prior) {
+      episode["z"] = std::vector<double>(z.data(), z.data() + z.size());
+    } else {
+      episode["demo"] = demo;
+    }
     episode.update(env->Info());
     episodes.push_back(std::move(episode));
     if (!o.json) {
-      std::fprintf(stderr, "\r%s expert: %lld / %lld environments, %d successes", o.task.c_str(),
+      std::fprintf(stderr, "\r%s %s: %lld / %lld environments, %d successes", o.task.c_str(), o.policy.c_str(),
                    static_cast<long long>(i - range.begin + 1), static_cast<long long>(range.end - range.begin),
                    successes);
     }
@@ -154,6 +188,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
                    {"wall_seconds_per_rollout", wall / n},
                    {"physics_steps_per_rollout", static_cast<double>(steps) / n},
                    {"per_episode", episodes}};
+  if (prior) j["checkpoint"] = o.checkpoint;
   if (video) j["video"] = {{"file", o.video}, {"frames", video->frames()}, {"codec", video->codec()}};
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());

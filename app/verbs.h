@@ -54,7 +54,11 @@ struct RolloutVerbOptions {
   bool json = false;
   TaskOptions task_options;   // --objects, --object-scale, --task-config
   std::string video;          // an MP4 of every episode, from the studio's default view
+  std::string checkpoint;     // --policy prior: the train-prior folder
 };
+// Environment streams (docs/LEARNING.md): demonstrations come from stream 0,
+// the PAC-Bayes training environments from 1, held-out tests from 2.
+inline constexpr std::uint64_t kDemoStream = 0, kTrainStream = 1, kTestStream = 2;
 int RunRolloutVerb(const RolloutVerbOptions& options);
 
 struct CollectVerbOptions {
@@ -110,5 +114,32 @@ struct TeleopVerbOptions {
   TaskOptions task_options;
 };
 int RunTeleopVerb(const TeleopVerbOptions& options);
+
+}  // namespace pac
+
+namespace pac {
+
+struct TrainPriorVerbOptions {
+  std::string task;       // must be the dataset's
+  std::string dataset;
+  std::string out;
+  int epochs = 100;
+  std::uint64_t seed = 0;
+  int batch_size = 32;
+  double kl_weight = 0.02;
+  int kl_anneal_epochs = 0;
+  bool json = false;
+};
+int RunTrainPriorVerb(const TrainPriorVerbOptions& options);
+
+struct SamplePriorVerbOptions {
+  std::string checkpoint;
+  std::int64_t env = 0;
+  std::uint64_t seed = kTestStream;
+  int samples = 50;
+  bool json = false;
+};
+// K latents from N(0, I) decoded for one environment's first observation (grasp: where on the rim, how spread).
+int RunSamplePriorVerb(const SamplePriorVerbOptions& options);
 
 }  // namespace pac

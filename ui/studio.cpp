@@ -26,6 +26,7 @@
 #include "ui/dataset_panel.h"
 #include "ui/gizmo.h"
 #include "ui/gl_texture.h"
+#include "ui/prior_panel.h"
 #include "ui/recording_panel.h"
 #include "ui/teleop_input.h"
 #include "ui/orbit_camera.h"
@@ -115,6 +116,7 @@ class Studio {
           options.gfx == GraphicsMode::kWindow, options.key_script);
       recording_ = std::make_unique<RecordingPanel>(options.record);
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
+      prior_ = std::make_unique<PriorPanel>(options.prior_folder);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
         demo_ = options.run_expert_demo;
@@ -390,6 +392,7 @@ class Studio {
       if (ImGui::CollapsingHeader("Dataset", ImGuiTreeNodeFlags_DefaultOpen)) {
         dataset_->Draw(*task_runner_, task_snap_, recording_->file(), recording_->active(), recording_->file_version());
       }
+      if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, task_snap_, recording_->file());
       if (!ImGui::CollapsingHeader("Simulation")) {
         ImGui::End();
         return;
@@ -533,6 +536,24 @@ class Studio {
         draw->AddLine(b, t, colors[a], hot ? 4.0f : 2.5f);
         draw->AddCircleFilled(t, hot ? 7.0f : 5.0f, colors[a]);
       }
+    }
+    // The latent explorer's grasp: two fingers straddling the rim, their bar, and a tail up from the hand.
+    Observation seen;
+    seen.depth = task_images_.depth;
+    if (const auto a = task_runner_ ? prior_->Explore(task_snap_, seen) : std::nullopt) {
+      const Eigen::Vector3d p((*a)[0], (*a)[1], (*a)[2]);
+      const Eigen::Vector3d across(std::sin((*a)[3]), -std::cos((*a)[3]), 0.0);
+      const auto px = [&](const Eigen::Vector3d& q) {
+        const Eigen::Vector2d u = view.Project(q);
+        return ImVec2(origin.x + static_cast<float>(u.x()), origin.y + static_cast<float>(u.y()));
+      };
+      const ImU32 c = IM_COL32(240, 80, 220, 255);
+      const Eigen::Vector3d up(0, 0, 0.05), left = p + 0.04 * across, right = p - 0.04 * across;
+      draw->AddLine(px(left), px(left + up), c, 3.0f);
+      draw->AddLine(px(right), px(right + up), c, 3.0f);
+      draw->AddLine(px(left + up), px(right + up), c, 3.0f);
+      draw->AddLine(px(p + up), px(p + 2.2 * up), c, 2.0f);
+      draw->AddCircleFilled(px(p), 3.0f, c);
     }
     // Overlay: reset button, a hint, the keys.
     ImGui::SetCursorScreenPos(ImVec2(origin.x + 8, origin.y + 8));
@@ -679,6 +700,7 @@ class Studio {
   std::unique_ptr<TeleopInput> teleop_;
   std::unique_ptr<RecordingPanel> recording_;
   std::unique_ptr<DatasetPanel> dataset_;
+  std::unique_ptr<PriorPanel> prior_;
   TeleopCommand last_command_;
   Eigen::Vector3d gizmo_twist_ = Eigen::Vector3d::Zero();
   std::optional<int> gizmo_axis_;  // the handle being dragged

@@ -30,6 +30,7 @@ struct StudioOptions {
   RecordingDefaults record;       // the recording panel's file, environments, demos per environment
   std::string dataset_file;       // the dataset panel's file (default: the recording file)
   int replay_demo = -1;           // >= 0: replay this demo of it at once
+  std::string prior_folder;       // the Prior section's checkpoint folder, opened with the latent explorer on
 };
 
 // Runs until the window closes (or `frames` frames); returns the exit code.

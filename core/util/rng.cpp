@@ -1,5 +1,7 @@
 #include "core/util/rng.h"
 
+#include <cmath>
+
 namespace pac {
 namespace {
 std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
@@ -50,6 +52,12 @@ double Rng::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
 int Rng::UniformInt(int lo, int hi) {
   const auto span = static_cast<std::uint64_t>(hi - lo) + 1;
   return lo + static_cast<int>(Next() % span);
+}
+
+double Rng::Normal() {
+  // 1 - Uniform() is in (0, 1]: the logarithm is finite.
+  const double u = 1.0 - Uniform(), v = Uniform();
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.14159265358979323846 * v);
 }
 
 }  // namespace pac

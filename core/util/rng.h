@@ -20,6 +20,7 @@ class Rng {
   double Uniform();                    // [0, 1) with 53 random bits
   double Uniform(double lo, double hi);  // [lo, hi)
   int UniformInt(int lo, int hi);      // [lo, hi], inclusive
+  double Normal();                     // standard normal (Box-Muller, one of each pair)
 
  private:
   std::uint64_t s_[4];

@@ -179,5 +179,25 @@ TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysTh
   EXPECT_GT(Count(img, cv::Rect(w - 330, img.rows / 2, 330, img.rows / 2 - 190)).depth_map, 400);
 }
 
+// The latent explorer draws the decoder's grasp (magenta) on the mug in the viewport.
+TEST(StudioTest, LatentExplorerDrawsTheDecodedGraspOnTheMug) {
+  const auto dir = test::OutputDir("studio_prior");
+  ASSERT_EQ(test::RunPacstudio("collect --task grasp --expert --envs 0:2 --per-env 2 --out '" + (dir / "g.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
+  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + (dir / "g.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 30", "env -u DISPLAY").exit_code, 0);
+  const auto shot = (dir / "explorer.png").string();
+  const auto r = test::RunPacstudio("gui --task grasp --seed 2 --prior '" + (dir / "prior").string() + "' --frames 40 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty());
+  int magenta = 0;
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 300; x < img.cols - 330; ++x) {  // the viewport
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      if (p[2] > 200 && p[0] > 180 && p[1] < 120) ++magenta;
+    }
+  }
+  EXPECT_GT(magenta, 30) << "no grasp marker in " << shot;
+}
+
 }  // namespace
 }  // namespace pac

@@ -1,0 +1,119 @@
+// train-prior: the cVAE prior on a dataset, in the foreground, with a line of
+// progress per epoch; cancel with Ctrl+C and run again to resume.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "app/verbs.h"
+#include "core/learn/prior.h"
+#include "core/render/renderer.h"
+#include "core/util/error.h"
+#include "core/util/rng.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pac {
+namespace {
+
+std::atomic<bool> g_cancel{false};
+void OnInterrupt(int) { g_cancel = true; }
+
+}  // namespace
+
+int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
+  PriorTrainingConfig config;
+  config.epochs = o.epochs;
+  config.seed = o.seed;
+  config.batch_size = o.batch_size;
+  config.kl_weight = o.kl_weight;
+  config.kl_anneal_epochs = o.kl_anneal_epochs;
+  std::unique_ptr<PriorTrainer> trainer;
+  try {
+    trainer = std::make_unique<PriorTrainer>(o.dataset, o.out, config);
+  } catch (const PriorError& e) {
+    throw UsageError(e.what());
+  }
+  if (!o.task.empty() && trainer->arch().task != o.task) {
+    throw UsageError("dataset " + o.dataset + " holds " + trainer->arch().task + " demos, not " + o.task);
+  }
+  std::fprintf(stderr, "train-prior %s: %zu training and %zu validation samples, epochs %d to %d -> %s\n",
+               trainer->arch().task.c_str(), trainer->train_samples(), trainer->valid_samples(), trainer->epoch() + 1,
+               trainer->epochs(), o.out.c_str());
+  g_cancel = false;
+  const auto previous = std::signal(SIGINT, OnInterrupt);
+  while (!trainer->done()) {
+    if (!trainer->RunEpoch(&g_cancel)) {
+      std::fprintf(stderr, "\ncancelled after epoch %d: run the same command again to resume\n", trainer->epoch());
+      std::signal(SIGINT, previous);
+      return 130;
+    }
+    const EpochStats& e = trainer->history().back();
+    const double left = e.seconds * (trainer->epochs() - trainer->epoch());
+    std::fprintf(stderr, "epoch %3d/%d  reconstruction %.4f  kl %.3f  valid %.4f  %.0f samples/s  %.0f s left\n", e.epoch,
+                 trainer->epochs(), e.reconstruction, e.kl, e.valid_reconstruction, e.samples_per_second, left);
+  }
+  std::signal(SIGINT, previous);
+  const EpochStats last = trainer->history().empty() ? EpochStats{} : trainer->history().back();
+  if (o.json) {
+    std::printf("%s\n", nlohmann::json{{"task", trainer->arch().task}, {"out", o.out}, {"epochs", trainer->epoch()},
+                                       {"reconstruction", last.reconstruction}, {"kl", last.kl},
+                                       {"valid_reconstruction", last.valid_reconstruction},
+                                       {"samples_per_second", last.samples_per_second}}.dump(2).c_str());
+  } else {
+    std::printf("%s: %s prior after %d epochs (validation reconstruction %.4f)\n", o.out.c_str(), trainer->arch().task.c_str(),
+                trainer->epoch(), last.valid_reconstruction);
+  }
+  return 0;
+}
+
+}  // namespace pac
+
+namespace pac {
+
+int RunSamplePriorVerb(const SamplePriorVerbOptions& o) {
+  const PriorPolicy prior = [&] {
+    try {
+      return PriorPolicy::Load(o.checkpoint);
+    } catch (const PriorError& e) {
+      throw UsageError(e.what());
+    }
+  }();
+  const std::string task_name = prior.arch().task;
+  const auto task = MakeTask(task_name);
+  EglContext context;
+  Renderer renderer;
+  const EnvSpec spec = task->Sample(o.seed, o.env);
+  auto env = task->Make(spec, &renderer);
+  const Observation& ob = env->Observe();
+  Rng rng(DeriveSeed(o.seed, static_cast<std::uint64_t>(o.env), HashString("sample-prior")));
+  std::vector<Eigen::VectorXd> zs;
+  for (int k = 0; k < o.samples; ++k) {
+    Eigen::VectorXd z(prior.arch().latent_dim);
+    for (Eigen::Index d = 0; d < z.size(); ++d) z[d] = rng.Normal();
+    zs.push_back(z);
+  }
+  const std::vector<Eigen::VectorXd> actions = prior.ActBatch(std::vector<const Observation*>(zs.size(), &ob), zs);
+  nlohmann::json j{{"task", task_name}, {"env", {{"seed", o.seed}, {"index", o.env}}}, {"samples", o.samples}, {"actions", nlohmann::json::array()}};
+  for (const auto& a : actions) j["actions"].push_back(std::vector<double>(a.data(), a.data() + a.size()));
+  if (task_name == "grasp") {
+    // Where on the rim: the angle of each grasp about the mug's axis, and how spread the angles are.
+    const auto& pose = spec.params.at("pose");
+    const Eigen::Vector2d c(pose.at(0).get<double>(), pose.at(1).get<double>());
+    double sx = 0, sy = 0;
+    std::vector<int> sectors(8, 0);
+    for (const auto& a : actions) {
+      const double th = std::atan2(a[1] - c.y(), a[0] - c.x());
+      sx += std::cos(th);
+      sy += std::sin(th);
+      ++sectors[static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor((th + M_PI) / (M_PI / 4))), 0, 7))];
+    }
+    const double r = std::hypot(sx, sy) / static_cast<double>(actions.size());
+    j["rim_angle_circular_std_deg"] = std::sqrt(-2.0 * std::log(std::max(r, 1e-12))) * 180.0 / M_PI;
+    j["rim_sectors_of_45_deg_hit"] = std::count_if(sectors.begin(), sectors.end(), [](int n) { return n > 0; });
+  }
+  std::printf("%s\n", j.dump(o.json ? 2 : -1).c_str());
+  return 0;
+}
+
+}  // namespace pac

@@ -1,0 +1,694 @@
+// The cVAE networks, their training and their use as policies: every line
+// that touches libtorch is in this file (docs/LEARNING.md).
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "core/learn/prior.h"
+#include "core/util/log.h"
+#include "core/util/rng.h"
+#include "datasets/hdf5_dataset.h"
+
+namespace pac {
+namespace {
+
+namespace nn = torch::nn;
+constexpr const char* kFormat = "pacstudio-prior-1";
+
+// ---------- networks ----------
+
+// Expected image coordinates (x, y in [-1, 1]) of each channel's softmax: [N, C, H, W] -> [N, 2C].
+torch::Tensor SpatialSoftmax(const torch::Tensor& x) {
+  const auto n = x.size(0), c = x.size(1), h = x.size(2), w = x.size(3);
+  const torch::Tensor p = torch::softmax(x.reshape({n, c, h * w}), -1).reshape({n, c, h, w});
+  const torch::Tensor xs = torch::linspace(-1.0, 1.0, w, x.options());
+  const torch::Tensor ys = torch::linspace(-1.0, 1.0, h, x.options());
+  const torch::Tensor ex = (p.sum(2) * xs).sum(-1);  // [N, C]
+  const torch::Tensor ey = (p.sum(3) * ys).sum(-1);
+  return torch::cat({ex, ey}, 1);
+}
+
+// Convolutions then a spatial softmax: an image's keypoint features.
+struct ImageNetImpl : nn::Module {
+  explicit ImageNetImpl(const PriorArch& a) {
+    if (a.task == "grasp") {
+      convs = register_module("convs", nn::Sequential(nn::Conv2d(nn::Conv2dOptions(a.image_channels, 16, 5).stride(2)), nn::ReLU(),
+                                                      nn::Conv2d(nn::Conv2dOptions(16, 32, 3).stride(2)), nn::ReLU(),
+                                                      nn::Conv2d(nn::Conv2dOptions(32, 32, 3))));
+      features = 64;
+    } else if (a.task == "nav") {
+      convs = register_module("convs", nn::Sequential(nn::Conv2d(nn::Conv2dOptions(a.image_channels, 16, 5).stride(2)), nn::ReLU(),
+                                                      nn::Conv2d(nn::Conv2dOptions(16, 32, 3).stride(2)), nn::ReLU(),
+                                                      nn::Conv2d(nn::Conv2dOptions(32, 32, 3))));
+      features = 64;
+    } else {
+      // The authors' push network: 2 convolutions, 40 keypoint features (our first is strided).
+      convs = register_module("convs", nn::Sequential(nn::Conv2d(nn::Conv2dOptions(a.image_channels, 10, 5).stride(2)), nn::ReLU(),
+                                                      nn::Conv2d(nn::Conv2dOptions(10, 20, 3))));
+      features = 40;
+    }
+  }
+  torch::Tensor forward(const torch::Tensor& x) { return SpatialSoftmax(convs->forward(x)); }
+  nn::Sequential convs{nullptr};
+  int features = 0;
+};
+TORCH_MODULE(ImageNet);
+
+nn::Sequential Mlp(int in, const std::vector<int>& hidden, int out) {
+  nn::Sequential s;
+  int prev = in;
+  for (const int h : hidden) {
+    s->push_back(nn::Linear(prev, h));
+    s->push_back(nn::ReLU());
+    prev = h;
+  }
+  s->push_back(nn::Linear(prev, out));
+  return s;
+}
+
+struct CvaeImpl : nn::Module {
+  explicit CvaeImpl(const PriorArch& a) : arch(a) {
+    enc_image = register_module("enc_image", ImageNet(a));
+    dec_image = register_module("dec_image", ImageNet(a));
+    const int f = enc_image->features;
+    const int step_in = f + a.state_dim + a.net_action_dim;
+    enc_step = register_module("enc_step", Mlp(step_in, {128}, 128));
+    if (a.sequence) enc_lstm = register_module("enc_lstm", nn::LSTM(nn::LSTMOptions(128, 128).batch_first(true)));
+    enc_out = register_module("enc_out", nn::Linear(128, 2 * a.latent_dim));
+    const std::vector<int> hidden = a.task == "push-easy" || a.task == "push-hard" ? std::vector<int>{80, 80, 80} : std::vector<int>{128, 128};
+    decoder = register_module("decoder", Mlp(f + a.state_dim + a.latent_dim, hidden, a.net_action_dim));
+  }
+
+  // images [B, T, C, H, W], state [B, T, d], actions [B, T, A], lengths [B] -> mu, logvar [B, latent].
+  std::pair<torch::Tensor, torch::Tensor> Encode(const torch::Tensor& images, const torch::Tensor& state,
+                                                 const torch::Tensor& actions, const torch::Tensor& lengths) {
+    const auto b = images.size(0), t = images.size(1);
+    torch::Tensor feat = enc_image->forward(images.flatten(0, 1)).reshape({b, t, -1});
+    std::vector<torch::Tensor> parts{feat};
+    if (arch.state_dim > 0) parts.push_back(state);
+    parts.push_back(actions);
+    torch::Tensor h = torch::relu(enc_step->forward(torch::cat(parts, 2)));  // [B, T, 128]
+    if (arch.sequence) {
+      const torch::Tensor out = std::get<0>(enc_lstm->forward(h));     // [B, T, 128]
+      const torch::Tensor last = (lengths - 1).clamp_min(0).view({b, 1, 1}).expand({b, 1, out.size(2)});
+      h = out.gather(1, last).squeeze(1);
+    } else {
+      h = h.select(1, 0);
+    }
+    const torch::Tensor o = enc_out->forward(h);
+    return {o.narrow(1, 0, arch.latent_dim), o.narrow(1, arch.latent_dim, arch.latent_dim)};
+  }
+
+  // images [N, C, H, W], state [N, d], z [N, latent] -> [N, net_action_dim].
+  torch::Tensor Decode(const torch::Tensor& images, const torch::Tensor& state, const torch::Tensor& z) {
+    std::vector<torch::Tensor> parts{dec_image->forward(images)};
+    if (arch.state_dim > 0) parts.push_back(state);
+    parts.push_back(z);
+    return decoder->forward(torch::cat(parts, 1));
+  }
+
+  PriorArch arch;
+  ImageNet enc_image{nullptr}, dec_image{nullptr};
+  nn::Sequential enc_step{nullptr}, decoder{nullptr};
+  nn::LSTM enc_lstm{nullptr};
+  nn::Linear enc_out{nullptr};
+};
+TORCH_MODULE(Cvae);
+
+// ---------- data ----------
+
+// How observations and actions are scaled for the networks (stored in the checkpoint).
+struct Normalisation {
+  double depth_mean = 0.0, depth_std = 1.0;
+  std::vector<double> state_mean, state_std, action_mean, action_std;  // action: the scaled parts
+  nlohmann::json ToJson() const {
+    return {{"depth_mean", depth_mean}, {"depth_std", depth_std}, {"state_mean", state_mean}, {"state_std", state_std},
+            {"action_mean", action_mean}, {"action_std", action_std}};
+  }
+  static Normalisation FromJson(const nlohmann::json& j) {
+    Normalisation n;
+    n.depth_mean = j.at("depth_mean").get<double>();
+    n.depth_std = j.at("depth_std").get<double>();
+    n.state_mean = j.at("state_mean").get<std::vector<double>>();
+    n.state_std = j.at("state_std").get<std::vector<double>>();
+    n.action_mean = j.at("action_mean").get<std::vector<double>>();
+    n.action_std = j.at("action_std").get<std::vector<double>>();
+    return n;
+  }
+};
+
+// The image the networks see: depth (normalised) then RGB (scaled), box-filtered to arch.image_size.
+void FillImage(const PriorArch& a, const Normalisation& n, const DepthImage* depth, const RgbImage* rgb, float* out) {
+  const int s = a.image_size;
+  const auto fill = [&](int w, int h, int channels, auto value) {
+    if (w != h || w % s != 0) {
+      throw PriorError("a " + std::to_string(w) + " x " + std::to_string(h) + " image does not box-filter to the " + a.task +
+                       " networks' " + std::to_string(s) + " x " + std::to_string(s));
+    }
+    const int f = w / s;  // integer downsampling factor
+    for (int c = 0; c < channels; ++c) {
+      for (int v = 0; v < s; ++v) {
+        for (int u = 0; u < s; ++u) {
+          double acc = 0.0;
+          for (int dv = 0; dv < f; ++dv) {
+            for (int du = 0; du < f; ++du) acc += value(u * f + du, v * f + dv, c);
+          }
+          *out++ = static_cast<float>(acc / (f * f));
+        }
+      }
+    }
+  };
+  if (depth != nullptr) {
+    fill(depth->width, depth->height, 1, [&](int u, int v, int) { return (depth->at(u, v) - n.depth_mean) / n.depth_std; });
+  }
+  if (rgb != nullptr) {
+    fill(rgb->width, rgb->height, 3, [&](int u, int v, int c) {
+      return (rgb->data[(static_cast<std::size_t>(v) * rgb->width + u) * 3 + c] / 255.0 - 0.5) / 0.25;
+    });
+  }
+}
+
+// The environment's action as the network's target.
+std::vector<float> NetAction(const PriorArch& a, const Normalisation& n, const Eigen::VectorXf& action) {
+  if (a.task == "nav") {
+    Eigen::Index best = 0;
+    action.maxCoeff(&best);
+    std::vector<float> one_hot(4, 0.0f);
+    one_hot[static_cast<std::size_t>(best)] = 1.0f;
+    return one_hot;
+  }
+  std::vector<float> out;
+  const int scaled = a.task == "grasp" ? 3 : 2;
+  for (int k = 0; k < scaled; ++k) out.push_back(static_cast<float>((action[k] - n.action_mean[static_cast<std::size_t>(k)]) / n.action_std[static_cast<std::size_t>(k)]));
+  if (a.task == "grasp") {
+    // The gripper is symmetric under a half turn: twice the yaw is continuous.
+    out.push_back(std::sin(2.0f * action[3]));
+    out.push_back(std::cos(2.0f * action[3]));
+  }
+  return out;
+}
+
+Eigen::VectorXd EnvAction(const PriorArch& a, const Normalisation& n, const float* net) {
+  if (a.task == "nav") {
+    Eigen::VectorXd s(4);
+    for (int k = 0; k < 4; ++k) s[k] = net[k];
+    return s;
+  }
+  const int scaled = a.task == "grasp" ? 3 : 2;
+  Eigen::VectorXd out(a.action_dim);
+  for (int k = 0; k < scaled; ++k) out[k] = net[k] * n.action_std[static_cast<std::size_t>(k)] + n.action_mean[static_cast<std::size_t>(k)];
+  if (a.task == "grasp") out[3] = 0.5 * std::atan2(net[3], net[4]);
+  return out;
+}
+
+std::uint64_t FileHash(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
+  }
+  return h;
+}
+
+// Every step of the demos as flat tensors, and the items (runs of steps) the encoder sees.
+struct StepData {
+  torch::Tensor images, state, actions;  // [S, C, H, W], [S, d], [S, A]
+  struct Item {
+    std::int64_t first = 0, length = 1;
+  };
+  std::vector<Item> items;
+  std::size_t steps() const { return static_cast<std::size_t>(images.size(0)); }
+};
+
+StepData BuildSteps(const PriorArch& a, const Normalisation& n, const std::vector<DemoRecord>& demos) {
+  std::size_t total = 0;
+  for (const auto& d : demos) total += static_cast<std::size_t>(d.num_samples());
+  const int s = a.image_size, c = a.image_channels;
+  StepData out;
+  out.images = torch::empty({static_cast<std::int64_t>(total), c, s, s});
+  out.state = torch::zeros({static_cast<std::int64_t>(total), std::max(1, a.state_dim)});
+  out.actions = torch::empty({static_cast<std::int64_t>(total), a.net_action_dim});
+  float* img = out.images.data_ptr<float>();
+  float* st = out.state.data_ptr<float>();
+  float* act = out.actions.data_ptr<float>();
+  std::int64_t k = 0;
+  for (const auto& d : demos) {
+    const std::int64_t first = k;
+    for (int t = 0; t < d.num_samples(); ++t, ++k) {
+      const auto ut = static_cast<std::size_t>(t);
+      FillImage(a, n, ut < d.depth.size() ? &d.depth[ut] : nullptr, a.image_channels == 4 && ut < d.rgb.size() ? &d.rgb[ut] : nullptr,
+                img + k * c * s * s);
+      for (int j = 0; j < a.state_dim; ++j) {
+        st[k * std::max(1, a.state_dim) + j] = static_cast<float>((d.obs_state[ut][j] - n.state_mean[static_cast<std::size_t>(j)]) / n.state_std[static_cast<std::size_t>(j)]);
+      }
+      const auto na = NetAction(a, n, d.actions[ut]);
+      std::copy(na.begin(), na.end(), act + k * a.net_action_dim);
+    }
+    const std::int64_t len = k - first;
+    if (a.window == 0) {
+      out.items.push_back({first, len});
+    } else {
+      for (std::int64_t t = 0; t + a.window <= len || t == 0; ++t) out.items.push_back({first + t, std::min<std::int64_t>(a.window, len - t)});
+    }
+  }
+  return out;
+}
+
+Normalisation Measure(const PriorArch& a, const std::vector<DemoRecord>& demos) {
+  Normalisation n;
+  double sum = 0, sq = 0, count = 0;
+  for (const auto& d : demos) {
+    for (const auto& img : d.depth) {
+      for (const float v : img.data) {
+        sum += v;
+        sq += static_cast<double>(v) * v;
+        count += 1;
+      }
+    }
+  }
+  if (count > 0) {
+    n.depth_mean = sum / count;
+    n.depth_std = std::max(1e-3, std::sqrt(std::max(0.0, sq / count - n.depth_mean * n.depth_mean)));
+  }
+  const auto moments = [](const std::vector<std::vector<double>>& rows, std::size_t dims, std::vector<double>& mean, std::vector<double>& stdev) {
+    mean.assign(dims, 0.0);
+    stdev.assign(dims, 1.0);
+    if (rows.empty()) return;
+    for (const auto& r : rows) {
+      for (std::size_t j = 0; j < dims; ++j) mean[j] += r[j] / static_cast<double>(rows.size());
+    }
+    for (std::size_t j = 0; j < dims; ++j) {
+      double v = 0;
+      for (const auto& r : rows) v += (r[j] - mean[j]) * (r[j] - mean[j]) / static_cast<double>(rows.size());
+      stdev[j] = std::max(1e-4, std::sqrt(v));
+    }
+  };
+  std::vector<std::vector<double>> states, actions;
+  for (const auto& d : demos) {
+    for (int t = 0; t < d.num_samples(); ++t) {
+      const auto ut = static_cast<std::size_t>(t);
+      if (a.state_dim > 0) states.emplace_back(d.obs_state[ut].data(), d.obs_state[ut].data() + a.state_dim);
+      actions.emplace_back(d.actions[ut].data(), d.actions[ut].data() + d.actions[ut].size());
+    }
+  }
+  moments(states, static_cast<std::size_t>(a.state_dim), n.state_mean, n.state_std);
+  moments(actions, a.task == "grasp" ? 3 : a.task == "nav" ? 0 : 2, n.action_mean, n.action_std);
+  return n;
+}
+
+// A batch of items padded to the longest: images [B, T, C, H, W], state, actions, lengths, mask [B, T].
+struct Batch {
+  torch::Tensor images, state, actions, lengths, mask;
+};
+
+Batch MakeBatch(const StepData& data, const std::vector<std::int64_t>& item_ids) {
+  const auto b = static_cast<std::int64_t>(item_ids.size());
+  std::int64_t t_max = 1;
+  for (const auto i : item_ids) t_max = std::max(t_max, data.items[static_cast<std::size_t>(i)].length);
+  std::vector<std::int64_t> index(static_cast<std::size_t>(b * t_max)), lengths(static_cast<std::size_t>(b));
+  std::vector<float> mask(static_cast<std::size_t>(b * t_max), 0.0f);
+  for (std::int64_t r = 0; r < b; ++r) {
+    const auto& it = data.items[static_cast<std::size_t>(item_ids[static_cast<std::size_t>(r)])];
+    lengths[static_cast<std::size_t>(r)] = it.length;
+    for (std::int64_t t = 0; t < t_max; ++t) {
+      const bool valid = t < it.length;
+      index[static_cast<std::size_t>(r * t_max + t)] = it.first + (valid ? t : 0);
+      mask[static_cast<std::size_t>(r * t_max + t)] = valid ? 1.0f : 0.0f;
+    }
+  }
+  const torch::Tensor idx = torch::tensor(index, torch::kLong);
+  Batch out;
+  const auto shape = [&](const torch::Tensor& x) {
+    std::vector<std::int64_t> s{b, t_max};
+    for (std::int64_t d = 1; d < x.dim(); ++d) s.push_back(x.size(d));
+    return s;
+  };
+  out.images = data.images.index_select(0, idx).reshape(shape(data.images));
+  out.state = data.state.index_select(0, idx).reshape(shape(data.state));
+  out.actions = data.actions.index_select(0, idx).reshape(shape(data.actions));
+  out.lengths = torch::tensor(lengths, torch::kLong);
+  out.mask = torch::tensor(mask).reshape({b, t_max});
+  return out;
+}
+
+// Reconstruction loss per step [N] (SPEC.md): L1 + w L2 of the action, or cross-entropy of the primitive.
+torch::Tensor StepLoss(const PriorArch& a, const torch::Tensor& pred, const torch::Tensor& target) {
+  if (a.task == "nav") return -(torch::log_softmax(pred, 1) * target).sum(1);
+  const double w = a.task == "grasp" ? 0.1 : 3.0;
+  const torch::Tensor d = pred - target;
+  return d.abs().sum(1) + w * (d.pow(2).sum(1) + 1e-12).sqrt();
+}
+
+struct Losses {
+  torch::Tensor rec, kl;  // sums over the batch: reconstruction per step, KL per item
+  double steps = 0;
+};
+
+Losses Forward(Cvae& model, const Batch& b, bool sample) {
+  const auto [mu, logvar] = model->Encode(b.images, b.state, b.actions, b.lengths);
+  const torch::Tensor z0 = sample ? mu + torch::exp(0.5 * logvar) * torch::randn_like(mu) : mu;
+  const auto bs = b.images.size(0), t = b.images.size(1);
+  const torch::Tensor z = z0.unsqueeze(1).expand({bs, t, z0.size(1)}).flatten(0, 1);
+  const torch::Tensor pred = model->Decode(b.images.flatten(0, 1), b.state.flatten(0, 1), z);
+  const torch::Tensor mask = b.mask.flatten();
+  Losses l;
+  l.rec = (StepLoss(model->arch, pred, b.actions.flatten(0, 1)) * mask).sum();
+  l.kl = (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp()).sum(1)).sum();
+  l.steps = mask.sum().item<double>();
+  return l;
+}
+
+void AtomicWrite(const std::filesystem::path& file, const std::function<void(const std::filesystem::path&)>& write) {
+  const auto tmp = file.string() + ".tmp";
+  write(tmp);
+  std::filesystem::rename(tmp, file);
+}
+
+}  // namespace
+
+// ---------- architecture ----------
+
+nlohmann::json PriorArch::ToJson() const {
+  return {{"task", task}, {"latent_dim", latent_dim}, {"image_size", image_size}, {"image_channels", image_channels},
+          {"state_dim", state_dim}, {"action_dim", action_dim}, {"net_action_dim", net_action_dim},
+          {"sequence", sequence}, {"window", window}, {"loss", loss}};
+}
+
+PriorArch PriorArch::FromJson(const nlohmann::json& j) {
+  PriorArch a;
+  a.task = j.at("task").get<std::string>();
+  a.latent_dim = j.at("latent_dim").get<int>();
+  a.image_size = j.at("image_size").get<int>();
+  a.image_channels = j.at("image_channels").get<int>();
+  a.state_dim = j.at("state_dim").get<int>();
+  a.action_dim = j.at("action_dim").get<int>();
+  a.net_action_dim = j.at("net_action_dim").get<int>();
+  a.sequence = j.at("sequence").get<bool>();
+  a.window = j.at("window").get<int>();
+  a.loss = j.at("loss").get<std::string>();
+  return a;
+}
+
+PriorArch PriorArchFor(const std::string& task) {
+  PriorArch a;
+  a.task = task;
+  if (task == "grasp") {
+    a.latent_dim = 10;
+    a.image_size = 128;
+    a.action_dim = 4;
+    a.net_action_dim = 5;
+    a.loss = "l1+0.1l2";
+  } else if (task == "push-easy" || task == "push-hard") {
+    a.latent_dim = 5;
+    a.image_size = 150;
+    a.state_dim = 12;
+    a.action_dim = 2;
+    a.net_action_dim = 2;
+    a.sequence = true;
+    a.window = 0;
+    a.loss = "l1+3l2";
+  } else if (task == "nav") {
+    a.latent_dim = 10;
+    a.image_size = 100;  // the 200 x 200 RGB-D, box-filtered by 2 (CPU cost)
+    a.image_channels = 4;
+    a.action_dim = 4;
+    a.net_action_dim = 4;
+    a.sequence = true;
+    a.window = 3;
+    a.loss = "cross-entropy";
+  } else {
+    throw PriorError("no prior architecture for task '" + task + "'");
+  }
+  return a;
+}
+
+nlohmann::json PriorTrainingConfig::ToJson() const {
+  return {{"epochs", epochs}, {"batch_size", batch_size}, {"learning_rate", learning_rate}, {"weight_decay", weight_decay},
+          {"kl_weight", kl_weight}, {"kl_anneal_epochs", kl_anneal_epochs}, {"seed", seed}, {"valid_fraction", valid_fraction},
+          {"threads", threads}};
+}
+
+// ---------- trainer ----------
+
+struct PriorTrainer::Impl {
+  PriorArch arch;
+  PriorTrainingConfig config;
+  std::filesystem::path dataset, out;
+  Normalisation norm;
+  StepData train, valid;
+  Cvae model{nullptr};
+  std::unique_ptr<torch::optim::AdamW> optimizer;
+  int epoch = 0;
+  std::vector<EpochStats> history;
+  nlohmann::json dataset_info;
+
+  void Save() {
+    std::filesystem::create_directories(out);
+    AtomicWrite(out / "prior.pt", [&](const std::filesystem::path& p) { torch::save(model, p.string()); });
+    AtomicWrite(out / "optimizer.pt", [&](const std::filesystem::path& p) { torch::save(*optimizer, p.string()); });
+    nlohmann::json h = nlohmann::json::array();
+    for (const auto& e : history) {
+      h.push_back({{"epoch", e.epoch}, {"reconstruction", e.reconstruction}, {"kl", e.kl},
+                   {"valid_reconstruction", e.valid_reconstruction}, {"samples_per_second", e.samples_per_second}, {"seconds", e.seconds}});
+    }
+    const nlohmann::json meta{{"format", kFormat}, {"arch", arch.ToJson()}, {"config", config.ToJson()},
+                              {"normalisation", norm.ToJson()}, {"dataset", dataset_info}, {"epochs_done", epoch}, {"history", h}};
+    // The metadata last: a checkpoint counts once its JSON says so.
+    AtomicWrite(out / "prior.json", [&](const std::filesystem::path& p) { std::ofstream(p) << meta.dump(2) << "\n"; });
+  }
+};
+
+PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::filesystem::path& out_dir, const PriorTrainingConfig& config)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  // Every core; a fixed count, so that a resumed run adds up as an uninterrupted one did.
+  torch::set_num_threads(config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  m.config = config;
+  m.dataset = dataset;
+  m.out = out_dir;
+  Dataset data = [&] {
+    try {
+      return Dataset::Open(dataset);
+    } catch (const DatasetError& e) {
+      throw PriorError(e.what());
+    }
+  }();
+  const std::string task = data.env_args().value("task", std::string());
+  if (data.demos().empty()) throw PriorError("dataset " + dataset.string() + " has no demos to train on");
+  m.arch = PriorArchFor(task);
+  // Train and validation demos: the file's masks, else a seeded split.
+  std::vector<std::string> names, valid_names = data.Mask("valid"), train_names = data.Mask("train");
+  for (const auto& d : data.demos()) names.push_back(d.name);
+  if (valid_names.empty() && names.size() >= 2) {
+    Rng rng(DeriveSeed(config.seed, 0, HashString("prior-split")));
+    std::vector<std::string> shuffled = names;
+    for (std::size_t i = shuffled.size(); i > 1; --i) std::swap(shuffled[i - 1], shuffled[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(i) - 1))]);
+    const auto n_valid = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(config.valid_fraction * static_cast<double>(names.size()))));
+    valid_names.assign(shuffled.begin(), shuffled.begin() + static_cast<std::ptrdiff_t>(n_valid));
+  }
+  if (train_names.empty()) {
+    for (const auto& n : names) {
+      if (std::find(valid_names.begin(), valid_names.end(), n) == valid_names.end()) train_names.push_back(n);
+    }
+  }
+  if (train_names.empty()) train_names = names;  // one demo: it trains and validates
+  if (valid_names.empty()) valid_names = train_names;
+  std::vector<DemoRecord> train_demos, valid_demos;
+  for (const auto& n : train_names) train_demos.push_back(data.Read(n));
+  for (const auto& n : valid_names) valid_demos.push_back(data.Read(n));
+  for (const auto& d : train_demos) {
+    if ((m.arch.image_channels >= 1 && d.depth.size() != static_cast<std::size_t>(d.num_samples())) ||
+        (m.arch.state_dim > 0 && (d.obs_state.empty() || d.obs_state[0].size() != m.arch.state_dim))) {
+      throw PriorError("dataset " + dataset.string() + ": " + d.env.task + " demo without the observations a " + task + " prior needs");
+    }
+  }
+  std::set<std::uint64_t> seeds;
+  for (const auto& d : data.demos()) seeds.insert(d.env.seed);
+  m.dataset_info = {{"path", std::filesystem::absolute(dataset).string()}, {"hash", FileHash(dataset)}, {"demos", names.size()},
+                    {"env_seeds", seeds},
+                    {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}, {"task", task}};
+
+  const auto meta_file = out_dir / "prior.json";
+  nlohmann::json meta;
+  if (std::filesystem::exists(meta_file)) {
+    try {
+      std::ifstream(meta_file) >> meta;
+    } catch (const std::exception& e) {
+      throw PriorError("checkpoint " + meta_file.string() + ": not JSON (" + e.what() + ")");
+    }
+    if (meta.value("format", std::string()) != kFormat) throw PriorError("checkpoint " + meta_file.string() + " is not a pacstudio prior");
+    if (PriorArch::FromJson(meta.at("arch")).ToJson() != m.arch.ToJson()) {
+      throw PriorError("checkpoint " + meta_file.string() + " is of another architecture (" + meta["arch"].dump() + ")");
+    }
+    if (meta.at("dataset").at("hash") != m.dataset_info["hash"]) {
+      throw PriorError("checkpoint " + meta_file.string() + " was trained on another dataset (" +
+                       meta["dataset"]["path"].get<std::string>() + " as it was then): use another --out folder");
+    }
+    m.norm = Normalisation::FromJson(meta.at("normalisation"));
+  } else {
+    m.norm = Measure(m.arch, train_demos);
+  }
+  m.train = BuildSteps(m.arch, m.norm, train_demos);
+  m.valid = BuildSteps(m.arch, m.norm, valid_demos);
+  torch::manual_seed(DeriveSeed(config.seed, 0, HashString("prior-init")));
+  m.model = Cvae(m.arch);
+  m.optimizer = std::make_unique<torch::optim::AdamW>(
+      m.model->parameters(), torch::optim::AdamWOptions(config.learning_rate).weight_decay(config.weight_decay));
+  if (!meta.is_null()) {
+    try {
+      torch::load(m.model, (out_dir / "prior.pt").string());
+      torch::load(*m.optimizer, (out_dir / "optimizer.pt").string());
+    } catch (const std::exception& e) {
+      throw PriorError("checkpoint " + (out_dir / "prior.pt").string() + " does not load: " + e.what());
+    }
+    m.epoch = meta.at("epochs_done").get<int>();
+    for (const auto& e : meta.at("history")) {
+      m.history.push_back({e.at("epoch").get<int>(), e.at("reconstruction").get<double>(), e.at("kl").get<double>(),
+                           e.at("valid_reconstruction").get<double>(), e.at("samples_per_second").get<double>(), e.at("seconds").get<double>()});
+    }
+    LogInfo("prior: resuming " + out_dir.string() + " after epoch " + std::to_string(m.epoch));
+  }
+}
+
+PriorTrainer::~PriorTrainer() = default;
+const PriorArch& PriorTrainer::arch() const { return impl_->arch; }
+int PriorTrainer::epoch() const { return impl_->epoch; }
+int PriorTrainer::epochs() const { return impl_->config.epochs; }
+std::size_t PriorTrainer::train_samples() const { return impl_->train.steps(); }
+std::size_t PriorTrainer::valid_samples() const { return impl_->valid.steps(); }
+const std::vector<EpochStats>& PriorTrainer::history() const { return impl_->history; }
+
+bool PriorTrainer::RunEpoch(const std::atomic<bool>* cancel) {
+  Impl& m = *impl_;
+  if (done()) return true;
+  const auto t0 = std::chrono::steady_clock::now();
+  // This epoch's randomness (order, the reparameterisation's noise) comes from the seed and the epoch alone.
+  torch::manual_seed(DeriveSeed(m.config.seed, static_cast<std::uint64_t>(m.epoch + 1), HashString("prior-epoch")));
+  const double lambda = m.config.kl_anneal_epochs > 0
+                            ? m.config.kl_weight * std::min(1.0, static_cast<double>(m.epoch + 1) / m.config.kl_anneal_epochs)
+                            : m.config.kl_weight;
+  const torch::Tensor order = torch::randperm(static_cast<std::int64_t>(m.train.items.size()), torch::kLong);
+  const auto* ord = order.data_ptr<std::int64_t>();
+  m.model->train();
+  double rec = 0, kl = 0, steps = 0, items = 0;
+  for (std::size_t s = 0; s < m.train.items.size(); s += static_cast<std::size_t>(m.config.batch_size)) {
+    if (cancel != nullptr && cancel->load()) return false;
+    std::vector<std::int64_t> ids(ord + s, ord + std::min(m.train.items.size(), s + static_cast<std::size_t>(m.config.batch_size)));
+    const Batch b = MakeBatch(m.train, ids);
+    const Losses l = Forward(m.model, b, true);
+    const torch::Tensor loss = (l.rec + lambda * l.kl) / static_cast<double>(ids.size());
+    m.optimizer->zero_grad();
+    loss.backward();
+    m.optimizer->step();
+    rec += l.rec.item<double>();
+    kl += l.kl.item<double>();
+    steps += l.steps;
+    items += static_cast<double>(ids.size());
+  }
+  // Validation: z the encoder's mean.
+  m.model->eval();
+  double vrec = 0, vsteps = 0;
+  {
+    torch::NoGradGuard no_grad;
+    for (std::size_t s = 0; s < m.valid.items.size(); s += static_cast<std::size_t>(m.config.batch_size)) {
+      std::vector<std::int64_t> ids;
+      for (std::size_t i = s; i < std::min(m.valid.items.size(), s + static_cast<std::size_t>(m.config.batch_size)); ++i) ids.push_back(static_cast<std::int64_t>(i));
+      const Losses l = Forward(m.model, MakeBatch(m.valid, ids), false);
+      vrec += l.rec.item<double>();
+      vsteps += l.steps;
+    }
+  }
+  ++m.epoch;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.history.push_back({m.epoch, rec / std::max(1.0, steps), kl / std::max(1.0, items), vrec / std::max(1.0, vsteps), steps / seconds, seconds});
+  m.Save();
+  return true;
+}
+
+// ---------- policy ----------
+
+struct PriorPolicy::Impl {
+  PriorArch arch;
+  Normalisation norm;
+  nlohmann::json meta;
+  mutable Cvae model{nullptr};
+};
+
+PriorPolicy PriorTrainer::policy() const {
+  auto impl = std::make_unique<PriorPolicy::Impl>();
+  impl->arch = impl_->arch;
+  impl->norm = impl_->norm;
+  impl->model = Cvae(impl_->arch);
+  // A copy of the weights through the checkpoint's own serialisation.
+  std::stringstream buf;
+  torch::save(impl_->model, buf);
+  torch::load(impl->model, buf);
+  impl->model->eval();
+  return PriorPolicy(std::move(impl));
+}
+
+PriorPolicy::PriorPolicy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PriorPolicy::PriorPolicy(PriorPolicy&&) noexcept = default;
+PriorPolicy& PriorPolicy::operator=(PriorPolicy&&) noexcept = default;
+PriorPolicy::~PriorPolicy() = default;
+const PriorArch& PriorPolicy::arch() const { return impl_->arch; }
+const nlohmann::json& PriorPolicy::metadata() const { return impl_->meta; }
+
+PriorPolicy PriorPolicy::Load(const std::filesystem::path& dir) {
+  auto impl = std::make_unique<Impl>();
+  const auto meta_file = dir / "prior.json";
+  std::ifstream in(meta_file);
+  if (!in) throw PriorError("checkpoint " + meta_file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
+  try {
+    in >> impl->meta;
+    if (impl->meta.value("format", std::string()) != kFormat) throw std::runtime_error("not a pacstudio prior");
+    impl->arch = PriorArch::FromJson(impl->meta.at("arch"));
+    impl->norm = Normalisation::FromJson(impl->meta.at("normalisation"));
+  } catch (const std::exception& e) {
+    throw PriorError("checkpoint " + meta_file.string() + ": " + e.what());
+  }
+  impl->model = Cvae(impl->arch);
+  try {
+    torch::load(impl->model, (dir / "prior.pt").string());
+  } catch (const std::exception& e) {
+    throw PriorError("checkpoint " + (dir / "prior.pt").string() + " does not hold the weights of the " + impl->arch.task +
+                     " architecture its JSON names: " + std::string(e.what()).substr(0, 200));
+  }
+  impl->model->eval();
+  return PriorPolicy(std::move(impl));
+}
+
+std::vector<Eigen::VectorXd> PriorPolicy::ActBatch(const std::vector<const Observation*>& obs, const std::vector<Eigen::VectorXd>& zs) const {
+  const PriorArch& a = impl_->arch;
+  const auto n = static_cast<std::int64_t>(obs.size());
+  torch::Tensor images = torch::empty({n, a.image_channels, a.image_size, a.image_size});
+  torch::Tensor state = torch::zeros({n, std::max(1, a.state_dim)});
+  torch::Tensor z = torch::empty({n, a.latent_dim});
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Observation& o = *obs[static_cast<std::size_t>(i)];
+    FillImage(a, impl_->norm, o.depth.width > 0 ? &o.depth : nullptr, a.image_channels == 4 ? &o.rgb : nullptr,
+              images.data_ptr<float>() + i * a.image_channels * a.image_size * a.image_size);
+    for (int j = 0; j < a.state_dim; ++j) {
+      state[i][j] = static_cast<float>((o.state[j] - impl_->norm.state_mean[static_cast<std::size_t>(j)]) / impl_->norm.state_std[static_cast<std::size_t>(j)]);
+    }
+    const Eigen::VectorXd& zi = zs[static_cast<std::size_t>(i)];
+    if (zi.size() != a.latent_dim) throw std::invalid_argument("z has " + std::to_string(zi.size()) + " dimensions, the prior " + std::to_string(a.latent_dim));
+    for (int j = 0; j < a.latent_dim; ++j) z[i][j] = static_cast<float>(zi[j]);
+  }
+  torch::NoGradGuard no_grad;
+  const torch::Tensor out = impl_->model->Decode(images, state, z).contiguous();
+  std::vector<Eigen::VectorXd> actions;
+  for (std::int64_t i = 0; i < n; ++i) actions.push_back(EnvAction(a, impl_->norm, out.data_ptr<float>() + i * a.net_action_dim));
+  return actions;
+}
+
+Eigen::VectorXd PriorPolicy::Act(const Observation& o, const Eigen::VectorXd& z) const { return ActBatch({&o}, {z}).front(); }
+
+}  // namespace pac

@@ -1,0 +1,122 @@
+#pragma once
+// The cVAE prior over policies (SPEC.md, the paper's appendix A5): for each
+// task an encoder q_phi(z | o_1:T, a_1:T) and a decoder pi_theta(o, z), the
+// policy. Trained on a dataset's demonstrations; checkpoints are the weights
+// plus JSON metadata and load back to outputs equal to the bit. libtorch
+// stays inside core/learn's .cpp files: nothing here includes it.
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/tasks/task.h"
+
+namespace pac {
+
+// Training a prior went wrong because of an input (a dataset of another task,
+// an empty one, a checkpoint of another architecture): the message names the file.
+struct PriorError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The architecture of a task's cVAE (docs/LEARNING.md).
+struct PriorArch {
+  std::string task;
+  int latent_dim = 10;
+  int image_size = 128;      // the square image the networks see
+  int image_channels = 1;    // depth (1), or depth and RGB (4)
+  int state_dim = 0;         // low-dimensional observation (push: x, y and the 5-step history)
+  int action_dim = 4;        // the environment's action
+  int net_action_dim = 5;    // the network's (grasp: x, y, z, sin 2yaw, cos 2yaw; nav: 4 scores)
+  bool sequence = false;     // the encoder runs an LSTM over the demo's steps
+  int window = 1;            // steps the encoder sees: 1 (grasp), 3 (nav), 0 = the whole demo (push)
+  std::string loss;          // "l1+0.1l2", "l1+3l2", "cross-entropy"
+  nlohmann::json ToJson() const;
+  static PriorArch FromJson(const nlohmann::json& j);
+};
+PriorArch PriorArchFor(const std::string& task);
+
+struct PriorTrainingConfig {
+  int epochs = 100;
+  int batch_size = 32;          // samples (grasp) or demos (push, nav windows)
+  double learning_rate = 1e-3;  // AdamW, SPEC.md
+  double weight_decay = 1e-5;
+  double kl_weight = 0.02;      // lambda
+  int kl_anneal_epochs = 0;     // lambda ramps from 0 over these epochs
+  std::uint64_t seed = 0;
+  double valid_fraction = 0.1;  // when the dataset has no mask/valid
+  int threads = 0;              // torch's CPU threads: 0 all cores (the studio uses 1, leaving the GUI a core)
+  nlohmann::json ToJson() const;
+};
+
+struct EpochStats {
+  int epoch = 0;                // 1-based, the epoch just finished
+  double reconstruction = 0.0;  // training loss terms, per sample
+  double kl = 0.0;
+  double valid_reconstruction = 0.0;  // with z the encoder's mean
+  double samples_per_second = 0.0;
+  double seconds = 0.0;
+};
+
+class PriorPolicy;
+
+// A training job. The same code runs in the foreground (train-prior) and in
+// the studio's background thread: RunEpoch does one epoch and writes the
+// checkpoint; a job made on a folder with a checkpoint resumes after its last
+// epoch, and (each epoch's randomness being derived from the seed and the
+// epoch) finishes with the weights an uninterrupted run has.
+class PriorTrainer {
+ public:
+  PriorTrainer(const std::filesystem::path& dataset, const std::filesystem::path& out_dir, const PriorTrainingConfig& config);
+  ~PriorTrainer();
+  PriorTrainer(const PriorTrainer&) = delete;
+  PriorTrainer& operator=(const PriorTrainer&) = delete;
+
+  const PriorArch& arch() const;
+  int epoch() const;  // epochs done
+  int epochs() const;
+  bool done() const { return epoch() >= epochs(); }
+  std::size_t train_samples() const;
+  std::size_t valid_samples() const;
+  const std::vector<EpochStats>& history() const;
+  // The decoder as it is now (a copy of the weights), as a policy.
+  PriorPolicy policy() const;
+  // One epoch; `cancel` is checked between batches (a cancelled epoch is not
+  // written: the job resumes from the last finished one). False if cancelled.
+  bool RunEpoch(const std::atomic<bool>* cancel = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A trained decoder with a fixed latent: a policy for rollouts.
+class PriorPolicy {
+ public:
+  // Reads DIR/prior.json and DIR/prior.pt; throws PriorError naming the file.
+  static PriorPolicy Load(const std::filesystem::path& dir);
+  PriorPolicy(PriorPolicy&&) noexcept;
+  friend class PriorTrainer;
+  PriorPolicy& operator=(PriorPolicy&&) noexcept;
+  ~PriorPolicy();
+
+  const PriorArch& arch() const;
+  const nlohmann::json& metadata() const;
+  // The action for observation o with latent z (arch().latent_dim).
+  Eigen::VectorXd Act(const Observation& o, const Eigen::VectorXd& z) const;
+  // Many at once (one forward pass): actions for observations[i] with zs[i].
+  std::vector<Eigen::VectorXd> ActBatch(const std::vector<const Observation*>& observations,
+                                        const std::vector<Eigen::VectorXd>& zs) const;
+
+ private:
+  struct Impl;
+  explicit PriorPolicy(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pac

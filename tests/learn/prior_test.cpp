@@ -1,0 +1,165 @@
+// The cVAE prior on real demonstrations (collected by the real binary): each
+// task's model fits a tiny dataset, checkpoints reload to the same outputs,
+// seeds fix the weights, a cancelled and resumed job ends where an
+// uninterrupted one does, and bad inputs are named.
+#include "core/learn/prior.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/render/gl_context.h"
+#include "core/render/renderer.h"
+#include "datasets/hdf5_dataset.h"
+#include "tests/support/test_paths.h"
+
+namespace pac {
+namespace {
+
+std::filesystem::path Demos(const std::string& name, const std::string& args) {
+  const auto file = test::OutputDir("prior_data_" + name) / (name + ".hdf5");
+  const auto r = test::RunPacstudio("collect --expert --out '" + file.string() + "' " + args, "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return file;
+}
+
+// The first observation of a dataset's first demo, as the environment gives it.
+Observation FirstObservation(const std::filesystem::path& file) {
+  const DemoRecord r = Dataset::Open(file).Read("demo_0");
+  Observation o;
+  if (!r.depth.empty()) o.depth = r.depth[0];
+  if (!r.rgb.empty()) o.rgb = r.rgb[0];
+  if (!r.obs_state.empty()) o.state = r.obs_state[0].cast<double>();
+  return o;
+}
+
+PriorTrainingConfig Quick(int epochs, int batch_size = 8, double learning_rate = 1e-3) {
+  PriorTrainingConfig c;
+  c.epochs = epochs;
+  c.kl_weight = 0.0;  // fitting the data is the point here
+  c.batch_size = batch_size;
+  c.learning_rate = learning_rate;
+  return c;
+}
+
+// The training loss (the encoder sees the action: with lambda = 0 nothing stops it) falls to a small share of where it began.
+void ExpectFits(const std::string& task, const std::string& args, int epochs, int batch_size, double share) {
+  const auto file = Demos(task, args);
+  PriorTrainer t(file, test::OutputDir("prior_fit_" + task), Quick(epochs, batch_size, 3e-3));
+  while (!t.done()) t.RunEpoch();
+  const double first = t.history().front().reconstruction, last = t.history().back().reconstruction;
+  EXPECT_LT(last, share * first) << task << ": from " << first << " to " << last;
+}
+
+TEST(PriorTest, GraspModelFitsATinyDataset) { ExpectFits("grasp", "--task grasp --envs 0:2 --per-env 2", 100, 8, 0.1); }
+TEST(PriorTest, PushModelFitsATinyDataset) { ExpectFits("push-easy", "--task push-easy --envs 0:1 --per-env 1", 150, 1, 0.1); }
+TEST(PriorTest, NavModelFitsATinyDataset) { ExpectFits("nav", "--task nav --envs 0:1 --per-env 1", 50, 4, 0.1); }
+
+TEST(PriorTest, CheckpointsReloadBitForBitAndSeedsFixTheWeights) {
+  const auto file = Demos("grasp_ckpt", "--task grasp --envs 0:3 --per-env 2");
+  const Observation o = FirstObservation(file);
+  const Eigen::VectorXd z = Eigen::VectorXd::LinSpaced(10, -1.0, 1.0);
+  const auto dir_a = test::OutputDir("prior_ckpt_a"), dir_b = test::OutputDir("prior_ckpt_b");
+  Eigen::VectorXd in_memory;
+  {
+    PriorTrainer a(file, dir_a, Quick(3));
+    while (!a.done()) a.RunEpoch();
+    in_memory = a.policy().Act(o, z);
+  }
+  const Eigen::VectorXd loaded = PriorPolicy::Load(dir_a).Act(o, z);
+  EXPECT_EQ(loaded, in_memory) << "reloaded: " << loaded.transpose() << "\nin memory: " << in_memory.transpose();
+  PriorTrainer b(file, dir_b, Quick(3));
+  while (!b.done()) b.RunEpoch();
+  EXPECT_EQ(PriorPolicy::Load(dir_b).Act(o, z), loaded) << "the same seed, the same weights";
+  PriorTrainingConfig other = Quick(3);
+  other.seed = 7;
+  PriorTrainer c(file, test::OutputDir("prior_ckpt_c"), other);
+  while (!c.done()) c.RunEpoch();
+  EXPECT_NE(c.policy().Act(o, z), loaded) << "another seed, other weights";
+  // The decoder depends on z: another latent, another grasp.
+  EXPECT_NE(PriorPolicy::Load(dir_a).Act(o, -z), loaded);
+}
+
+TEST(PriorTest, CancelledAndResumedTrainingEndsWithTheUninterruptedWeights) {
+  const auto file = Demos("push_resume", "--task push-easy --envs 0:2 --per-env 2");
+  const Observation o = FirstObservation(file);
+  const Eigen::VectorXd z = Eigen::VectorXd::Constant(5, 0.3);
+  const auto whole = test::OutputDir("prior_resume_whole"), parts = test::OutputDir("prior_resume_parts");
+  PriorTrainingConfig c = Quick(4);
+  c.kl_weight = 0.05;  // the sampled latent's noise is part of what must repeat
+  {
+    PriorTrainer t(file, whole, c);
+    while (!t.done()) t.RunEpoch();
+  }
+  {
+    PriorTrainer t(file, parts, c);
+    t.RunEpoch();
+    t.RunEpoch();
+    std::atomic<bool> cancel{true};
+    EXPECT_FALSE(t.RunEpoch(&cancel)) << "a cancelled epoch is not finished";
+    EXPECT_EQ(t.epoch(), 2);
+  }  // the process "ends" here
+  PriorTrainer resumed(file, parts, c);
+  EXPECT_EQ(resumed.epoch(), 2);
+  EXPECT_EQ(resumed.history().size(), 2u);
+  while (!resumed.done()) resumed.RunEpoch();
+  EXPECT_EQ(PriorPolicy::Load(parts).Act(o, z), PriorPolicy::Load(whole).Act(o, z));
+}
+
+TEST(PriorTest, BadInputsAreNamed) {
+  // An empty dataset.
+  const auto dir = test::OutputDir("prior_bad");
+  Dataset::Create(dir / "empty.hdf5", {{"task", "grasp"}});
+  auto r = test::RunPacstudio("train-prior --task grasp --dataset '" + (dir / "empty.hdf5").string() + "' --out '" + (dir / "p").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("empty.hdf5 has no demos"), std::string::npos) << r.err;
+  // A dataset of another task.
+  const auto push = Demos("push_bad", "--task push-easy --envs 0:1 --per-env 1");
+  r = test::RunPacstudio("train-prior --task grasp --dataset '" + push.string() + "' --out '" + (dir / "p").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("push_bad.hdf5 holds push-easy demos, not grasp"), std::string::npos) << r.err;
+  // A checkpoint of another architecture, by its JSON and by its weights.
+  r = test::RunPacstudio("train-prior --dataset '" + push.string() + "' --out '" + (dir / "push_prior").string() + "' --epochs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + (dir / "push_prior").string() + "' --envs 0:1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a push-easy prior, not grasp"), std::string::npos) << r.err;
+  const auto grasp = Demos("grasp_bad", "--task grasp --envs 0:1 --per-env 1");
+  r = test::RunPacstudio("train-prior --dataset '" + grasp.string() + "' --out '" + (dir / "grasp_prior").string() + "' --epochs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::filesystem::copy_file(dir / "grasp_prior" / "prior.pt", dir / "push_prior" / "prior.pt", std::filesystem::copy_options::overwrite_existing);
+  try {
+    PriorPolicy::Load(dir / "push_prior");
+    ADD_FAILURE() << "grasp weights loaded as a push prior";
+  } catch (const PriorError& e) {
+    EXPECT_NE(std::string(e.what()).find("push_prior/prior.pt"), std::string::npos) << e.what();
+  }
+  // Training on into a folder of another dataset is refused rather than mixed.
+  r = test::RunPacstudio("train-prior --dataset '" + push.string() + "' --out '" + (dir / "grasp_prior").string() + "' --epochs 2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("another architecture"), std::string::npos) << r.err;
+  // The demonstrations' own stream is not an evaluation.
+  r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + (dir / "grasp_prior").string() + "' --envs 0:1 --seed 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the stream the prior's demonstrations came from"), std::string::npos) << r.err;
+}
+
+TEST(PriorTest, RolloutWithThePriorSamplesOneLatentPerEpisodeOnTheTestStream) {
+  const auto file = Demos("grasp_rollout", "--task grasp --envs 0:2 --per-env 1");
+  const auto dir = test::OutputDir("prior_rollout");
+  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + file.string() + "' --out '" + dir.string() + "' --epochs 2").exit_code, 0);
+  const auto r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + dir.string() + "' --envs 0:3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["seed"], 2);  // the test stream
+  EXPECT_EQ(j["episodes"], 3);
+  ASSERT_EQ(j["per_episode"].size(), 3u);
+  EXPECT_EQ(j["per_episode"][0]["z"].size(), 10u);
+  EXPECT_NE(j["per_episode"][0]["z"], j["per_episode"][1]["z"]);
+  // Seeded: the same command, the same latents and outcomes.
+  const auto again = nlohmann::json::parse(test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + dir.string() + "' --envs 0:3 --json").out);
+  EXPECT_EQ(again["per_episode"], j["per_episode"]);
+}
+
+}  // namespace
+}  // namespace pac

@@ -1,0 +1,238 @@
+#include "ui/prior_panel.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cstdio>
+
+#include "core/render/gl_context.h"
+#include "core/render/renderer.h"
+#include "core/util/log.h"
+#include "core/util/rng.h"
+
+namespace pac {
+namespace {
+
+constexpr std::uint64_t kTestStream = 2;  // held-out environments (docs/LEARNING.md)
+
+}  // namespace
+
+PriorPanel::PriorPanel(const std::string& folder) : folder_(folder), explore_(!folder.empty()) {}
+
+PriorPanel::~PriorPanel() {
+  cancel_ = true;
+  evaluating_ = false;
+}
+
+void PriorPanel::StartTraining(const std::string& task) {
+  if (training_) return;
+  PriorTrainingConfig config;
+  config.epochs = epochs_;
+  config.seed = static_cast<std::uint64_t>(seed_);
+  config.kl_weight = kl_weight_;
+  config.threads = 1;  // a core stays with the GUI and the simulation
+  const std::string dataset = dataset_, out = out_;
+  cancel_ = false;
+  training_ = true;
+  if (train_thread_.joinable()) train_thread_.join();
+  train_thread_ = std::jthread([this, config, dataset, out, task] {
+    try {
+      PriorTrainer t(dataset, out, config);
+      if (t.arch().task != task) throw PriorError("dataset " + dataset + " holds " + t.arch().task + " demos, not " + task);
+      {
+        std::lock_guard lock(mu_);
+        history_ = t.history();
+        epoch_ = t.epoch();
+        target_epochs_ = t.epochs();
+        status_ = t.epoch() > 0 ? "resumed after epoch " + std::to_string(t.epoch()) : "training";
+      }
+      while (!t.done() && !cancel_) {
+        if (!t.RunEpoch(&cancel_)) break;
+        std::lock_guard lock(mu_);
+        history_ = t.history();
+        epoch_ = t.epoch();
+      }
+      std::lock_guard lock(mu_);
+      status_ = t.done() ? "done: " + std::to_string(t.epoch()) + " epochs" : "paused after epoch " + std::to_string(t.epoch());
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mu_);
+      status_ = e.what();
+      LogError(std::string("prior: ") + e.what());
+    }
+    training_ = false;
+  });
+}
+
+void PriorPanel::LoadPolicy() {
+  try {
+    policy_.emplace(PriorPolicy::Load(out_));
+    if (z_.size() != static_cast<std::size_t>(policy_->arch().latent_dim)) z_.assign(static_cast<std::size_t>(policy_->arch().latent_dim), 0.0f);
+    cached_.reset();
+  } catch (const std::exception& e) {
+    policy_.reset();
+  }
+}
+
+void PriorPanel::StartEvaluation(const std::string& task) {
+  if (evaluating_) return;
+  const std::string out = out_;
+  const int count = eval_count_;
+  evaluating_ = true;
+  eval_done_ = 0;
+  eval_success_ = 0;
+  if (eval_thread_.joinable()) eval_thread_.join();
+  eval_thread_ = std::jthread([this, out, count, task] {
+    try {
+      const PriorPolicy prior = PriorPolicy::Load(out);
+      const auto t = MakeTask(task);
+      EglContext context;  // this thread's own GL context and renderer
+      Renderer renderer;
+      for (int i = 0; i < count && evaluating_; ++i) {
+        auto env = t->Make(t->Sample(kTestStream, i), &renderer);
+        Rng rng(DeriveSeed(kTestStream, static_cast<std::uint64_t>(i), HashString("prior-z")));
+        Eigen::VectorXd z(prior.arch().latent_dim);
+        for (Eigen::Index k = 0; k < z.size(); ++k) z[k] = rng.Normal();
+        while (!env->done()) env->Act(prior.Act(env->Observe(), z));
+        eval_success_ += env->success() ? 1 : 0;
+        ++eval_done_;
+      }
+      LogInfo("prior: " + std::to_string(eval_success_.load()) + " of " + std::to_string(eval_done_.load()) +
+              " held-out environments succeeded (stream 2, one z per episode, as 'rollout --policy prior')");
+    } catch (const std::exception& e) {
+      LogError(std::string("prior evaluation: ") + e.what());
+    }
+    evaluating_ = false;
+  });
+}
+
+void PriorPanel::Draw(const TaskRunner& runner, const TaskSnapshot& snap, const std::string& dataset_default) {
+  const std::string task = runner.task().name();
+  if (task != task_) {
+    std::snprintf(dataset_, sizeof dataset_, "%s", dataset_default.c_str());
+    std::snprintf(out_, sizeof out_, "%s", folder_.empty() || !task_.empty() ? ("prior_" + task).c_str() : folder_.c_str());
+    task_ = task;
+    policy_.reset();
+    loaded_epoch_ = ~0ull;
+  }
+  const bool busy = training_;
+  if (busy) ImGui::BeginDisabled();
+  ImGui::SetNextItemWidth(-60);
+  ImGui::InputText("dataset", dataset_, sizeof dataset_);
+  ImGui::SetNextItemWidth(-60);
+  ImGui::InputText("folder", out_, sizeof out_);
+  ImGui::SetNextItemWidth(80);
+  ImGui::InputInt("epochs", &epochs_, 0);
+  epochs_ = std::clamp(epochs_, 1, 100000);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(60);
+  ImGui::InputFloat("lambda", &kl_weight_, 0, 0, "%.3f");
+  kl_weight_ = std::clamp(kl_weight_, 0.0f, 100.0f);
+  if (busy) ImGui::EndDisabled();
+  if (!busy) {
+    if (ImGui::Button("Train / resume", ImVec2(-1, 0))) StartTraining(task);
+  } else if (ImGui::Button("Pause", ImVec2(-1, 0))) {
+    cancel_ = true;  // the epoch in flight is dropped; Resume starts from the last checkpoint
+  }
+  std::vector<EpochStats> h;
+  std::string status;
+  int epoch = 0, target = 0;
+  {
+    std::lock_guard lock(mu_);
+    h = history_;
+    status = status_;
+    epoch = epoch_;
+    target = target_epochs_;
+  }
+  if (target > 0) {
+    char label[64];
+    std::snprintf(label, sizeof label, "epoch %d of %d", epoch, target);
+    ImGui::ProgressBar(static_cast<float>(epoch) / static_cast<float>(target), ImVec2(-1, 0), label);
+  }
+  if (!status.empty()) ImGui::TextWrapped("%s", status.c_str());
+  if (!h.empty()) {
+    std::vector<float> rec, valid, kl;
+    for (const auto& e : h) {
+      rec.push_back(static_cast<float>(e.reconstruction));
+      valid.push_back(static_cast<float>(e.valid_reconstruction));
+      kl.push_back(static_cast<float>(e.kl));
+    }
+    const float top = std::max(*std::max_element(rec.begin(), rec.end()), *std::max_element(valid.begin(), valid.end()));
+    const auto& last = h.back();
+    char overlay[96];
+    std::snprintf(overlay, sizeof overlay, "train %.3f  valid %.3f", last.reconstruction, last.valid_reconstruction);
+    ImGui::PlotLines("##rec", rec.data(), static_cast<int>(rec.size()), 0, overlay, 0.0f, top, ImVec2(-1, 50));
+    ImGui::PlotLines("##valid", valid.data(), static_cast<int>(valid.size()), 0, "validation reconstruction", 0.0f, top, ImVec2(-1, 50));
+    std::snprintf(overlay, sizeof overlay, "KL %.2f nats, %.0f samples/s", last.kl, last.samples_per_second);
+    ImGui::PlotLines("##kl", kl.data(), static_cast<int>(kl.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(-1, 40));
+  }
+  // Evaluation on held-out environments.
+  const bool have_checkpoint = std::filesystem::exists(std::filesystem::path(out_) / "prior.json");
+  if (!have_checkpoint || evaluating_) ImGui::BeginDisabled();
+  ImGui::SetNextItemWidth(60);
+  ImGui::InputInt("##evaln", &eval_count_, 0);
+  eval_count_ = std::clamp(eval_count_, 1, 10000);
+  ImGui::SameLine();
+  if (ImGui::Button("Evaluate on test envs", ImVec2(-1, 0))) StartEvaluation(task);
+  if (!have_checkpoint || evaluating_) ImGui::EndDisabled();
+  if (eval_done_ > 0 || evaluating_) {
+    char label[64];
+    std::snprintf(label, sizeof label, "%d / %d, success %d", eval_done_.load(), eval_count_, eval_success_.load());
+    ImGui::ProgressBar(static_cast<float>(eval_done_) / static_cast<float>(eval_count_), ImVec2(-1, 0), label);
+  }
+  // The latent explorer.
+  ImGui::Checkbox("latent explorer", &explore_);
+  if (explore_) {
+    if (have_checkpoint && static_cast<std::uint64_t>(epoch) != loaded_epoch_) {
+      LoadPolicy();  // the newest weights, as training goes on
+      loaded_epoch_ = static_cast<std::uint64_t>(epoch);
+    }
+    if (!policy_) {
+      ImGui::TextDisabled("no checkpoint in %s yet", out_);
+    } else {
+      if (ImGui::Button("Sample z ~ N(0, I)", ImVec2(-60, 0))) {
+        Rng rng(DeriveSeed(static_cast<std::uint64_t>(seed_), ++z_draws_, HashString("explorer")));
+        for (auto& v : z_) v = static_cast<float>(rng.Normal());
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Zero", ImVec2(-1, 0))) std::fill(z_.begin(), z_.end(), 0.0f);
+      for (std::size_t d = 0; d < z_.size(); ++d) {
+        ImGui::SetNextItemWidth(-30);
+        ImGui::SliderFloat(("z" + std::to_string(d)).c_str(), &z_[d], -3.0f, 3.0f, "%.2f");
+      }
+      if (cached_) {
+        const Eigen::VectorXd& a = *cached_;
+        std::string text = "decoded:";
+        for (Eigen::Index k = 0; k < a.size(); ++k) {
+          char b[32];
+          std::snprintf(b, sizeof b, " %.3f", a[k]);
+          text += b;
+        }
+        ImGui::TextWrapped("%s", text.c_str());
+      }
+    }
+  }
+  (void)snap;
+}
+
+std::optional<Eigen::VectorXd> PriorPanel::Explore(const TaskSnapshot& snap, const Observation& observation) {
+  // Grasps are drawn; push and nav trajectories (a rollout per z) are still to come.
+  if (!explore_ || !policy_ || policy_->arch().task != task_ || task_ != "grasp" || observation.depth.width == 0) return std::nullopt;
+  // Decode again only when the environment or z changes.
+  if (!cached_ || cached_scene_ != snap.scene_version || cached_z_ != z_) {
+    Eigen::VectorXd z(static_cast<Eigen::Index>(z_.size()));
+    for (std::size_t d = 0; d < z_.size(); ++d) z[static_cast<Eigen::Index>(d)] = z_[d];
+    try {
+      cached_ = policy_->Act(observation, z);
+    } catch (const std::exception& e) {
+      LogError(std::string("latent explorer: ") + e.what());
+      explore_ = false;
+      return std::nullopt;
+    }
+    cached_scene_ = snap.scene_version;
+    cached_z_ = z_;
+  }
+  return cached_;
+}
+
+}  // namespace pac

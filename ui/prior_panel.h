@@ -1,0 +1,71 @@
+#pragma once
+// The Prior section (GUI thread): train the cVAE prior on a dataset in a
+// background thread (start, pause, resume; the job resumes from its folder's
+// checkpoint), live curves of the losses, an evaluation on held-out
+// environments in another thread with a progress bar, and the latent
+// explorer: z from N(0, I) or set by sliders, decoded live for the
+// environment on screen (grasp: a gripper marker in the viewport).
+#include <Eigen/Core>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/learn/prior.h"
+#include "core/tasks/task_runner.h"
+
+namespace pac {
+
+class PriorPanel {
+ public:
+  // `folder`: a checkpoint folder to start from, its explorer on (empty: prior_<task>).
+  explicit PriorPanel(const std::string& folder = "");
+  ~PriorPanel();
+  bool open_at_start() const { return !folder_.empty(); }
+
+  void Draw(const TaskRunner& runner, const TaskSnapshot& snap, const std::string& dataset_default);
+  // The explorer's decoded action for the observation on screen (the task
+  // camera's images as the policy sees them), or nothing.
+  std::optional<Eigen::VectorXd> Explore(const TaskSnapshot& snap, const Observation& observation);
+  bool exploring() const { return explore_ && policy_.has_value(); }
+
+ private:
+  void StartTraining(const std::string& task);
+  void StartEvaluation(const std::string& task);
+  void LoadPolicy();
+
+  std::string folder_;
+  char dataset_[512] = {}, out_[512] = {};
+  int epochs_ = 150, seed_ = 0;
+  float kl_weight_ = 0.2f;
+  std::string task_;
+
+  // Training job (its thread owns the trainer).
+  std::jthread train_thread_;
+  std::atomic<bool> cancel_{false}, training_{false};
+  mutable std::mutex mu_;
+  std::vector<EpochStats> history_;  // guarded by mu_
+  std::string status_;               // guarded by mu_
+  int epoch_ = 0, target_epochs_ = 0;  // guarded by mu_
+  std::uint64_t loaded_epoch_ = ~0ull;
+
+  // Evaluation job.
+  std::jthread eval_thread_;
+  std::atomic<int> eval_done_{0}, eval_success_{0};
+  std::atomic<bool> evaluating_{false};
+  int eval_count_ = 20;
+
+  // Explorer.
+  bool explore_ = false;
+  std::optional<PriorPolicy> policy_;
+  std::vector<float> z_;
+  std::uint64_t z_draws_ = 0;
+  std::optional<Eigen::VectorXd> cached_;
+  std::uint64_t cached_scene_ = 0;
+  std::vector<float> cached_z_;
+};
+
+}  // namespace pac
