@@ -12,6 +12,7 @@
 #include "core/sim/world.h"
 #include "core/tasks/task.h"
 #include "core/util/error.h"
+#include "core/learn/prior.h"
 #include "datasets/recording.h"
 
 namespace pac {
@@ -165,6 +166,44 @@ nlohmann::json BenchCollect(const std::string& task_name, int demos) {
           {"core_seconds", cpu}, {"demos_per_minute", 60.0 * written / wall}, {"file_mb", mb}};
 }
 
+// The prior's decoder: one observation, and a batch of 64, median wall
+// milliseconds over repeated calls (torch uses every core).
+nlohmann::json BenchPrior(const std::string& checkpoint, double seconds) {
+  const PriorPolicy prior = [&] {
+    try {
+      return PriorPolicy::Load(checkpoint);
+    } catch (const PriorError& e) {
+      throw UsageError(e.what());
+    }
+  }();
+  const auto task = MakeTask(prior.arch().task);
+  EglContext context;
+  Renderer renderer;
+  auto env = task->Make(task->Sample(kTestStream, 0), &renderer);
+  const Observation o = env->Observe();
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(prior.arch().latent_dim);
+  const auto time_ms = [&](auto&& call) {
+    std::vector<double> ms;
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    for (int i = 0; i < 5; ++i) call();
+    while (Clock::now() < end || ms.size() < 10) {
+      const auto t0 = Clock::now();
+      call();
+      ms.push_back(1000.0 * std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    return Median(ms);
+  };
+  const std::vector<const Observation*> batch(64, &o);
+  const std::vector<Eigen::VectorXd> zs(64, z);
+  const double single = time_ms([&] { prior.Act(o, z); });
+  const double batched = time_ms([&] { prior.ActBatch(batch, zs); });
+  const auto& history = prior.metadata().value("history", nlohmann::json::array());
+  return {{"task", prior.arch().task}, {"checkpoint", checkpoint}, {"decoder_parameters", prior.decoder_parameters()},
+          {"decoder_ms_one_observation", single}, {"decoder_ms_batch_of_64", batched},
+          {"decoder_ms_per_observation_in_batch", batched / 64.0},
+          {"training_samples_per_second_last_epoch", history.empty() ? 0.0 : history.back().value("samples_per_second", 0.0)}};
+}
+
 }  // namespace
 
 int RunBenchVerb(const BenchVerbOptions& o) {
@@ -172,12 +211,17 @@ int RunBenchVerb(const BenchVerbOptions& o) {
     std::printf("%s\n", nlohmann::json{{"rollout", BenchRollout(o.task, o.rollouts)}}.dump(2).c_str());
     return 0;
   }
+  if (o.which == "prior") {
+    if (o.checkpoint.empty()) throw UsageError("bench prior needs --checkpoint DIR");
+    std::printf("%s\n", nlohmann::json{{"prior", BenchPrior(o.checkpoint, o.seconds)}}.dump(2).c_str());
+    return 0;
+  }
   if (o.which == "collect") {
     std::printf("%s\n", nlohmann::json{{"collect", BenchCollect(o.task, o.rollouts)}}.dump(2).c_str());
     return 0;
   }
   if (o.which != "all" && o.which != "render" && o.which != "physics") {
-    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, or none for all)");
+    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, prior, or none for all)");
   }
   nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
                    {"seconds_per_figure", o.seconds}};

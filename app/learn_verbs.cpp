@@ -22,15 +22,9 @@ void OnInterrupt(int) { g_cancel = true; }
 }  // namespace
 
 int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
-  PriorTrainingConfig config;
-  config.epochs = o.epochs;
-  config.seed = o.seed;
-  config.batch_size = o.batch_size;
-  config.kl_weight = o.kl_weight;
-  config.kl_anneal_epochs = o.kl_anneal_epochs;
   std::unique_ptr<PriorTrainer> trainer;
   try {
-    trainer = std::make_unique<PriorTrainer>(o.dataset, o.out, config);
+    trainer = std::make_unique<PriorTrainer>(o.dataset, o.out, o.config);
   } catch (const PriorError& e) {
     throw UsageError(e.what());
   }

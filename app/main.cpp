@@ -89,9 +89,10 @@ int main(int argc, char** argv) {
 
   pac::BenchVerbOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
-  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect (default: all but rollout and collect)");
+  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect, prior (default: render and physics)");
   bench_cmd->add_option("--task", bench.task, "rollout: the task")->capture_default_str();
   bench_cmd->add_option("--rollouts", bench.rollouts, "rollout, collect: how many episodes")->check(CLI::Range(1, 100000))->capture_default_str();
+  bench_cmd->add_option("--checkpoint", bench.checkpoint, "prior: the train-prior folder");
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
 
   pac::InspectVerbOptions inspect;
@@ -146,11 +147,11 @@ int main(int argc, char** argv) {
   train_prior_cmd->add_option("--task", train_prior.task, "the dataset's task (checked)");
   train_prior_cmd->add_option("--dataset", train_prior.dataset, "the demonstrations (.hdf5)")->required();
   train_prior_cmd->add_option("--out", train_prior.out, "the checkpoint folder")->required();
-  train_prior_cmd->add_option("--epochs", train_prior.epochs, "epochs in all")->check(CLI::Range(1, 100000))->capture_default_str();
-  train_prior_cmd->add_option("--seed", train_prior.seed, "initialisation, order and noise")->capture_default_str();
-  train_prior_cmd->add_option("--batch-size", train_prior.batch_size, "samples (grasp) or demos/windows per batch")->check(CLI::Range(1, 100000))->capture_default_str();
-  train_prior_cmd->add_option("--kl-weight", train_prior.kl_weight, "lambda, the KL term's weight")->check(CLI::Range(0.0, 100.0))->capture_default_str();
-  train_prior_cmd->add_option("--kl-anneal", train_prior.kl_anneal_epochs, "lambda ramps up over this many epochs")->check(CLI::Range(0, 100000));
+  train_prior_cmd->add_option("--epochs", train_prior.config.epochs, "epochs in all")->check(CLI::Range(1, 100000))->capture_default_str();
+  train_prior_cmd->add_option("--seed", train_prior.config.seed, "initialisation, order and noise")->capture_default_str();
+  train_prior_cmd->add_option("--batch-size", train_prior.config.batch_size, "samples (grasp) or demos/windows per batch")->check(CLI::Range(1, 100000))->capture_default_str();
+  train_prior_cmd->add_option("--kl-weight", train_prior.config.kl_weight, "lambda, the KL term's weight")->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  train_prior_cmd->add_option("--kl-anneal", train_prior.config.kl_anneal_epochs, "lambda ramps up over this many epochs")->check(CLI::Range(0, 100000));
   train_prior_cmd->add_flag("--json", train_prior.json, "print the final losses as JSON");
 
   pac::SamplePriorVerbOptions sample_prior;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/render/gl_context.h"
+#include "core/learn/prior.h"
 #include "core/tasks/task.h"
 
 namespace pac {
@@ -30,6 +31,7 @@ struct BenchVerbOptions {
   double seconds = 2.0;       // measuring time per figure
   std::string task = "grasp"; // rollout: the task
   int rollouts = 30;          // rollout: how many
+  std::string checkpoint;     // prior: a train-prior folder
 };
 int RunBenchVerb(const BenchVerbOptions& options);
 
@@ -56,9 +58,6 @@ struct RolloutVerbOptions {
   std::string video;          // an MP4 of every episode, from the studio's default view
   std::string checkpoint;     // --policy prior: the train-prior folder
 };
-// Environment streams (docs/LEARNING.md): demonstrations come from stream 0,
-// the PAC-Bayes training environments from 1, held-out tests from 2.
-inline constexpr std::uint64_t kDemoStream = 0, kTrainStream = 1, kTestStream = 2;
 int RunRolloutVerb(const RolloutVerbOptions& options);
 
 struct CollectVerbOptions {
@@ -123,11 +122,7 @@ struct TrainPriorVerbOptions {
   std::string task;       // must be the dataset's
   std::string dataset;
   std::string out;
-  int epochs = 100;
-  std::uint64_t seed = 0;
-  int batch_size = 32;
-  double kl_weight = 0.02;
-  int kl_anneal_epochs = 0;
+  PriorTrainingConfig config;  // --epochs, --seed, --batch-size, --kl-weight, --kl-anneal
   bool json = false;
 };
 int RunTrainPriorVerb(const TrainPriorVerbOptions& options);

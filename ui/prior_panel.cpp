@@ -12,12 +12,6 @@
 #include "core/util/rng.h"
 
 namespace pac {
-namespace {
-
-constexpr std::uint64_t kTestStream = 2;  // held-out environments (docs/LEARNING.md)
-
-}  // namespace
-
 PriorPanel::PriorPanel(const std::string& folder) : folder_(folder), explore_(!folder.empty()) {}
 
 PriorPanel::~PriorPanel() {

@@ -39,8 +39,8 @@ class PriorPanel {
 
   std::string folder_;
   char dataset_[512] = {}, out_[512] = {};
-  int epochs_ = 150, seed_ = 0;
-  float kl_weight_ = 0.2f;
+  int epochs_ = PriorTrainingConfig{}.epochs, seed_ = 0;
+  float kl_weight_ = static_cast<float>(PriorTrainingConfig{}.kl_weight);
   std::string task_;
 
   // Training job (its thread owns the trainer).

@@ -641,6 +641,13 @@ PriorPolicy::~PriorPolicy() = default;
 const PriorArch& PriorPolicy::arch() const { return impl_->arch; }
 const nlohmann::json& PriorPolicy::metadata() const { return impl_->meta; }
 
+std::int64_t PriorPolicy::decoder_parameters() const {
+  std::int64_t n = 0;
+  for (const auto& p : impl_->model->dec_image->parameters()) n += p.numel();
+  for (const auto& p : impl_->model->decoder->parameters()) n += p.numel();
+  return n;
+}
+
 PriorPolicy PriorPolicy::Load(const std::filesystem::path& dir) {
   auto impl = std::make_unique<Impl>();
   const auto meta_file = dir / "prior.json";

@@ -42,12 +42,12 @@ struct PriorArch {
 PriorArch PriorArchFor(const std::string& task);
 
 struct PriorTrainingConfig {
-  int epochs = 100;
+  int epochs = 200;
   int batch_size = 32;          // samples (grasp) or demos (push, nav windows)
   double learning_rate = 1e-3;  // AdamW, SPEC.md
   double weight_decay = 1e-5;
-  double kl_weight = 0.02;      // lambda
-  int kl_anneal_epochs = 0;     // lambda ramps from 0 over these epochs
+  double kl_weight = 0.3;       // lambda (docs/LEARNING.md: grasp's sweep)
+  int kl_anneal_epochs = 50;    // lambda ramps from 0 over these epochs
   std::uint64_t seed = 0;
   double valid_fraction = 0.1;  // when the dataset has no mask/valid
   int threads = 0;              // torch's CPU threads: 0 all cores (the studio uses 1, leaving the GUI a core)
@@ -107,6 +107,8 @@ class PriorPolicy {
 
   const PriorArch& arch() const;
   const nlohmann::json& metadata() const;
+  // Weights in the decoder (the policy's CNN and MLP; the paper's push decoder has about 20k).
+  std::int64_t decoder_parameters() const;
   // The action for observation o with latent z (arch().latent_dim).
   Eigen::VectorXd Act(const Observation& o, const Eigen::VectorXd& z) const;
   // Many at once (one forward pass): actions for observations[i] with zs[i].

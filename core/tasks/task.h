@@ -111,6 +111,11 @@ class Task {
   virtual int demos_per_env() const = 0;
 };
 
+// Environment streams (docs/LEARNING.md): an environment is (seed, index) and
+// each seed its own stream. Demonstrations come from stream 0, the PAC-Bayes
+// training environments from 1, held-out tests from 2.
+inline constexpr std::uint64_t kDemoStream = 0, kTrainStream = 1, kTestStream = 2;
+
 // Task options that come from the command line.
 struct TaskOptions {
   std::string objects_dir;   // grasp: mesh files instead of procedural mugs; nav: furniture meshes
