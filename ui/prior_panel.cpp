@@ -162,13 +162,15 @@ void PriorPanel::Draw(const TaskRunner& runner, const TaskSnapshot& snap, const 
   }
   // Evaluation on held-out environments.
   const bool have_checkpoint = std::filesystem::exists(std::filesystem::path(out_) / "prior.json");
-  if (!have_checkpoint || evaluating_) ImGui::BeginDisabled();
+  // Decided once: the click below starts the job and changes evaluating_.
+  const bool eval_blocked = !have_checkpoint || evaluating_;
+  if (eval_blocked) ImGui::BeginDisabled();
   ImGui::SetNextItemWidth(60);
   ImGui::InputInt("##evaln", &eval_count_, 0);
   eval_count_ = std::clamp(eval_count_, 1, 10000);
   ImGui::SameLine();
   if (ImGui::Button("Evaluate on test envs", ImVec2(-1, 0))) StartEvaluation(task);
-  if (!have_checkpoint || evaluating_) ImGui::EndDisabled();
+  if (eval_blocked) ImGui::EndDisabled();
   if (eval_done_ > 0 || evaluating_) {
     char label[64];
     std::snprintf(label, sizeof label, "%d / %d, success %d", eval_done_.load(), eval_count_, eval_success_.load());
