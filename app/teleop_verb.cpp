@@ -47,7 +47,7 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
     plan.seed = o.seed;
     plan.env_begin = o.env;
     plan.env_end = o.env + 1;
-    plan.per_env = 1000;
+    plan.per_env = 1000;  // one environment, every episode the script records (no quota in practice)
     plan.keep_failed = o.keep_failed;
     plan.file = o.out;
     plan.resume = true;
@@ -64,7 +64,6 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
   const auto tick = std::chrono::microseconds(16667);  // 60 Hz, the studio's frame rate
   std::int64_t ticks = 0, gripper_presses = 0, record_presses = 0;
   double prev_t = 0.0;
-  bool recording = false;
   for (auto next = t0; std::chrono::duration<double>(Clock::now() - t0).count() < o.duration_s; next += tick) {
     std::this_thread::sleep_until(next);
     const double t = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -82,8 +81,9 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
     }
     if (cmd.toggle_record || taps.record) {
       ++record_presses;
-      recording = !recording;
-      runner.Post({recording ? TaskIntent::Type::kRecord : TaskIntent::Type::kStopRecording});
+      // The runner knows whether an episode is being recorded (one that ended stopped by itself).
+      runner.Sync(snap);
+      runner.Post({snap.recording ? TaskIntent::Type::kStopRecording : TaskIntent::Type::kRecord});
     }
     if (cmd.toggle_gripper || taps.gripper) {
       ++gripper_presses;

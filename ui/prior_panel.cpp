@@ -65,6 +65,7 @@ void PriorPanel::LoadPolicy() {
     cached_.reset();
   } catch (const std::exception& e) {
     policy_.reset();
+    LogError(std::string("latent explorer: ") + e.what());
   }
 }
 
@@ -100,7 +101,7 @@ void PriorPanel::StartEvaluation(const std::string& task) {
   });
 }
 
-void PriorPanel::Draw(const TaskRunner& runner, const TaskSnapshot& snap, const std::string& dataset_default) {
+void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_default) {
   const std::string task = runner.task().name();
   if (task != task_) {
     std::snprintf(dataset_, sizeof dataset_, "%s", dataset_default.c_str());
@@ -208,7 +209,6 @@ void PriorPanel::Draw(const TaskRunner& runner, const TaskSnapshot& snap, const 
       }
     }
   }
-  (void)snap;
 }
 
 std::optional<Eigen::VectorXd> PriorPanel::Explore(const TaskSnapshot& snap, const Observation& observation) {

@@ -26,7 +26,7 @@ class PriorPanel {
   ~PriorPanel();
   bool open_at_start() const { return !folder_.empty(); }
 
-  void Draw(const TaskRunner& runner, const TaskSnapshot& snap, const std::string& dataset_default);
+  void Draw(const TaskRunner& runner, const std::string& dataset_default);
   // The explorer's decoded action for the observation on screen (the task
   // camera's images as the policy sees them), or nothing.
   std::optional<Eigen::VectorXd> Explore(const TaskSnapshot& snap, const Observation& observation);

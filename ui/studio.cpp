@@ -392,7 +392,7 @@ class Studio {
       if (ImGui::CollapsingHeader("Dataset", ImGuiTreeNodeFlags_DefaultOpen)) {
         dataset_->Draw(*task_runner_, task_snap_, recording_->file(), recording_->active(), recording_->file_version());
       }
-      if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, task_snap_, recording_->file());
+      if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, recording_->file());
       if (!ImGui::CollapsingHeader("Simulation")) {
         ImGui::End();
         return;
@@ -538,9 +538,13 @@ class Studio {
       }
     }
     // The latent explorer's grasp: two fingers straddling the rim, their bar, and a tail up from the hand.
-    Observation seen;
-    seen.depth = task_images_.depth;
-    if (const auto a = task_runner_ ? prior_->Explore(task_snap_, seen) : std::nullopt) {
+    std::optional<Eigen::VectorXd> a;
+    if (task_runner_ && prior_->exploring()) {
+      Observation seen;  // the task camera's depth as last drawn: the policy's view (arm out of it)
+      seen.depth = task_images_.depth;
+      a = prior_->Explore(task_snap_, seen);
+    }
+    if (a) {
       const Eigen::Vector3d p((*a)[0], (*a)[1], (*a)[2]);
       const Eigen::Vector3d across(std::sin((*a)[3]), -std::cos((*a)[3]), 0.0);
       const auto px = [&](const Eigen::Vector3d& q) {
