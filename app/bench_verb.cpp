@@ -131,39 +131,84 @@ nlohmann::json BenchRollout(const std::string& task_name, int rollouts) {
   return out;
 }
 
-// Headless expert collection as 'collect' does it: `demos` demos (the
-// expert's modes in turn over environments) written to a scratch dataset
-// file, timed from the first environment to the last fsync.
-nlohmann::json BenchCollect(const std::string& task_name, int demos) {
-  const auto task = MakeTask(task_name);
-  const auto file = std::filesystem::temp_directory_path() / ("pacstudio-bench-collect-" + std::to_string(::getpid()) + ".hdf5");
-  std::filesystem::remove(file);
+// `demos` expert demos (the expert's modes in turn over environments of the
+// demonstration stream) appended to a new dataset `file`; returns how many
+// succeeded and were written.
+int CollectExpertDemos(const Task& task, int demos, const std::filesystem::path& file, Renderer& renderer) {
   RecordingPlan plan;
-  plan.task = task_name;
-  plan.env_end = (demos + task->demos_per_env() - 1) / task->demos_per_env();
-  plan.per_env = task->demos_per_env();
+  plan.task = task.name();
+  plan.env_end = (demos + task.demos_per_env() - 1) / task.demos_per_env();
+  plan.per_env = task.demos_per_env();
   plan.source = "benchmark";
   plan.file = file;
-  EglContext context;
-  Renderer renderer;
-  const double c0 = CpuSeconds();
-  const auto w0 = Clock::now();
   Dataset data = OpenForRecording(plan);
   int written = 0;
   for (int i = 0; i < demos; ++i) {
-    auto env = task->Make(task->Sample(0, i / task->demos_per_env()), &renderer);
-    const DemoRecord r = RecordExpertEpisode(*task, *env, i % task->demos_per_env());
+    auto env = task.Make(task.Sample(kDemoStream, i / task.demos_per_env()), &renderer);
+    const DemoRecord r = RecordExpertEpisode(task, *env, i % task.demos_per_env());
     if (r.success) {
       data.Append(r);
       ++written;
     }
   }
+  return written;
+}
+
+std::filesystem::path ScratchPath(const std::string& what) {
+  return std::filesystem::temp_directory_path() / ("pacstudio-bench-" + what + "-" + std::to_string(::getpid()));
+}
+
+// Headless expert collection as 'collect' does it: `demos` demos written to
+// a scratch dataset file, timed from the first environment to the last fsync.
+nlohmann::json BenchCollect(const std::string& task_name, int demos) {
+  const auto task = MakeTask(task_name);
+  const auto file = ScratchPath("collect").replace_extension(".hdf5");
+  std::filesystem::remove(file);
+  EglContext context;
+  Renderer renderer;
+  const double c0 = CpuSeconds();
+  const auto w0 = Clock::now();
+  const int written = CollectExpertDemos(*task, demos, file, renderer);
   const double wall = std::chrono::duration<double>(Clock::now() - w0).count();
   const double cpu = CpuSeconds() - c0;
   const double mb = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
   std::filesystem::remove(file);
   return {{"task", task_name}, {"episodes", demos}, {"demos_written", written}, {"wall_seconds", wall},
           {"core_seconds", cpu}, {"demos_per_minute", 60.0 * written / wall}, {"file_mb", mb}};
+}
+
+// Prior training throughput: `demos` expert demos collected to a scratch
+// file, then the task's cVAE trained (PriorTrainer, the default settings) for
+// about `seconds` with every core and again with one (the studio's job);
+// training samples per second, the median over the epochs after the first.
+nlohmann::json BenchTrainPrior(const std::string& task_name, int demos, double seconds) {
+  const auto task = MakeTask(task_name);
+  const auto dir = ScratchPath("train-prior");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  int written = 0;
+  {
+    EglContext context;
+    Renderer renderer;
+    written = CollectExpertDemos(*task, demos, dir / "demos.hdf5", renderer);
+  }
+  nlohmann::json out{{"task", task_name}, {"demos", written}};
+  for (const int threads : {static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 1}) {
+    PriorTrainingConfig config;
+    config.threads = threads;
+    config.epochs = 100000;
+    const auto folder = dir / ("prior-" + std::to_string(threads));
+    PriorTrainer trainer(dir / "demos.hdf5", folder, config);
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < end || trainer.epoch() < 3) trainer.RunEpoch();
+    std::vector<double> rates;
+    for (std::size_t e = 1; e < trainer.history().size(); ++e) rates.push_back(trainer.history()[e].samples_per_second);
+    out["samples_per_epoch"] = trainer.train_samples();
+    out["samples_per_second_threads_" + std::to_string(threads)] = Median(rates);
+    out["epochs_threads_" + std::to_string(threads)] = trainer.epoch();
+  }
+  std::filesystem::remove_all(dir);
+  return out;
 }
 
 // The prior's decoder: one observation, and a batch of 64, median wall
@@ -216,12 +261,16 @@ int RunBenchVerb(const BenchVerbOptions& o) {
     std::printf("%s\n", nlohmann::json{{"prior", BenchPrior(o.checkpoint, o.seconds)}}.dump(2).c_str());
     return 0;
   }
+  if (o.which == "train-prior") {
+    std::printf("%s\n", nlohmann::json{{"train_prior", BenchTrainPrior(o.task, o.rollouts, o.seconds)}}.dump(2).c_str());
+    return 0;
+  }
   if (o.which == "collect") {
     std::printf("%s\n", nlohmann::json{{"collect", BenchCollect(o.task, o.rollouts)}}.dump(2).c_str());
     return 0;
   }
   if (o.which != "all" && o.which != "render" && o.which != "physics") {
-    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, prior, or none for all)");
+    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, prior, train-prior, or none for all)");
   }
   nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
                    {"seconds_per_figure", o.seconds}};

@@ -17,12 +17,17 @@ constexpr const char* kUsage =
     "verbs:\n"
     "  gui                     the desktop studio (the default without a verb)\n"
     "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
-    "  bench [render|physics|rollout]  benchmarks, printed as JSON\n"
+    "  bench [render|physics|rollout|collect|prior|train-prior]  benchmarks, printed as JSON\n"
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
-    "  rollout --task T        run the scripted expert on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
+    "  rollout --task T        run the scripted expert (or --policy prior) on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
     "  export-object --env I   write grasp environment I's mug as OBJ (drawn and collision) and JSON\n"
     "  collect --task T --expert --envs A:B --out F.hdf5   expert demonstrations into a dataset\n"
     "  dataset info|validate|replay|delete|split F.hdf5      what a dataset holds, whether it is sound, re-simulate, remove demos, train/valid masks\n"
+    "  teleop --headless --task T   drive a task from a SpaceMouse or a key script, print the poses\n"
+    "  train-prior --dataset F.hdf5 --out DIR   train the cVAE prior (resumes DIR)\n"
+    "  sample-prior --checkpoint DIR  decode latents for one environment\n"
+    "  train-posterior --checkpoint PRIOR --n-envs N --out DIR   PAC-Bayes fine-tuning by NES\n"
+    "  bound --kl K --emp-cost C --n-envs N --samples L   the PAC-Bayes guarantee\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -89,9 +94,9 @@ int main(int argc, char** argv) {
 
   pac::BenchVerbOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
-  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect, prior (default: render and physics)");
-  bench_cmd->add_option("--task", bench.task, "rollout: the task")->capture_default_str();
-  bench_cmd->add_option("--rollouts", bench.rollouts, "rollout, collect: how many episodes")->check(CLI::Range(1, 100000))->capture_default_str();
+  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect, prior, train-prior (default: render and physics)");
+  bench_cmd->add_option("--task", bench.task, "rollout, collect, train-prior: the task")->capture_default_str();
+  bench_cmd->add_option("--rollouts", bench.rollouts, "rollout, collect: how many episodes; train-prior: expert demos to train on")->check(CLI::Range(1, 100000))->capture_default_str();
   bench_cmd->add_option("--checkpoint", bench.checkpoint, "prior: the train-prior folder");
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
 
@@ -152,7 +157,33 @@ int main(int argc, char** argv) {
   train_prior_cmd->add_option("--batch-size", train_prior.config.batch_size, "samples (grasp) or demos/windows per batch")->check(CLI::Range(1, 100000))->capture_default_str();
   train_prior_cmd->add_option("--kl-weight", train_prior.config.kl_weight, "lambda, the KL term's weight")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   train_prior_cmd->add_option("--kl-anneal", train_prior.config.kl_anneal_epochs, "lambda ramps up over this many epochs")->check(CLI::Range(0, 100000));
+  train_prior_cmd->add_option("--final-lr", train_prior.config.final_lr_fraction, "the learning rate falls along a half cosine to this fraction of 1e-3 (1: constant)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   train_prior_cmd->add_flag("--json", train_prior.json, "print the final losses as JSON");
+
+  pac::TrainPosteriorVerbOptions train_posterior;
+  auto* train_posterior_cmd = app.add_subcommand("train-posterior", "PAC-Bayes fine-tuning of a prior by NES on training environments (resumes --out)");
+  train_posterior_cmd->add_option("--task", train_posterior.task, "the prior's task (checked)");
+  train_posterior_cmd->add_option("--checkpoint", train_posterior.checkpoint, "the prior: a train-prior folder")->required();
+  train_posterior_cmd->add_option("--out", train_posterior.out, "the posterior's folder")->required();
+  train_posterior_cmd->add_option("--n-envs", train_posterior.config.n_envs, "N, training environments 0..N-1 of stream 1")->capture_default_str();
+  train_posterior_cmd->add_option("--epochs", train_posterior.config.epochs, "epochs in all")->capture_default_str();
+  train_posterior_cmd->add_option("--seed", train_posterior.config.seed, "the epochs' samples")->capture_default_str();
+  train_posterior_cmd->add_option("--lr-mu", train_posterior.config.lr_mu, "Adam's learning rate for mu")->capture_default_str();
+  train_posterior_cmd->add_option("--lr-logvar", train_posterior.config.lr_log_var, "Adam's learning rate for log sigma^2")->capture_default_str();
+  train_posterior_cmd->add_option("--delta", train_posterior.config.delta, "R's confidence parameter")->capture_default_str();
+  train_posterior_cmd->add_flag("--fitness-shaping", train_posterior.config.fitness_shaping, "rank-based utilities instead of centred costs");
+  train_posterior_cmd->add_option("--threads", train_posterior.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
+  train_posterior_cmd->add_flag("--json", train_posterior.json, "print the best epoch as JSON");
+
+  pac::BoundVerbOptions bound;
+  auto* bound_cmd = app.add_subcommand("bound", "the PAC-Bayes bounds from KL, empirical cost, N, samples and the deltas");
+  bound_cmd->add_option("--kl", bound.kl, "KL(P || P0) of the posterior to the prior")->required();
+  bound_cmd->add_option("--emp-cost", bound.emp_cost, "the empirical cost C_hat in [0, 1]")->required();
+  bound_cmd->add_option("--n-envs", bound.n_envs, "N, the training environments")->required();
+  bound_cmd->add_option("--samples", bound.samples, "the independent samples C_hat is the mean of (the paper: L policies)")->required();
+  bound_cmd->add_option("--delta", bound.delta, "the PAC-Bayes confidence parameter")->capture_default_str();
+  bound_cmd->add_option("--delta-prime", bound.delta_prime, "the sample convergence confidence parameter")->capture_default_str();
+  bound_cmd->add_flag("--json", bound.json, "JSON");
 
   pac::SamplePriorVerbOptions sample_prior;
   auto* sample_prior_cmd = app.add_subcommand("sample-prior", "decode K latents from N(0, I) for one environment (grasp: the rim angles and their spread)");
@@ -214,6 +245,8 @@ int main(int argc, char** argv) {
     }
     if (*train_prior_cmd) return pac::RunTrainPriorVerb(train_prior);
     if (*sample_prior_cmd) return pac::RunSamplePriorVerb(sample_prior);
+    if (*bound_cmd) return pac::RunBoundVerb(bound);
+    if (*train_posterior_cmd) return pac::RunTrainPosteriorVerb(train_posterior);
     if (*export_cmd) return pac::RunExportVerb(export_object);
     if (*collect_cmd) return pac::RunCollectVerb(collect);
     if (*dataset_cmd) return pac::RunDatasetVerb(dataset);

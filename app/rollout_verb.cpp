@@ -5,7 +5,6 @@
 
 #include "app/verbs.h"
 #include "core/learn/prior.h"
-#include "core/util/rng.h"
 
 #include <optional>
 #include "core/render/renderer.h"
@@ -145,17 +144,9 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     const EnvSpec spec = task->Sample(o.seed, i);
     auto env = task->Make(spec, &renderer);
     const int demo = static_cast<int>(i % task->demos_per_env());
-    Eigen::VectorXd z;
-    if (prior) {
-      Rng rng(DeriveSeed(o.seed, static_cast<std::uint64_t>(i), HashString("prior-z")));
-      z.resize(prior->arch().latent_dim);
-      for (Eigen::Index k = 0; k < z.size(); ++k) z[k] = rng.Normal();
-    }
+    const Eigen::VectorXd z = prior ? EpisodeLatent(o.seed, i, prior->arch().latent_dim) : Eigen::VectorXd();
     if (video) video->Attach(*env, o.task + "  env " + std::to_string(i) + (prior ? "  prior" : "  demo " + std::to_string(demo)));
-    while (!env->done()) {
-      const Observation& ob = env->Observe();
-      env->Act(prior ? prior->Act(ob, z) : task->ExpertAction(*env, demo));
-    }
+    RunEpisode(*env, [&](const Observation& ob) { return prior ? prior->Act(ob, z) : task->ExpertAction(*env, demo); });
     if (video) video->Finish(*env);
     successes += env->success() ? 1 : 0;
     cost_sum += env->cost();

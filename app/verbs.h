@@ -8,6 +8,7 @@
 
 #include "core/render/gl_context.h"
 #include "core/learn/prior.h"
+#include "core/pacbayes/nes.h"
 #include "core/tasks/task.h"
 
 namespace pac {
@@ -122,7 +123,7 @@ struct TrainPriorVerbOptions {
   std::string task;       // must be the dataset's
   std::string dataset;
   std::string out;
-  PriorTrainingConfig config;  // --epochs, --seed, --batch-size, --kl-weight, --kl-anneal
+  PriorTrainingConfig config;  // --epochs, --seed, --batch-size, --kl-weight, --kl-anneal, --final-lr
   bool json = false;
 };
 int RunTrainPriorVerb(const TrainPriorVerbOptions& options);
@@ -136,5 +137,26 @@ struct SamplePriorVerbOptions {
 };
 // K latents from N(0, I) decoded for one environment's first observation (grasp: where on the rim, how spread).
 int RunSamplePriorVerb(const SamplePriorVerbOptions& options);
+
+struct TrainPosteriorVerbOptions {
+  std::string task;        // checked against the prior's
+  std::string checkpoint;  // the prior (train-prior's folder)
+  std::string out;
+  NesConfig config;        // --n-envs, --epochs, --seed, --lr-mu, --lr-logvar, --delta, --fitness-shaping
+  int threads = 0;         // rollout workers (0: one per core)
+  bool json = false;
+};
+int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& options);
+
+// The PAC-Bayes calculator (SPEC.md, Bounds); defaults are the paper's deltas.
+struct BoundVerbOptions {
+  double kl = 0.0;            // KL(P || P0)
+  double emp_cost = 0.0;      // C_hat, the mean of `samples` independent costs
+  long long n_envs = 0;       // N
+  long long samples = 0;      // L
+  double delta = 0.009, delta_prime = 0.001;
+  bool json = false;
+};
+int RunBoundVerb(const BoundVerbOptions& options);
 
 }  // namespace pac

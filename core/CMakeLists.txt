@@ -4,6 +4,8 @@ add_library(pacstudio_core
   util/log.cpp
   util/assets.cpp
   util/rng.cpp
+  pacbayes/bounds.cpp
+  pacbayes/nes.cpp
   tasks/task.cpp
   tasks/mug.cpp
   tasks/tabletop_setup.cpp

@@ -15,8 +15,14 @@ namespace pac {
 PriorPanel::PriorPanel(const std::string& folder) : folder_(folder), explore_(!folder.empty()) {}
 
 PriorPanel::~PriorPanel() {
+  // Stop and join the jobs here, while the members they use still exist.
   cancel_ = true;
   evaluating_ = false;
+  roll_thread_.request_stop();
+  roll_cv_.notify_all();
+  for (std::jthread* t : {&roll_thread_, &eval_thread_, &train_thread_}) {
+    if (t->joinable()) t->join();
+  }
 }
 
 void PriorPanel::StartTraining(const std::string& task) {
@@ -85,11 +91,10 @@ void PriorPanel::StartEvaluation(const std::string& task) {
       Renderer renderer;
       for (int i = 0; i < count && evaluating_; ++i) {
         auto env = t->Make(t->Sample(kTestStream, i), &renderer);
-        Rng rng(DeriveSeed(kTestStream, static_cast<std::uint64_t>(i), HashString("prior-z")));
-        Eigen::VectorXd z(prior.arch().latent_dim);
-        for (Eigen::Index k = 0; k < z.size(); ++k) z[k] = rng.Normal();
-        while (!env->done()) env->Act(prior.Act(env->Observe(), z));
-        eval_success_ += env->success() ? 1 : 0;
+        const Eigen::VectorXd z = EpisodeLatent(kTestStream, i, prior.arch().latent_dim);
+        const EpisodeTrace trace = RunEpisode(*env, [&](const Observation& o) { return prior.Act(o, z); }, [&] { return !evaluating_; });
+        if (!trace.finished) break;
+        eval_success_ += trace.success ? 1 : 0;
         ++eval_done_;
       }
       LogInfo("prior: " + std::to_string(eval_success_.load()) + " of " + std::to_string(eval_done_.load()) +
@@ -197,7 +202,11 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
         ImGui::SetNextItemWidth(-30);
         ImGui::SliderFloat(("z" + std::to_string(d)).c_str(), &z_[d], -3.0f, 3.0f, "%.2f");
       }
-      if (cached_) {
+      if (task_ != "grasp") {
+        std::lock_guard lock(roll_mu_);
+        const bool rolling = roll_done_ != roll_wanted_;
+        ImGui::TextWrapped("%s%s", roll_status_.empty() ? "" : roll_status_.c_str(), rolling ? (roll_status_.empty() ? "rolling out..." : " (rolling out...)") : "");
+      } else if (cached_) {
         const Eigen::VectorXd& a = *cached_;
         std::string text = "decoded:";
         for (Eigen::Index k = 0; k < a.size(); ++k) {
@@ -211,24 +220,103 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   }
 }
 
-std::optional<Eigen::VectorXd> PriorPanel::Explore(const TaskSnapshot& snap, const Observation& observation) {
-  // Grasps are drawn; push and nav trajectories (a rollout per z) are still to come.
-  if (!explore_ || !policy_ || policy_->arch().task != task_ || task_ != "grasp" || observation.depth.width == 0) return std::nullopt;
-  // Decode again only when the environment or z changes.
-  if (!cached_ || cached_scene_ != snap.scene_version || cached_z_ != z_) {
-    Eigen::VectorXd z(static_cast<Eigen::Index>(z_.size()));
-    for (std::size_t d = 0; d < z_.size(); ++d) z[static_cast<Eigen::Index>(d)] = z_[d];
-    try {
-      cached_ = policy_->Act(observation, z);
-    } catch (const std::exception& e) {
-      LogError(std::string("latent explorer: ") + e.what());
-      explore_ = false;
-      return std::nullopt;
+ExplorerView PriorPanel::Explore(const TaskSnapshot& snap, const Observation& observation) {
+  if (!explore_ || !policy_ || policy_->arch().task != task_) return {};
+  if (task_ == "grasp") {
+    if (observation.depth.width == 0) return {};
+    // Decode again only when the environment, z or the weights change.
+    if (!cached_ || cached_scene_ != snap.scene_version || cached_z_ != z_ || cached_epoch_ != loaded_epoch_) {
+      Eigen::VectorXd z(static_cast<Eigen::Index>(z_.size()));
+      for (std::size_t d = 0; d < z_.size(); ++d) z[static_cast<Eigen::Index>(d)] = z_[d];
+      try {
+        cached_ = policy_->Act(observation, z);
+      } catch (const std::exception& e) {
+        LogError(std::string("latent explorer: ") + e.what());
+        explore_ = false;
+        return {};
+      }
+      cached_scene_ = snap.scene_version;
+      cached_z_ = z_;
+      cached_epoch_ = loaded_epoch_;
     }
+    ExplorerView v;
+    v.grasp = cached_;
+    return v;
+  }
+  // Push and nav: a rollout from the environment's start, in the worker.
+  if (cached_scene_ != snap.scene_version || cached_z_ != z_ || cached_epoch_ != loaded_epoch_) {
     cached_scene_ = snap.scene_version;
     cached_z_ = z_;
+    cached_epoch_ = loaded_epoch_;
+    {
+      std::lock_guard lock(roll_mu_);
+      roll_request_ = RolloutRequest{snap.spec, z_, out_, loaded_epoch_};
+      ++roll_wanted_;
+    }
+    if (!roll_thread_.joinable()) roll_thread_ = std::jthread([this](std::stop_token st) { RolloutWorker(st); });
+    roll_cv_.notify_all();
   }
-  return cached_;
+  std::lock_guard lock(roll_mu_);
+  ExplorerView v = roll_view_;
+  v.rolling = roll_done_ != roll_wanted_;
+  return v;
+}
+
+void PriorPanel::RolloutWorker(std::stop_token stop) {
+  try {
+    EglContext context;  // this thread's own GL context and renderer
+    Renderer renderer;
+    std::optional<PriorPolicy> prior;
+    std::string loaded_folder;
+    std::uint64_t loaded_epoch = ~0ull;
+    while (!stop.stop_requested()) {
+      RolloutRequest req;
+      std::uint64_t generation = 0;
+      {
+        std::unique_lock lock(roll_mu_);
+        roll_cv_.wait(lock, stop, [&] { return roll_request_.has_value(); });
+        if (stop.stop_requested()) return;
+        req = std::move(*roll_request_);
+        roll_request_.reset();
+        generation = roll_wanted_;
+      }
+      std::string status;
+      ExplorerView view;
+      try {
+        if (!prior || req.folder != loaded_folder || req.epoch != loaded_epoch) {
+          prior.emplace(PriorPolicy::Load(req.folder));
+          loaded_folder = req.folder;
+          loaded_epoch = req.epoch;
+        }
+        const auto task = MakeTask(req.spec.task);
+        auto env = task->Make(req.spec, &renderer);
+        Eigen::VectorXd z(static_cast<Eigen::Index>(req.z.size()));
+        for (std::size_t d = 0; d < req.z.size(); ++d) z[static_cast<Eigen::Index>(d)] = req.z[d];
+        // A newer request (another z, environment or checkpoint) abandons this one.
+        const EpisodeTrace trace = RunEpisode(*env, [&](const Observation& o) { return prior->Act(o, z); }, [&] {
+          std::lock_guard lock(roll_mu_);
+          return stop.stop_requested() || roll_wanted_ != generation;
+        });
+        if (!trace.finished) continue;
+        view.path = trace.path;
+        view.success = trace.success;
+        char b[96];
+        std::snprintf(b, sizeof b, "rollout: %s after %d decisions (cost %.3f)", trace.success ? "success" : "failure", trace.decisions, trace.cost);
+        status = b;
+        LogInfo("latent explorer: " + req.spec.task + " environment " + std::to_string(req.spec.index) + " of seed " +
+                std::to_string(req.spec.seed) + ", " + status);
+      } catch (const std::exception& e) {
+        status = std::string("rollout failed: ") + e.what();
+        LogError("latent explorer: " + status);
+      }
+      std::lock_guard lock(roll_mu_);
+      roll_view_ = std::move(view);
+      roll_status_ = status;
+      roll_done_ = generation;
+    }
+  } catch (const std::exception& e) {
+    LogError(std::string("latent explorer: no GL context for rollouts: ") + e.what());
+  }
 }
 
 }  // namespace pac

@@ -4,9 +4,12 @@
 // checkpoint), live curves of the losses, an evaluation on held-out
 // environments in another thread with a progress bar, and the latent
 // explorer: z from N(0, I) or set by sliders, decoded live for the
-// environment on screen (grasp: a gripper marker in the viewport).
+// environment on screen (grasp: a gripper marker in the viewport; push and
+// nav: the prior rolled out from the environment's start in a worker thread,
+// its path drawn green on success, red on failure).
 #include <Eigen/Core>
 #include <atomic>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -19,6 +22,14 @@
 
 namespace pac {
 
+// What the explorer shows for the current z and environment.
+struct ExplorerView {
+  std::optional<Eigen::VectorXd> grasp;  // grasp: the decoded (x, y, z, yaw)
+  std::vector<Eigen::Vector3d> path;     // push, nav: the end effector's (base's) path, start to end
+  bool success = false;                  // of that rollout
+  bool rolling = false;                  // a rollout for newer settings is running (the path is the last one's)
+};
+
 class PriorPanel {
  public:
   // `folder`: a checkpoint folder to start from, its explorer on (empty: prior_<task>).
@@ -27,15 +38,18 @@ class PriorPanel {
   bool open_at_start() const { return !folder_.empty(); }
 
   void Draw(const TaskRunner& runner, const std::string& dataset_default);
-  // The explorer's decoded action for the observation on screen (the task
-  // camera's images as the policy sees them), or nothing.
-  std::optional<Eigen::VectorXd> Explore(const TaskSnapshot& snap, const Observation& observation);
+  // The explorer's view for the environment on screen: `observation` is the
+  // task camera's images as the policy sees them (grasp decodes it at once;
+  // push and nav roll out `snap.spec` in the worker and return its last path).
+  ExplorerView Explore(const TaskSnapshot& snap, const Observation& observation);
   bool exploring() const { return explore_ && policy_.has_value(); }
 
  private:
   void StartTraining(const std::string& task);
   void StartEvaluation(const std::string& task);
   void LoadPolicy();
+  // The explorer's rollouts (push, nav): a thread with its own GL context.
+  void RolloutWorker(std::stop_token stop);
 
   std::string folder_;
   char dataset_[512] = {}, out_[512] = {};
@@ -66,6 +80,22 @@ class PriorPanel {
   std::optional<Eigen::VectorXd> cached_;
   std::uint64_t cached_scene_ = 0;
   std::vector<float> cached_z_;
+  std::uint64_t cached_epoch_ = ~0ull;
+
+  // The explorer's rollout requests and results (guarded by roll_mu_).
+  struct RolloutRequest {
+    EnvSpec spec;
+    std::vector<float> z;
+    std::string folder;
+    std::uint64_t epoch = 0;
+  };
+  std::mutex roll_mu_;
+  std::condition_variable_any roll_cv_;
+  std::optional<RolloutRequest> roll_request_;
+  std::uint64_t roll_wanted_ = 0, roll_done_ = 0;  // request generations
+  ExplorerView roll_view_;
+  std::string roll_status_;
+  std::jthread roll_thread_;  // last: joined before the members it uses go
 };
 
 }  // namespace pac

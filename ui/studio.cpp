@@ -538,19 +538,29 @@ class Studio {
       }
     }
     // The latent explorer's grasp: two fingers straddling the rim, their bar, and a tail up from the hand.
-    std::optional<Eigen::VectorXd> a;
+    // Push and nav: the prior's path from the environment's start, green on success, red on failure.
+    ExplorerView ex;
     if (task_runner_ && prior_->exploring()) {
       Observation seen;  // the task camera's depth as last drawn: the policy's view (arm out of it)
       seen.depth = task_images_.depth;
-      a = prior_->Explore(task_snap_, seen);
+      ex = prior_->Explore(task_snap_, seen);
     }
-    if (a) {
+    const auto px = [&](const Eigen::Vector3d& q) {
+      const Eigen::Vector2d u = view.Project(q);
+      return ImVec2(origin.x + static_cast<float>(u.x()), origin.y + static_cast<float>(u.y()));
+    };
+    if (ex.path.size() >= 2) {
+      const ImU32 c = ex.success ? IM_COL32(60, 220, 90, ex.rolling ? 120 : 255) : IM_COL32(235, 60, 50, ex.rolling ? 120 : 255);
+      std::vector<ImVec2> pts;
+      for (const auto& q : ex.path) pts.push_back(px(q));
+      draw->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, ImDrawFlags_None, 3.0f);
+      draw->AddCircleFilled(pts.front(), 4.0f, c);
+      draw->AddCircle(pts.back(), 7.0f, c, 0, 2.5f);
+    }
+    if (ex.grasp) {
+      const Eigen::VectorXd* a = &*ex.grasp;
       const Eigen::Vector3d p((*a)[0], (*a)[1], (*a)[2]);
       const Eigen::Vector3d across(std::sin((*a)[3]), -std::cos((*a)[3]), 0.0);
-      const auto px = [&](const Eigen::Vector3d& q) {
-        const Eigen::Vector2d u = view.Project(q);
-        return ImVec2(origin.x + static_cast<float>(u.x()), origin.y + static_cast<float>(u.y()));
-      };
       const ImU32 c = IM_COL32(240, 80, 220, 255);
       const Eigen::Vector3d up(0, 0, 0.05), left = p + 0.04 * across, right = p - 0.04 * across;
       draw->AddLine(px(left), px(left + up), c, 3.0f);

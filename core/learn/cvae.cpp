@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numeric>
 #include <set>
@@ -34,28 +35,61 @@ torch::Tensor SpatialSoftmax(const torch::Tensor& x) {
   return torch::cat({ex, ey}, 1);
 }
 
-// Convolutions then a spatial softmax: an image's keypoint features.
+// Convolutions then a spatial softmax: an image's keypoint features. Nav's
+// RGB-D goes through two such branches, one for depth and one for RGB
+// (SPEC.md: separate CNNs), whose keypoints are concatenated.
 struct ImageNetImpl : nn::Module {
   explicit ImageNetImpl(const PriorArch& a) {
-    if (a.task == "grasp") {
-      convs = register_module("convs", nn::Sequential(nn::Conv2d(nn::Conv2dOptions(a.image_channels, 16, 5).stride(2)), nn::ReLU(),
-                                                      nn::Conv2d(nn::Conv2dOptions(16, 32, 3).stride(2)), nn::ReLU(),
-                                                      nn::Conv2d(nn::Conv2dOptions(32, 32, 3))));
-      features = 64;
-    } else if (a.task == "nav") {
-      convs = register_module("convs", nn::Sequential(nn::Conv2d(nn::Conv2dOptions(a.image_channels, 16, 5).stride(2)), nn::ReLU(),
-                                                      nn::Conv2d(nn::Conv2dOptions(16, 32, 3).stride(2)), nn::ReLU(),
-                                                      nn::Conv2d(nn::Conv2dOptions(32, 32, 3))));
-      features = 64;
-    } else {
-      // The authors' push network: 2 convolutions, 40 keypoint features (our first is strided).
-      convs = register_module("convs", nn::Sequential(nn::Conv2d(nn::Conv2dOptions(a.image_channels, 10, 5).stride(2)), nn::ReLU(),
-                                                      nn::Conv2d(nn::Conv2dOptions(10, 20, 3))));
-      features = 40;
+    int first = 0;
+    for (const auto& spec : a.image_branches) first += AddBranch(first, spec);
+    if (first != a.image_channels) {
+      throw PriorError("the image branches take " + std::to_string(first) + " channels, the " + a.task + " images have " +
+                       std::to_string(a.image_channels));
     }
   }
-  torch::Tensor forward(const torch::Tensor& x) { return SpatialSoftmax(convs->forward(x)); }
-  nn::Sequential convs{nullptr};
+  // "C:WxK/S,WxK/S,...": C input channels, then convolutions of width W, kernel K, stride S (default 1).
+  int AddBranch(int first_channel, const std::string& spec) {
+    const auto bad = [&] { return PriorError("image branch '" + spec + "' is not C:WxK/S,..."); };
+    const auto colon = spec.find(':');
+    if (colon == std::string::npos) throw bad();
+    const int channels = std::atoi(spec.substr(0, colon).c_str());
+    std::vector<int> widths, kernels, strides;
+    std::stringstream layers(spec.substr(colon + 1));
+    for (std::string layer; std::getline(layers, layer, ',');) {
+      int w = 0, k = 0, st = 1;
+      if (std::sscanf(layer.c_str(), "%dx%d/%d", &w, &k, &st) < 2 || w <= 0 || k <= 0 || st <= 0) throw bad();
+      widths.push_back(w);
+      kernels.push_back(k);
+      strides.push_back(st);
+    }
+    if (channels <= 0 || widths.empty()) throw bad();
+    AddBranch(first_channel, channels, widths, kernels, strides);
+    return channels;
+  }
+  void AddBranch(int first_channel, int channels, const std::vector<int>& widths, const std::vector<int>& kernels,
+                 const std::vector<int>& strides) {
+    nn::Sequential s;
+    int in = channels;
+    for (std::size_t k = 0; k < widths.size(); ++k) {
+      s->push_back(nn::Conv2d(nn::Conv2dOptions(in, widths[k], kernels[k]).stride(strides[k])));
+      if (k + 1 < widths.size()) s->push_back(nn::ReLU());
+      in = widths[k];
+    }
+    // The first branch keeps the name "convs" (checkpoints of one-branch nets).
+    branches.push_back({first_channel, channels, register_module(branches.empty() ? "convs" : "convs" + std::to_string(branches.size()), s)});
+    features += 2 * in;
+  }
+  torch::Tensor forward(const torch::Tensor& x) {
+    if (branches.size() == 1) return SpatialSoftmax(branches[0].convs->forward(x));
+    std::vector<torch::Tensor> parts;
+    for (auto& b : branches) parts.push_back(SpatialSoftmax(b.convs->forward(x.narrow(1, b.first_channel, b.channels))));
+    return torch::cat(parts, 1);
+  }
+  struct Branch {
+    int first_channel = 0, channels = 1;
+    nn::Sequential convs{nullptr};
+  };
+  std::vector<Branch> branches;
   int features = 0;
 };
 TORCH_MODULE(ImageNet);
@@ -81,8 +115,7 @@ struct CvaeImpl : nn::Module {
     enc_step = register_module("enc_step", Mlp(step_in, {128}, 128));
     if (a.sequence) enc_lstm = register_module("enc_lstm", nn::LSTM(nn::LSTMOptions(128, 128).batch_first(true)));
     enc_out = register_module("enc_out", nn::Linear(128, 2 * a.latent_dim));
-    const std::vector<int> hidden = a.task == "push-easy" || a.task == "push-hard" ? std::vector<int>{80, 80, 80} : std::vector<int>{128, 128};
-    decoder = register_module("decoder", Mlp(f + a.state_dim + a.latent_dim, hidden, a.net_action_dim));
+    decoder = register_module("decoder", Mlp(f + a.state_dim + a.latent_dim, a.decoder_hidden, a.net_action_dim));
   }
 
   // images [B, T, C, H, W], state [B, T, d], actions [B, T, A], lengths [B] -> mu, logvar [B, latent].
@@ -205,16 +238,6 @@ Eigen::VectorXd EnvAction(const PriorArch& a, const Normalisation& n, const floa
   for (int k = 0; k < scaled; ++k) out[k] = net[k] * n.action_std[static_cast<std::size_t>(k)] + n.action_mean[static_cast<std::size_t>(k)];
   if (a.task == "grasp") out[3] = 0.5 * std::atan2(net[3], net[4]);
   return out;
-}
-
-std::uint64_t FileHash(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::uint64_t h = 1469598103934665603ull;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
-  }
-  return h;
 }
 
 // Every step of the demos as flat tensors, and the items (runs of steps) the encoder sees.
@@ -378,7 +401,8 @@ void AtomicWrite(const std::filesystem::path& file, const std::function<void(con
 nlohmann::json PriorArch::ToJson() const {
   return {{"task", task}, {"latent_dim", latent_dim}, {"image_size", image_size}, {"image_channels", image_channels},
           {"state_dim", state_dim}, {"action_dim", action_dim}, {"net_action_dim", net_action_dim},
-          {"sequence", sequence}, {"window", window}, {"loss", loss}};
+          {"sequence", sequence}, {"window", window}, {"loss", loss}, {"image_branches", image_branches},
+          {"decoder_hidden", decoder_hidden}};
 }
 
 PriorArch PriorArch::FromJson(const nlohmann::json& j) {
@@ -393,6 +417,8 @@ PriorArch PriorArch::FromJson(const nlohmann::json& j) {
   a.sequence = j.at("sequence").get<bool>();
   a.window = j.at("window").get<int>();
   a.loss = j.at("loss").get<std::string>();
+  a.image_branches = j.at("image_branches").get<std::vector<std::string>>();
+  a.decoder_hidden = j.at("decoder_hidden").get<std::vector<int>>();
   return a;
 }
 
@@ -405,6 +431,8 @@ PriorArch PriorArchFor(const std::string& task) {
     a.action_dim = 4;
     a.net_action_dim = 5;
     a.loss = "l1+0.1l2";
+    a.image_branches = {"1:16x5/2,32x3/2,32x3"};
+    a.decoder_hidden = {128, 128};
   } else if (task == "push-easy" || task == "push-hard") {
     a.latent_dim = 5;
     a.image_size = 150;
@@ -414,6 +442,10 @@ PriorArch PriorArchFor(const std::string& task) {
     a.sequence = true;
     a.window = 0;
     a.loss = "l1+3l2";
+    // The authors' two convolutions and 40 keypoints, both strided here (the
+    // decoder then infers one observation in under 0.5 ms on this machine).
+    a.image_branches = {"1:10x5/2,20x3/2"};
+    a.decoder_hidden = {80, 80, 80};
   } else if (task == "nav") {
     a.latent_dim = 10;
     a.image_size = 100;  // the 200 x 200 RGB-D, box-filtered by 2 (CPU cost)
@@ -423,6 +455,8 @@ PriorArch PriorArchFor(const std::string& task) {
     a.sequence = true;
     a.window = 3;
     a.loss = "cross-entropy";
+    a.image_branches = {"1:16x5/2,32x3/2,32x3", "3:16x5/2,32x3/2,32x3"};  // depth, RGB: separate CNNs (SPEC.md)
+    a.decoder_hidden = {128, 128};
   } else {
     throw PriorError("no prior architecture for task '" + task + "'");
   }
@@ -431,6 +465,7 @@ PriorArch PriorArchFor(const std::string& task) {
 
 nlohmann::json PriorTrainingConfig::ToJson() const {
   return {{"epochs", epochs}, {"batch_size", batch_size}, {"learning_rate", learning_rate}, {"weight_decay", weight_decay},
+          {"final_lr_fraction", final_lr_fraction},
           {"kl_weight", kl_weight}, {"kl_anneal_epochs", kl_anneal_epochs}, {"seed", seed}, {"valid_fraction", valid_fraction},
           {"threads", threads}};
 }
@@ -511,7 +546,7 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
   }
   std::set<std::uint64_t> seeds;
   for (const auto& d : data.demos()) seeds.insert(d.env.seed);
-  m.dataset_info = {{"path", std::filesystem::absolute(dataset).string()}, {"hash", FileHash(dataset)}, {"demos", names.size()},
+  m.dataset_info = {{"path", std::filesystem::absolute(dataset).string()}, {"hash", HashFile(dataset)}, {"demos", names.size()},
                     {"env_seeds", seeds},
                     {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}, {"task", task}};
 
@@ -524,7 +559,7 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
       throw PriorError("checkpoint " + meta_file.string() + ": not JSON (" + e.what() + ")");
     }
     if (meta.value("format", std::string()) != kFormat) throw PriorError("checkpoint " + meta_file.string() + " is not a pacstudio prior");
-    if (PriorArch::FromJson(meta.at("arch")).ToJson() != m.arch.ToJson()) {
+    if (meta.value("arch", nlohmann::json()) != m.arch.ToJson()) {
       throw PriorError("checkpoint " + meta_file.string() + " is of another architecture (" + meta["arch"].dump() + ")");
     }
     if (meta.at("dataset").at("hash") != m.dataset_info["hash"]) {
@@ -574,6 +609,11 @@ bool PriorTrainer::RunEpoch(const std::atomic<bool>* cancel) {
   const double lambda = m.config.kl_anneal_epochs > 0
                             ? m.config.kl_weight * std::min(1.0, static_cast<double>(m.epoch + 1) / m.config.kl_anneal_epochs)
                             : m.config.kl_weight;
+  // The learning rate of this epoch (a function of the epoch alone, so a resumed job matches).
+  const double progress = m.config.epochs > 1 ? static_cast<double>(m.epoch) / (m.config.epochs - 1) : 0.0;
+  const double lr = m.config.learning_rate *
+                    (m.config.final_lr_fraction + (1.0 - m.config.final_lr_fraction) * 0.5 * (1.0 + std::cos(M_PI * progress)));
+  for (auto& group : m.optimizer->param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
   const torch::Tensor order = torch::randperm(static_cast<std::int64_t>(m.train.items.size()), torch::kLong);
   const auto* ord = order.data_ptr<std::int64_t>();
   m.model->train();
@@ -613,6 +653,15 @@ bool PriorTrainer::RunEpoch(const std::atomic<bool>* cancel) {
 }
 
 // ---------- policy ----------
+
+void SetTorchThreads(int threads) { torch::set_num_threads(std::max(1, threads)); }
+
+Eigen::VectorXd EpisodeLatent(std::uint64_t seed, std::int64_t index, int dim) {
+  Rng rng(DeriveSeed(seed, static_cast<std::uint64_t>(index), HashString("prior-z")));
+  Eigen::VectorXd z(dim);
+  for (Eigen::Index k = 0; k < z.size(); ++k) z[k] = rng.Normal();
+  return z;
+}
 
 struct PriorPolicy::Impl {
   PriorArch arch;

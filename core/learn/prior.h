@@ -36,6 +36,11 @@ struct PriorArch {
   bool sequence = false;     // the encoder runs an LSTM over the demo's steps
   int window = 1;            // steps the encoder sees: 1 (grasp), 3 (nav), 0 = the whole demo (push)
   std::string loss;          // "l1+0.1l2", "l1+3l2", "cross-entropy"
+  // The image networks: one branch per group of channels (nav: depth, then
+  // RGB), each convolutions "width x kernel / stride" then a spatial softmax,
+  // e.g. "1:16x5/2,32x3/2,32x3". The encoder and the decoder each have their own.
+  std::vector<std::string> image_branches;
+  std::vector<int> decoder_hidden;  // the decoder MLP's widths
   nlohmann::json ToJson() const;
   static PriorArch FromJson(const nlohmann::json& j);
 };
@@ -46,6 +51,9 @@ struct PriorTrainingConfig {
   int batch_size = 32;          // samples (grasp) or demos (push, nav windows)
   double learning_rate = 1e-3;  // AdamW, SPEC.md
   double weight_decay = 1e-5;
+  // The learning rate falls along a half cosine from learning_rate to
+  // final_lr_fraction x learning_rate over the epochs (1: constant).
+  double final_lr_fraction = 1.0;
   double kl_weight = 0.3;       // lambda (docs/LEARNING.md: grasp's sweep)
   int kl_anneal_epochs = 50;    // lambda ramps from 0 over these epochs
   std::uint64_t seed = 0;
@@ -94,6 +102,14 @@ class PriorTrainer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Torch's CPU threads for this process (the rollout workers use one each).
+void SetTorchThreads(int threads);
+
+// The latent of episode `index` of stream `seed` when a prior is rolled out:
+// z ~ N(0, I), seeded by (seed, index), so the same command gives the same
+// latents (rollout --policy prior, the studio's evaluation).
+Eigen::VectorXd EpisodeLatent(std::uint64_t seed, std::int64_t index, int dim);
 
 // A trained decoder with a fixed latent: a policy for rollouts.
 class PriorPolicy {

@@ -11,6 +11,22 @@ namespace pac {
 
 double Environment::time_s() const { return world().time_s(); }
 
+EpisodeTrace RunEpisode(Environment& env, const std::function<Eigen::VectorXd(const Observation&)>& policy,
+                        const std::function<bool()>& stop) {
+  EpisodeTrace t;
+  t.path.push_back(env.EndEffectorPose().translation());
+  while (!env.done()) {
+    if (stop && stop()) return t;
+    env.Act(policy(env.Observe()));
+    ++t.decisions;
+    t.path.push_back(env.EndEffectorPose().translation());
+  }
+  t.finished = true;
+  t.success = env.success();
+  t.cost = env.cost();
+  return t;
+}
+
 std::vector<std::string> ObjectFiles(const TaskOptions& options) {
   const std::filesystem::path dir(options.objects_dir);
   if (!std::filesystem::is_directory(dir)) throw UsageError("--objects " + dir.string() + " is not a folder");

@@ -116,6 +116,21 @@ class Task {
 // training environments from 1, held-out tests from 2.
 inline constexpr std::uint64_t kDemoStream = 0, kTrainStream = 1, kTestStream = 2;
 
+// One episode of a policy, start to end: the end effector's path (its
+// position before the first decision and after each one; nav: the base),
+// the outcome, and whether it ran to the end.
+struct EpisodeTrace {
+  std::vector<Eigen::Vector3d> path;
+  bool finished = false;  // false: `stop` ended it early
+  bool success = false;
+  double cost = 1.0;
+  int decisions = 0;
+};
+// Runs `policy` in `env` until the episode ends or `stop` (checked before each
+// decision) says so. Every rollout of a learned policy goes through here.
+EpisodeTrace RunEpisode(Environment& env, const std::function<Eigen::VectorXd(const Observation&)>& policy,
+                        const std::function<bool()>& stop = {});
+
 // Task options that come from the command line.
 struct TaskOptions {
   std::string objects_dir;   // grasp: mesh files instead of procedural mugs; nav: furniture meshes

@@ -1,5 +1,7 @@
 #include "core/util/rng.h"
 
+#include <fstream>
+
 #include <cmath>
 
 namespace pac {
@@ -58,6 +60,17 @@ double Rng::Normal() {
   // 1 - Uniform() is in (0, 1]: the logarithm is finite.
   const double u = 1.0 - Uniform(), v = Uniform();
   return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.14159265358979323846 * v);
+}
+
+std::uint64_t HashFile(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return 0;
+  std::uint64_t h = 1469598103934665603ull;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
+  }
+  return h;
 }
 
 }  // namespace pac

@@ -3,6 +3,7 @@
 // version (std::uniform_real_distribution is not): xoshiro256** seeded by
 // SplitMix64. All randomness in pacstudio comes from one of these, passed in.
 #include <cstdint>
+#include <filesystem>
 
 namespace pac {
 
@@ -12,6 +13,8 @@ std::uint64_t SplitMix64(std::uint64_t& state);
 std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t salt = 0);
 // FNV-1a of a string, for salts.
 std::uint64_t HashString(const char* s);
+// FNV-1a of a file's bytes (which dataset or checkpoint a result came from); 0 if it cannot be read.
+std::uint64_t HashFile(const std::filesystem::path& file);
 
 class Rng {
  public:

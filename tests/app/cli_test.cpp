@@ -34,6 +34,24 @@ TEST(CliTest, UnknownVerbSceneOrOptionIsAUsageError) {
   ExpectUsageError(RunPacstudio("bench sideways"), "unknown benchmark 'sideways'");
 }
 
+// The bound calculator: the figures of the hand-computed case in bounds_test, and named domain errors.
+TEST(CliTest, BoundPrintsTheGuaranteeAndNamesBadArguments) {
+  const auto r = RunPacstudio("bound --kl 5.3 --emp-cost 0.07 --n-envs 1000 --samples 10000 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j.at("R").get<double>(), 0.0070787777608484657524, 1e-12);
+  EXPECT_NEAR(j.at("maurer").get<double>(), 0.15413547266669668952, 1e-12);
+  EXPECT_NEAR(j.at("c_bar").get<double>(), 0.08038454798536318549, 1e-10);
+  EXPECT_NEAR(j.at("c_bound").get<double>(), 0.13398606193442393179, 1e-10);
+  EXPECT_NEAR(j.at("guaranteed_success").get<double>(), 1.0 - 0.13398606193442393179, 1e-10);
+  EXPECT_EQ(j.at("delta").get<double>(), 0.009);  // the paper's deltas by default
+  EXPECT_EQ(j.at("delta_prime").get<double>(), 0.001);
+  ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 0 --samples 100"), "N = 0");
+  ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 0"), "L (samples) = 0");
+  ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 10 --delta 1.2"), "delta = 1.2 is not in (0, 1)");
+  ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 10 --delta-prime 0"), "delta' = 0");
+}
+
 TEST(CliTest, WindowWithoutDisplaySuggestsEgl) {
   const auto r = RunPacstudio("--gfx window gui --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
   ExpectUsageError(r, "--gfx egl");

@@ -86,7 +86,8 @@ TEST(PriorTest, CancelledAndResumedTrainingEndsWithTheUninterruptedWeights) {
   const Eigen::VectorXd z = Eigen::VectorXd::Constant(5, 0.3);
   const auto whole = test::OutputDir("prior_resume_whole"), parts = test::OutputDir("prior_resume_parts");
   PriorTrainingConfig c = Quick(4);
-  c.kl_weight = 0.05;  // the sampled latent's noise is part of what must repeat
+  c.kl_weight = 0.05;         // the sampled latent's noise is part of what must repeat
+  c.final_lr_fraction = 0.1;  // and the learning rate's schedule
   {
     PriorTrainer t(file, whole, c);
     while (!t.done()) t.RunEpoch();

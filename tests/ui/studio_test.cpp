@@ -199,5 +199,31 @@ TEST(StudioTest, LatentExplorerDrawsTheDecodedGraspOnTheMug) {
   EXPECT_GT(magenta, 30) << "no grasp marker in " << shot;
 }
 
+// Push: the explorer rolls the prior out from the environment's start in its
+// worker and draws the gripper's path, green on success, red on failure.
+TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
+  const auto dir = test::OutputDir("studio_prior_push");
+  ASSERT_EQ(test::RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (dir / "p.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
+  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + (dir / "p.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
+  const auto shot = (dir / "explorer.png").string();
+  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --prior '" + (dir / "prior").string() + "' --quit-after 8 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string line = "latent explorer: push-easy environment 0 of seed 2, rollout: ";
+  const auto logged = r.err.find(line);
+  ASSERT_NE(logged, std::string::npos) << r.err;
+  const bool success = r.err.compare(logged + line.size(), 7, "success") == 0;
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty());
+  int path = 0;
+  for (int y = 0; y < img.rows - 190; ++y) {
+    for (int x = 300; x < img.cols - 330; ++x) {  // the viewport
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      const auto near = [&](int red, int green, int blue) { return std::abs(p[2] - red) < 8 && std::abs(p[1] - green) < 8 && std::abs(p[0] - blue) < 8; };
+      if (success ? near(60, 220, 90) : near(235, 60, 50)) ++path;
+    }
+  }
+  EXPECT_GT(path, 40) << "no " << (success ? "green" : "red") << " path in " << shot;
+}
+
 }  // namespace
 }  // namespace pac
