@@ -13,6 +13,8 @@
 #include "core/tasks/task.h"
 #include "core/util/error.h"
 #include "core/learn/prior.h"
+#include "core/learn/rollout_pool.h"
+#include "core/pacbayes/nes.h"
 #include "datasets/recording.h"
 
 namespace pac {
@@ -249,6 +251,32 @@ nlohmann::json BenchPrior(const std::string& checkpoint, double seconds) {
           {"training_samples_per_second_last_epoch", history.empty() ? 0.0 : history.back().value("samples_per_second", 0.0)}};
 }
 
+// One NES epoch (train-posterior's work: 2N rollouts of the prior's decoder
+// through a RolloutPool with a worker per core, the gradient and the
+// checkpoint) from the prior, in a scratch folder.
+nlohmann::json BenchNesEpoch(const std::string& checkpoint, long long n_envs) {
+  std::unique_ptr<RolloutPool> pool;
+  try {
+    pool = std::make_unique<RolloutPool>(checkpoint, kTrainStream, 0);
+  } catch (const PriorError& e) {
+    throw UsageError(e.what());
+  }
+  const auto dir = ScratchPath("nes");
+  std::filesystem::remove_all(dir);
+  NesConfig config;
+  config.n_envs = n_envs;
+  config.epochs = 1;
+  NesTrainer trainer(pool->latent_dim(), config, dir);
+  const double c0 = CpuSeconds();
+  const auto w0 = Clock::now();
+  trainer.RunEpoch([&](const std::vector<CostQuery>& q, const std::atomic<bool>* cancel) { return pool->Costs(q, cancel); });
+  const double wall = std::chrono::duration<double>(Clock::now() - w0).count(), cpu = CpuSeconds() - c0;
+  std::filesystem::remove_all(dir);
+  return {{"task", pool->task()}, {"n_envs", n_envs}, {"rollouts", 2 * n_envs}, {"threads", pool->threads()},
+          {"epoch_wall_seconds", wall}, {"core_seconds_per_rollout", cpu / (2.0 * static_cast<double>(n_envs))},
+          {"rollouts_per_second", 2.0 * static_cast<double>(n_envs) / wall}};
+}
+
 }  // namespace
 
 int RunBenchVerb(const BenchVerbOptions& o) {
@@ -261,6 +289,11 @@ int RunBenchVerb(const BenchVerbOptions& o) {
     std::printf("%s\n", nlohmann::json{{"prior", BenchPrior(o.checkpoint, o.seconds)}}.dump(2).c_str());
     return 0;
   }
+  if (o.which == "nes") {
+    if (o.checkpoint.empty()) throw UsageError("bench nes needs --checkpoint PRIOR");
+    std::printf("%s\n", nlohmann::json{{"nes_epoch", BenchNesEpoch(o.checkpoint, o.rollouts)}}.dump(2).c_str());
+    return 0;
+  }
   if (o.which == "train-prior") {
     std::printf("%s\n", nlohmann::json{{"train_prior", BenchTrainPrior(o.task, o.rollouts, o.seconds)}}.dump(2).c_str());
     return 0;
@@ -270,7 +303,7 @@ int RunBenchVerb(const BenchVerbOptions& o) {
     return 0;
   }
   if (o.which != "all" && o.which != "render" && o.which != "physics") {
-    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, prior, train-prior, or none for all)");
+    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, prior, train-prior, nes, or none for all)");
   }
   nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
                    {"seconds_per_figure", o.seconds}};

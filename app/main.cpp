@@ -17,7 +17,7 @@ constexpr const char* kUsage =
     "verbs:\n"
     "  gui                     the desktop studio (the default without a verb)\n"
     "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
-    "  bench [render|physics|rollout|collect|prior|train-prior]  benchmarks, printed as JSON\n"
+    "  bench [render|physics|rollout|collect|prior|train-prior|nes]  benchmarks, printed as JSON\n"
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
     "  rollout --task T        run the scripted expert (or --policy prior) on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
     "  export-object --env I   write grasp environment I's mug as OBJ (drawn and collision) and JSON\n"
@@ -27,7 +27,8 @@ constexpr const char* kUsage =
     "  train-prior --dataset F.hdf5 --out DIR   train the cVAE prior (resumes DIR)\n"
     "  sample-prior --checkpoint DIR  decode latents for one environment\n"
     "  train-posterior --checkpoint PRIOR --n-envs N --out DIR   PAC-Bayes fine-tuning by NES\n"
-    "  bound --kl K --emp-cost C --n-envs N --samples L   the PAC-Bayes guarantee\n"
+    "  bound --kl K --emp-cost C --n-envs N --samples L   the PAC-Bayes guarantee (or --posterior DIR --samples M)\n"
+    "  eval --posterior DIR --envs A:B   prior and posterior success on test environments, the results table\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -94,10 +95,10 @@ int main(int argc, char** argv) {
 
   pac::BenchVerbOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
-  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect, prior, train-prior (default: render and physics)");
+  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect, prior, train-prior, nes (default: render and physics)");
   bench_cmd->add_option("--task", bench.task, "rollout, collect, train-prior: the task")->capture_default_str();
-  bench_cmd->add_option("--rollouts", bench.rollouts, "rollout, collect: how many episodes; train-prior: expert demos to train on")->check(CLI::Range(1, 100000))->capture_default_str();
-  bench_cmd->add_option("--checkpoint", bench.checkpoint, "prior: the train-prior folder");
+  bench_cmd->add_option("--rollouts", bench.rollouts, "rollout, collect: how many episodes; train-prior: expert demos to train on; nes: N, the training environments")->check(CLI::Range(1, 100000))->capture_default_str();
+  bench_cmd->add_option("--checkpoint", bench.checkpoint, "prior, nes: the train-prior folder");
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
 
   pac::InspectVerbOptions inspect;
@@ -177,13 +178,28 @@ int main(int argc, char** argv) {
 
   pac::BoundVerbOptions bound;
   auto* bound_cmd = app.add_subcommand("bound", "the PAC-Bayes bounds from KL, empirical cost, N, samples and the deltas");
-  bound_cmd->add_option("--kl", bound.kl, "KL(P || P0) of the posterior to the prior")->required();
-  bound_cmd->add_option("--emp-cost", bound.emp_cost, "the empirical cost C_hat in [0, 1]")->required();
-  bound_cmd->add_option("--n-envs", bound.n_envs, "N, the training environments")->required();
-  bound_cmd->add_option("--samples", bound.samples, "the independent samples C_hat is the mean of (the paper: L policies)")->required();
+  auto* kl_opt = bound_cmd->add_option("--kl", bound.kl, "KL(P || P0) of the posterior to the prior");
+  auto* cost_opt = bound_cmd->add_option("--emp-cost", bound.emp_cost, "the empirical cost C_hat in [0, 1]");
+  auto* n_opt = bound_cmd->add_option("--n-envs", bound.n_envs, "N, the training environments");
+  bound_cmd->add_option("--samples", bound.samples, "the independent samples C_hat is the mean of (the paper: L policies); with --posterior: rollouts per training environment (independent) or policies L (paper)")->required();
+  auto* posterior_opt = bound_cmd->add_option("--posterior", bound.posterior, "a train-posterior folder: estimate its empirical cost by rollouts (resumable) and bound it");
+  bound_cmd->add_option("--estimator", bound.estimator, "--posterior: independent (a fresh z per rollout) or paper (L policies in all N environments)")->capture_default_str();
+  bound_cmd->add_option("--seed", bound.seed, "--posterior: the estimate's latents")->capture_default_str();
+  bound_cmd->add_option("--threads", bound.threads, "--posterior: rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
+  for (auto* opt : {kl_opt, cost_opt, n_opt}) {
+    opt->excludes(posterior_opt);
+  }
   bound_cmd->add_option("--delta", bound.delta, "the PAC-Bayes confidence parameter")->capture_default_str();
   bound_cmd->add_option("--delta-prime", bound.delta_prime, "the sample convergence confidence parameter")->capture_default_str();
   bound_cmd->add_flag("--json", bound.json, "JSON");
+
+  pac::EvalVerbOptions eval;
+  auto* eval_cmd = app.add_subcommand("eval", "the prior and a posterior on held-out test environments; the results table");
+  eval_cmd->add_option("--posterior", eval.posterior, "a train-posterior folder")->required();
+  eval_cmd->add_option("--task", eval.task, "the posterior's task (checked)");
+  eval_cmd->add_option("--envs", eval.envs, "test environments A:B of stream 2")->capture_default_str();
+  eval_cmd->add_option("--threads", eval.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
+  eval_cmd->add_flag("--json", eval.json, "JSON");
 
   pac::SamplePriorVerbOptions sample_prior;
   auto* sample_prior_cmd = app.add_subcommand("sample-prior", "decode K latents from N(0, I) for one environment (grasp: the rim angles and their spread)");
@@ -245,7 +261,12 @@ int main(int argc, char** argv) {
     }
     if (*train_prior_cmd) return pac::RunTrainPriorVerb(train_prior);
     if (*sample_prior_cmd) return pac::RunSamplePriorVerb(sample_prior);
-    if (*bound_cmd) return pac::RunBoundVerb(bound);
+    if (*bound_cmd) {
+      if (!bound.posterior.empty()) return pac::RunPosteriorBoundVerb(bound);
+      if (*kl_opt && *cost_opt && *n_opt) return pac::RunBoundVerb(bound);
+      throw pac::UsageError("bound needs --kl, --emp-cost and --n-envs, or --posterior DIR");
+    }
+    if (*eval_cmd) return pac::RunEvalVerb(eval);
     if (*train_posterior_cmd) return pac::RunTrainPosteriorVerb(train_posterior);
     if (*export_cmd) return pac::RunExportVerb(export_object);
     if (*collect_cmd) return pac::RunCollectVerb(collect);

@@ -2,13 +2,18 @@
 // with its rollouts on the training stream through a RolloutPool; a line per
 // epoch, Ctrl+C cancels, the same command resumes.
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 
 #include "app/verbs.h"
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
+#include "core/pacbayes/bounds.h"
+#include "core/pacbayes/estimator.h"
 #include "core/pacbayes/nes.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/rng.h"
 
@@ -17,6 +22,47 @@ namespace {
 
 std::atomic<bool> g_cancel{false};
 void OnInterrupt(int) { g_cancel = true; }
+
+// A trained posterior: its file, its best epoch's (mu, log sigma^2), and a pool for its prior.
+struct Posterior {
+  nlohmann::json file;
+  Eigen::VectorXd mu, log_var;
+  double kl = 0.0;
+  long long n_envs = 0;
+  std::string task, prior;
+};
+
+Posterior LoadPosterior(const std::string& dir, const std::string& task) {
+  Posterior p;
+  try {
+    p.file = NesTrainer::Read(dir);
+  } catch (const NesError& e) {
+    throw UsageError(e.what());
+  }
+  const auto& best = p.file.at("best");
+  if (best.is_null()) throw UsageError("posterior " + dir + "/posterior.json has no finished epoch yet");
+  const auto mu = best.at("mu").get<std::vector<double>>(), lv = best.at("log_var").get<std::vector<double>>();
+  p.mu = Eigen::Map<const Eigen::VectorXd>(mu.data(), static_cast<Eigen::Index>(mu.size()));
+  p.log_var = Eigen::Map<const Eigen::VectorXd>(lv.data(), static_cast<Eigen::Index>(lv.size()));
+  p.kl = GaussianKlToStandard(p.mu, p.log_var);
+  p.n_envs = p.file.at("config").at("n_envs").get<long long>();
+  const auto& meta = p.file.at("metadata");
+  p.task = meta.at("task").get<std::string>();
+  p.prior = meta.at("prior").get<std::string>();
+  if (!task.empty() && task != p.task) throw UsageError("posterior " + dir + " is a " + p.task + " posterior, not " + task);
+  if (HashFile(std::filesystem::path(p.prior) / "prior.pt") != meta.at("prior_hash").get<std::uint64_t>()) {
+    throw UsageError("posterior " + dir + ": its prior " + p.prior + " has changed since fine-tuning (prior.pt's hash differs)");
+  }
+  return p;
+}
+
+std::unique_ptr<RolloutPool> MakePool(const std::string& prior, std::uint64_t stream, int threads) {
+  try {
+    return std::make_unique<RolloutPool>(prior, stream, threads);
+  } catch (const PriorError& e) {
+    throw UsageError(e.what());
+  }
+}
 
 }  // namespace
 
@@ -61,7 +107,7 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
       return 130;
     }
     const NesEpochStats& e = trainer->history().back();
-    std::fprintf(stderr, "\repoch %3d/%d  success %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s\n", e.epoch,
+    std::fprintf(stderr, "\repoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s\n", e.epoch,
                  trainer->epochs(), 1.0 - e.empirical_cost, e.kl, e.R, e.maurer, e.bound_estimate(),
                  trainer->best_epoch() == e.epoch ? "  (best)" : "", e.seconds);
   }
@@ -72,9 +118,151 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
                                        {"best_epoch", trainer->best_epoch()}, {"empirical_success", 1.0 - best.empirical_cost},
                                        {"kl", best.kl}, {"bound_estimate", best.bound_estimate()}}.dump(2).c_str());
   } else {
-    std::printf("%s: %s posterior after %d epochs; best epoch %d: training success %.3f, KL %.3f, bound estimate %.4f\n",
+    std::printf("%s: %s posterior after %d epochs; best epoch %d: 1 - training cost %.3f, KL %.3f, bound estimate %.4f\n",
                 o.out.c_str(), pool->task().c_str(), trainer->epoch(), trainer->best_epoch(), 1.0 - best.empirical_cost, best.kl,
                 best.bound_estimate());
+  }
+  return 0;
+}
+
+// bound --posterior: the posterior's empirical cost on its N training
+// environments by the chosen estimator, in chunks written to
+// DIR/bound-ESTIMATOR-M.json as they finish (a stopped job resumes after the
+// last chunk), then the sample convergence and final bounds.
+int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
+  const Posterior p = LoadPosterior(o.posterior, "");
+  Estimator estimator;
+  try {
+    estimator = ParseEstimator(o.estimator);
+    if (o.samples <= 0) throw BoundError("--samples " + std::to_string(o.samples) + " must be at least 1");
+    ComputeBounds(p.kl, 0.0, p.n_envs, 1, o.delta, o.delta_prime);  // the deltas' domain, before hours of rollouts
+  } catch (const BoundError& e) {
+    throw UsageError(std::string("bound: ") + e.what());
+  }
+  const EstimatorPlan plan{estimator, p.n_envs, o.samples, o.seed};
+  const auto file = std::filesystem::path(o.posterior) / ("bound-" + std::string(EstimatorName(estimator)) + "-" + std::to_string(o.samples) + ".json");
+  nlohmann::json state{{"estimator", EstimatorName(estimator)}, {"samples", o.samples}, {"n_envs", p.n_envs}, {"seed", o.seed},
+                       {"rollouts", plan.rollouts()}, {"rollouts_done", 0}, {"cost_sum", 0.0}, {"train_stream", kTrainStream},
+                       {"posterior_best_epoch", p.file.at("best_epoch")}};
+  if (std::filesystem::exists(file)) {
+    nlohmann::json saved;
+    std::ifstream(file) >> saved;
+    if (saved.value("posterior_best_epoch", -1) == state["posterior_best_epoch"] && saved.value("seed", ~0ull) == o.seed) {
+      state = saved;
+      std::fprintf(stderr, "bound: resuming %s after %lld of %lld rollouts\n", file.c_str(), state["rollouts_done"].get<long long>(),
+                   plan.rollouts());
+    }
+  }
+  auto pool = MakePool(p.prior, kTrainStream, o.threads);
+  const long long chunk = std::max<long long>(64, 16LL * pool->threads());
+  g_cancel = false;
+  const auto previous = std::signal(SIGINT, OnInterrupt);
+  const auto t0 = std::chrono::steady_clock::now();
+  const long long start = state["rollouts_done"].get<long long>();
+  while (state["rollouts_done"].get<long long>() < plan.rollouts()) {
+    const long long first = state["rollouts_done"].get<long long>(), last = std::min(plan.rollouts(), first + chunk);
+    std::vector<CostQuery> queries;
+    for (long long k = first; k < last; ++k) queries.push_back(plan.Query(k, p.mu, p.log_var));
+    const auto costs = pool->Costs(queries, &g_cancel, [&](std::size_t done, std::size_t) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = static_cast<double>(first - start + static_cast<long long>(done)) / std::max(1e-9, elapsed);
+      std::fprintf(stderr, "\r  %lld / %lld rollouts (%s estimator), %.1f per second, %.0f s left   ", first + static_cast<long long>(done),
+                   plan.rollouts(), EstimatorName(estimator), rate, static_cast<double>(plan.rollouts() - first - static_cast<long long>(done)) / std::max(1e-9, rate));
+    });
+    if (g_cancel) {
+      std::fprintf(stderr, "\ncancelled: %lld rollouts are saved in %s; run the same command to resume\n", first, file.c_str());
+      std::signal(SIGINT, previous);
+      return 130;
+    }
+    double sum = 0.0;
+    for (const double c : costs) sum += c;
+    state["cost_sum"] = state["cost_sum"].get<double>() + sum;
+    state["rollouts_done"] = last;
+    WriteJsonAtomically(file, state);
+  }
+  std::signal(SIGINT, previous);
+  const double c_hat = state["cost_sum"].get<double>() / static_cast<double>(plan.rollouts());
+  BoundReport r;
+  try {
+    r = ComputeBounds(p.kl, c_hat, p.n_envs, plan.bound_samples(), o.delta, o.delta_prime);
+  } catch (const BoundError& e) {
+    throw UsageError(std::string("bound: ") + e.what());
+  }
+  state["result"] = {{"kl", p.kl},           {"emp_cost", c_hat},           {"bound_samples", plan.bound_samples()},
+                     {"delta", o.delta},     {"delta_prime", o.delta_prime}, {"R", r.R},
+                     {"maurer", r.maurer},   {"c_bar", r.c_bar},            {"c_bound", r.c_bound},
+                     {"guaranteed_success", r.guaranteed_success()}};
+  WriteJsonAtomically(file, state);
+  if (o.json) {
+    std::printf("%s\n", state.dump(2).c_str());
+  } else {
+    std::fprintf(stderr, "\n");
+    std::printf("%s posterior, N = %lld, %s estimator (%lld rollouts, %lld samples): 1 - empirical cost %.4f, KL %.4f\n", p.task.c_str(),
+                p.n_envs, EstimatorName(estimator), plan.rollouts(), plan.bound_samples(), 1.0 - c_hat, p.kl);
+    std::printf("  c_bar %.4f, c_bound %.4f: guaranteed success %.4f with probability %.3f\n", r.c_bar, r.c_bound,
+                r.guaranteed_success(), 1.0 - o.delta - o.delta_prime);
+  }
+  return 0;
+}
+
+// eval: the prior and the posterior on held-out environments of the test
+// stream, paired (environment i's eps is the same for both: the prior's z is
+// eps, the posterior's mu + sigma eps); writes DIR/results.json and the
+// paper's table as DIR/results.md, with the bound if one was computed.
+int RunEvalVerb(const EvalVerbOptions& o) {
+  const Posterior p = LoadPosterior(o.posterior, o.task);
+  const EnvRange range = ParseEnvRange(o.envs);
+  auto pool = MakePool(p.prior, kTestStream, o.threads);
+  std::vector<CostQuery> prior_q, post_q;
+  for (std::int64_t i = range.begin; i < range.end; ++i) {
+    const Eigen::VectorXd eps = EpisodeLatent(kTestStream, i, static_cast<int>(p.mu.size()));
+    prior_q.push_back({i, eps});
+    post_q.push_back({i, p.mu + (0.5 * p.log_var.array()).exp().matrix().cwiseProduct(eps)});
+  }
+  const auto rate = [&](const std::vector<CostQuery>& q, const char* what) {
+    const auto traces = pool->Run(q, nullptr, [&](std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "\r  %s: %zu / %zu test environments   ", what, done, total);
+    });
+    double s = 0.0;
+    for (const auto& t : traces) s += t.success ? 1.0 : 0.0;
+    return s / static_cast<double>(traces.size());
+  };
+  const double prior_success = rate(prior_q, "prior"), posterior_success = rate(post_q, "posterior");
+  std::fprintf(stderr, "\n");
+  nlohmann::json j{{"task", p.task}, {"posterior", o.posterior}, {"prior", p.prior}, {"n_envs", p.n_envs},
+                   {"train_stream", kTrainStream}, {"test_stream", kTestStream}, {"test_envs", {range.begin, range.end}},
+                   {"prior_success", prior_success}, {"posterior_success", posterior_success}, {"kl", p.kl}};
+  // The guarantee, if 'bound --posterior' has finished (the independent estimator preferred, then the paper's).
+  nlohmann::json bound;
+  for (const auto& e : std::filesystem::directory_iterator(o.posterior)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("bound-", 0) != 0 || e.path().extension() != ".json") continue;
+    nlohmann::json b;
+    std::ifstream(e.path()) >> b;
+    if (!b.contains("result") || b.value("posterior_best_epoch", -1) != p.file.at("best_epoch").get<int>()) continue;
+    if (bound.is_null() || (b["estimator"] == "independent" && bound["estimator"] != "independent")) bound = b;
+  }
+  std::string guaranteed = "(run 'bound --posterior')";
+  if (!bound.is_null()) {
+    j["bound"] = bound;
+    char g[64];
+    std::snprintf(g, sizeof g, "%.3f", bound["result"]["guaranteed_success"].get<double>());
+    guaranteed = g;
+  }
+  WriteJsonAtomically(std::filesystem::path(o.posterior) / "results.json", j);
+  char row[256];
+  std::snprintf(row, sizeof row, "| %s | %lld | %s | %.3f | %.3f |\n", p.task.c_str(), p.n_envs, guaranteed.c_str(), prior_success,
+                posterior_success);
+  const std::string table = std::string("| task | N | 1 - C_bound | prior success | posterior success |\n| --- | --- | --- | --- | --- |\n") + row +
+                            "\nTest environments " + std::to_string(range.begin) + ".." + std::to_string(range.end - 1) + " of stream " +
+                            std::to_string(kTestStream) + "; training environments 0.." + std::to_string(p.n_envs - 1) + " of stream " +
+                            std::to_string(kTrainStream) + (bound.is_null() ? "" : "; bound by the " + bound["estimator"].get<std::string>() +
+                            " estimator (" + std::to_string(bound["result"]["bound_samples"].get<long long>()) + " samples)") + ".\n";
+  std::ofstream(std::filesystem::path(o.posterior) / "results.md") << table;
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%s", table.c_str());
   }
   return 0;
 }

@@ -156,7 +156,22 @@ struct BoundVerbOptions {
   long long samples = 0;      // L
   double delta = 0.009, delta_prime = 0.001;
   bool json = false;
+  // --posterior DIR: the final bound of a trained posterior, its empirical
+  // cost estimated by rollouts (samples: m per environment, or L policies).
+  std::string posterior;
+  std::string estimator = "independent";
+  std::uint64_t seed = 0;
+  int threads = 0;
 };
 int RunBoundVerb(const BoundVerbOptions& options);
+int RunPosteriorBoundVerb(const BoundVerbOptions& options);
+
+struct EvalVerbOptions {
+  std::string posterior, task;
+  std::string envs = "0:200";  // test environments of stream 2
+  int threads = 0;
+  bool json = false;
+};
+int RunEvalVerb(const EvalVerbOptions& options);
 
 }  // namespace pac

@@ -4,8 +4,10 @@ add_library(pacstudio_core
   util/log.cpp
   util/assets.cpp
   util/rng.cpp
+  util/atomic_file.cpp
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
+  pacbayes/estimator.cpp
   tasks/task.cpp
   tasks/mug.cpp
   tasks/tabletop_setup.cpp

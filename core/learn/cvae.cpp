@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/learn/prior.h"
+#include "core/util/atomic_file.h"
 #include "core/util/log.h"
 #include "core/util/rng.h"
 #include "datasets/hdf5_dataset.h"
@@ -388,12 +389,6 @@ Losses Forward(Cvae& model, const Batch& b, bool sample) {
   return l;
 }
 
-void AtomicWrite(const std::filesystem::path& file, const std::function<void(const std::filesystem::path&)>& write) {
-  const auto tmp = file.string() + ".tmp";
-  write(tmp);
-  std::filesystem::rename(tmp, file);
-}
-
 }  // namespace
 
 // ---------- architecture ----------
@@ -486,8 +481,8 @@ struct PriorTrainer::Impl {
 
   void Save() {
     std::filesystem::create_directories(out);
-    AtomicWrite(out / "prior.pt", [&](const std::filesystem::path& p) { torch::save(model, p.string()); });
-    AtomicWrite(out / "optimizer.pt", [&](const std::filesystem::path& p) { torch::save(*optimizer, p.string()); });
+    WriteFileAtomically(out / "prior.pt", [&](const std::filesystem::path& p) { torch::save(model, p.string()); });
+    WriteFileAtomically(out / "optimizer.pt", [&](const std::filesystem::path& p) { torch::save(*optimizer, p.string()); });
     nlohmann::json h = nlohmann::json::array();
     for (const auto& e : history) {
       h.push_back({{"epoch", e.epoch}, {"reconstruction", e.reconstruction}, {"kl", e.kl},
@@ -496,7 +491,7 @@ struct PriorTrainer::Impl {
     const nlohmann::json meta{{"format", kFormat}, {"arch", arch.ToJson()}, {"config", config.ToJson()},
                               {"normalisation", norm.ToJson()}, {"dataset", dataset_info}, {"epochs_done", epoch}, {"history", h}};
     // The metadata last: a checkpoint counts once its JSON says so.
-    AtomicWrite(out / "prior.json", [&](const std::filesystem::path& p) { std::ofstream(p) << meta.dump(2) << "\n"; });
+    WriteJsonAtomically(out / "prior.json", meta);
   }
 };
 

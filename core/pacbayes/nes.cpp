@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "core/pacbayes/bounds.h"
+#include "core/util/atomic_file.h"
 #include "core/util/rng.h"
 
 namespace pac {
@@ -227,14 +228,7 @@ void NesTrainer::Save() const {
                                                                    {"bound_estimate", best->bound_estimate()}}
                                                   : nlohmann::json()},
                          {"history", h}};
-  const auto file = out_ / "posterior.json", tmp = out_ / "posterior.json.tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(1) << "\n";
-    out.flush();
-    if (!out) throw NesError("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
+  WriteJsonAtomically(out_ / "posterior.json", j, 1);
 }
 
 }  // namespace pac
