@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   gui->add_option("--dataset", studio.dataset_file, "task mode: the dataset panel's file (default: the recording file)");
   gui->add_option("--replay", studio.replay_demo, "task mode: replay this demo of the dataset at once")->check(CLI::Range(0, 10000000));
   gui->add_option("--prior", studio.prior_folder, "task mode: a train-prior folder for the Prior section, latent explorer on");
+  gui->add_option("--posterior", studio.posterior_folder, "task mode: a train-posterior folder for the Posterior section, Samples view on");
   gui->add_option("--quit-after", studio.quit_after_s, "quit after this many seconds (tests; with --screenshot)")->check(CLI::Range(0.1, 1e6));
 
   pac::RenderVerbOptions render;

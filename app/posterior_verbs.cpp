@@ -66,15 +66,6 @@ std::unique_ptr<RolloutPool> MakePool(const std::string& prior, std::uint64_t st
 
 }  // namespace
 
-// What a posterior is of: its task, the prior (path and content hash) and the stream it trained on.
-nlohmann::json PosteriorMetadata(const RolloutPool& pool, const std::filesystem::path& prior_dir) {
-  return {{"task", pool.task()},
-          {"prior", std::filesystem::absolute(prior_dir).lexically_normal().string()},
-          {"prior_hash", HashFile(prior_dir / "prior.pt")},
-          {"latent_dim", pool.latent_dim()},
-          {"train_stream", pool.stream()}};
-}
-
 int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   std::unique_ptr<RolloutPool> pool;
   try {

@@ -43,6 +43,7 @@ class PriorPanel {
   // push and nav roll out `snap.spec` in the worker and return its last path).
   ExplorerView Explore(const TaskSnapshot& snap, const Observation& observation);
   bool exploring() const { return explore_ && policy_.has_value(); }
+  std::string folder() const { return out_; }  // the checkpoint folder in the section
 
  private:
   void StartTraining(const std::string& task);

@@ -27,6 +27,7 @@
 #include "ui/gizmo.h"
 #include "ui/gl_texture.h"
 #include "ui/prior_panel.h"
+#include "ui/posterior_panel.h"
 #include "ui/recording_panel.h"
 #include "ui/teleop_input.h"
 #include "ui/orbit_camera.h"
@@ -117,6 +118,7 @@ class Studio {
       recording_ = std::make_unique<RecordingPanel>(options.record);
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
       prior_ = std::make_unique<PriorPanel>(options.prior_folder);
+      posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
         demo_ = options.run_expert_demo;
@@ -393,6 +395,7 @@ class Studio {
         dataset_->Draw(*task_runner_, task_snap_, recording_->file(), recording_->active(), recording_->file_version());
       }
       if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, recording_->file());
+      if (ImGui::CollapsingHeader("Posterior", posterior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) posterior_->Draw(*task_runner_, prior_->folder());
       if (!ImGui::CollapsingHeader("Simulation")) {
         ImGui::End();
         return;
@@ -557,17 +560,31 @@ class Studio {
       draw->AddCircleFilled(pts.front(), 4.0f, c);
       draw->AddCircle(pts.back(), 7.0f, c, 0, 2.5f);
     }
-    if (ex.grasp) {
-      const Eigen::VectorXd* a = &*ex.grasp;
-      const Eigen::Vector3d p((*a)[0], (*a)[1], (*a)[2]);
-      const Eigen::Vector3d across(std::sin((*a)[3]), -std::cos((*a)[3]), 0.0);
-      const ImU32 c = IM_COL32(240, 80, 220, 255);
+    const auto draw_grasp = [&](const Eigen::VectorXd& a, ImU32 c, float width) {
+      const Eigen::Vector3d p(a[0], a[1], a[2]);
+      const Eigen::Vector3d across(std::sin(a[3]), -std::cos(a[3]), 0.0);
       const Eigen::Vector3d up(0, 0, 0.05), left = p + 0.04 * across, right = p - 0.04 * across;
-      draw->AddLine(px(left), px(left + up), c, 3.0f);
-      draw->AddLine(px(right), px(right + up), c, 3.0f);
-      draw->AddLine(px(left + up), px(right + up), c, 3.0f);
-      draw->AddLine(px(p + up), px(p + 2.2 * up), c, 2.0f);
-      draw->AddCircleFilled(px(p), 3.0f, c);
+      draw->AddLine(px(left), px(left + up), c, width);
+      draw->AddLine(px(right), px(right + up), c, width);
+      draw->AddLine(px(left + up), px(right + up), c, width);
+      draw->AddLine(px(p + up), px(p + 2.2 * up), c, 0.7f * width);  // the orientation tail
+      draw->AddCircleFilled(px(p), width, c);
+    };
+    if (ex.grasp) draw_grasp(*ex.grasp, IM_COL32(240, 80, 220, 255), 3.0f);
+    // The Samples view: K prior policies (thin) and K posterior ones (thick), green on success, red on failure.
+    if (task_runner_) {
+      for (const SampleDraw& d : posterior_->Samples(task_snap_)) {
+        if (d.posterior ? !posterior_->show_posterior() : !posterior_->show_prior()) continue;
+        const ImU32 c = d.success ? IM_COL32(60, 220, 90, d.posterior ? 255 : 170) : IM_COL32(235, 60, 50, d.posterior ? 255 : 170);
+        const float width = d.posterior ? 3.0f : 1.5f;
+        if (d.grasp) {
+          draw_grasp(*d.grasp, c, width);
+        } else if (d.path.size() >= 2) {
+          std::vector<ImVec2> pts;
+          for (const auto& q : d.path) pts.push_back(px(q));
+          draw->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, ImDrawFlags_None, width);
+        }
+      }
     }
     // Overlay: reset button, a hint, the keys.
     ImGui::SetCursorScreenPos(ImVec2(origin.x + 8, origin.y + 8));
@@ -715,6 +732,7 @@ class Studio {
   std::unique_ptr<RecordingPanel> recording_;
   std::unique_ptr<DatasetPanel> dataset_;
   std::unique_ptr<PriorPanel> prior_;
+  std::unique_ptr<PosteriorPanel> posterior_;
   TeleopCommand last_command_;
   Eigen::Vector3d gizmo_twist_ = Eigen::Vector3d::Zero();
   std::optional<int> gizmo_axis_;  // the handle being dragged

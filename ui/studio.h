@@ -31,6 +31,7 @@ struct StudioOptions {
   std::string dataset_file;       // the dataset panel's file (default: the recording file)
   int replay_demo = -1;           // >= 0: replay this demo of it at once
   std::string prior_folder;       // the Prior section's checkpoint folder, opened with the latent explorer on
+  std::string posterior_folder;   // the Posterior section's folder, opened with the Samples view on
 };
 
 // Runs until the window closes (or `frames` frames); returns the exit code.

@@ -7,6 +7,7 @@
 #include "core/learn/prior.h"
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
+#include "core/util/rng.h"
 
 namespace pac {
 
@@ -138,6 +139,14 @@ std::vector<double> RolloutPool::Costs(const std::vector<CostQuery>& queries, co
   std::vector<double> costs;
   for (const auto& t : Run(queries, cancel, progress)) costs.push_back(t.cost);
   return costs;
+}
+
+nlohmann::json PosteriorMetadata(const RolloutPool& pool, const std::filesystem::path& prior_dir) {
+  return {{"task", pool.task()},
+          {"prior", std::filesystem::absolute(prior_dir).lexically_normal().string()},
+          {"prior_hash", HashFile(prior_dir / "prior.pt")},
+          {"latent_dim", pool.latent_dim()},
+          {"train_stream", pool.stream()}};
 }
 
 }  // namespace pac

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -67,5 +68,9 @@ class RolloutPool {
   std::string error_;                // a worker's failure, reported by Run
   bool quit_ = false;
 };
+
+// What a posterior fine-tuned with `pool` is of: its task, the prior (path
+// and the hash of its weights) and the stream it trains on (NesTrainer's metadata).
+nlohmann::json PosteriorMetadata(const RolloutPool& pool, const std::filesystem::path& prior_dir);
 
 }  // namespace pac

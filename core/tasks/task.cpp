@@ -17,7 +17,8 @@ EpisodeTrace RunEpisode(Environment& env, const std::function<Eigen::VectorXd(co
   t.path.push_back(env.EndEffectorPose().translation());
   while (!env.done()) {
     if (stop && stop()) return t;
-    env.Act(policy(env.Observe()));
+    t.actions.push_back(policy(env.Observe()));
+    env.Act(t.actions.back());
     ++t.decisions;
     t.path.push_back(env.EndEffectorPose().translation());
   }

@@ -121,6 +121,7 @@ inline constexpr std::uint64_t kDemoStream = 0, kTrainStream = 1, kTestStream = 
 // the outcome, and whether it ran to the end.
 struct EpisodeTrace {
   std::vector<Eigen::Vector3d> path;
+  std::vector<Eigen::VectorXd> actions;  // the policy's decisions, in order (grasp: the one grasp)
   bool finished = false;  // false: `stop` ended it early
   bool success = false;
   double cost = 1.0;

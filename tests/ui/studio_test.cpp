@@ -1,6 +1,8 @@
 // The studio as a user starts it: the real binary in a real window under Xvfb.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "datasets/hdf5_dataset.h"
@@ -223,6 +225,42 @@ TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
     }
   }
   EXPECT_GT(path, 40) << "no " << (success ? "green" : "red") << " path in " << shot;
+}
+
+// The Samples view: K prior and K posterior policies rolled out in the
+// environment on screen, their paths drawn green (success) or red (failure).
+TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
+  const auto dir = test::OutputDir("studio_posterior");
+  ASSERT_EQ(test::RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (dir / "p.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
+  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + (dir / "p.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
+  ASSERT_EQ(test::RunPacstudio("train-posterior --checkpoint '" + (dir / "prior").string() + "' --n-envs 2 --epochs 1 --out '" + (dir / "post").string() + "'", "env -u DISPLAY").exit_code, 0);
+  const auto shot = (dir / "samples.png").string();
+  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --quit-after 12 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string line = "samples view: environment 0 of seed 2: prior ";
+  const auto logged = r.err.find(line);
+  ASSERT_NE(logged, std::string::npos) << r.err;
+  int prior_ok = -1, posterior_ok = -1, k1 = 0, k2 = 0;
+  ASSERT_EQ(std::sscanf(r.err.c_str() + logged + line.size(), "%d / %d succeed, posterior %d / %d", &prior_ok, &k1, &posterior_ok, &k2), 4);
+  EXPECT_EQ(k1, 10);
+  EXPECT_EQ(k2, 10);
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty());
+  int green = 0, red = 0;
+  for (int y = 0; y < img.rows - 190; ++y) {
+    for (int x = 300; x < img.cols - 330; ++x) {  // the viewport
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      const auto near = [&](int red_, int green_, int blue_) { return std::abs(p[2] - red_) < 8 && std::abs(p[1] - green_) < 8 && std::abs(p[0] - blue_) < 8; };
+      green += near(60, 220, 90) ? 1 : 0;
+      red += near(235, 60, 50) ? 1 : 0;
+    }
+  }
+  if (prior_ok + posterior_ok > 0) {
+    EXPECT_GT(green, 30) << "successes but no green path in " << shot;
+  }
+  if (prior_ok + posterior_ok < 20) {
+    EXPECT_GT(red, 30) << "failures but no red path in " << shot;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,226 @@
+#include "ui/posterior_panel.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cstdio>
+#include <fstream>
+
+#include "core/learn/prior.h"
+#include "core/learn/rollout_pool.h"
+#include "core/util/log.h"
+#include "core/util/rng.h"
+
+namespace pac {
+
+PosteriorPanel::PosteriorPanel(const std::string& folder) : folder_(folder), samples_on_(!folder.empty()) {}
+
+PosteriorPanel::~PosteriorPanel() {
+  cancel_ = true;
+  quit_ = true;
+  for (std::jthread* t : {&samples_thread_, &train_thread_}) {
+    if (t->joinable()) t->join();
+  }
+}
+
+void PosteriorPanel::StartTraining(const std::string& prior) {
+  if (training_) return;
+  NesConfig config;
+  config.n_envs = n_envs_;
+  config.epochs = epochs_;
+  const std::string out = out_;
+  cancel_ = false;
+  training_ = true;
+  if (train_thread_.joinable()) train_thread_.join();
+  train_thread_ = std::jthread([this, config, prior, out] {
+    try {
+      RolloutPool pool(prior, kTrainStream, 1);  // one worker: a core stays with the GUI
+      NesTrainer t(pool.latent_dim(), config, out, PosteriorMetadata(pool, prior));
+      {
+        std::lock_guard lock(mu_);
+        history_ = t.history();
+        epoch_ = t.epoch();
+        target_ = t.epochs();
+        status_ = t.epoch() > 0 ? "resumed after epoch " + std::to_string(t.epoch()) : "fine-tuning";
+      }
+      const auto cost = [&](const std::vector<CostQuery>& q, const std::atomic<bool>* cancel) {
+        rollouts_total_ = q.size();
+        return pool.Costs(q, cancel, [&](std::size_t done, std::size_t) { rollouts_done_ = done; });
+      };
+      while (!t.done() && !cancel_) {
+        if (!t.RunEpoch(cost, &cancel_)) break;
+        std::lock_guard lock(mu_);
+        history_ = t.history();
+        epoch_ = t.epoch();
+      }
+      std::lock_guard lock(mu_);
+      status_ = t.done() ? "done: " + std::to_string(t.epoch()) + " epochs, best " + std::to_string(t.best_epoch())
+                         : "paused after epoch " + std::to_string(t.epoch());
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mu_);
+      status_ = e.what();
+      LogError(std::string("posterior: ") + e.what());
+    }
+    training_ = false;
+  });
+}
+
+void PosteriorPanel::StartSamples(const TaskSnapshot& snap) {
+  if (sampling_) return;
+  sampling_ = true;
+  if (samples_thread_.joinable()) samples_thread_.join();
+  const EnvSpec spec = snap.spec;
+  const std::string out = out_;
+  const int k = k_;
+  samples_thread_ = std::jthread([this, spec, out, k] {
+    std::vector<SampleDraw> draws;
+    std::string status;
+    try {
+      const nlohmann::json post = NesTrainer::Read(out);
+      if (post.at("best").is_null()) throw NesError("posterior " + out + " has no finished epoch yet");
+      const auto mu_v = post["best"]["mu"].get<std::vector<double>>(), lv_v = post["best"]["log_var"].get<std::vector<double>>();
+      const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(mu_v.data(), static_cast<Eigen::Index>(mu_v.size()));
+      const Eigen::VectorXd sigma = (0.5 * Eigen::Map<const Eigen::VectorXd>(lv_v.data(), static_cast<Eigen::Index>(lv_v.size())).array()).exp();
+      const std::string prior = post.at("metadata").at("prior").get<std::string>();  // the prior it was fine-tuned from
+      RolloutPool pool(prior, spec.seed, 1);
+      // The same eps for both: the prior's z_k = eps_k, the posterior's mu + sigma eps_k.
+      std::vector<CostQuery> q;
+      for (int i = 0; i < k; ++i) q.push_back({spec.index, EpisodeLatent(HashString("samples-view"), i, pool.latent_dim())});
+      for (int i = 0; i < k; ++i) q.push_back({spec.index, mu + sigma.cwiseProduct(q[static_cast<std::size_t>(i)].z)});
+      const auto traces = pool.Run(q, &quit_);
+      int ok[2] = {0, 0};
+      for (std::size_t i = 0; i < traces.size(); ++i) {
+        SampleDraw d;
+        d.posterior = i >= static_cast<std::size_t>(k);
+        d.success = traces[i].success;
+        d.path = traces[i].path;
+        if (pool.task() == "grasp" && !traces[i].actions.empty()) d.grasp = traces[i].actions.front();
+        ok[d.posterior ? 1 : 0] += d.success ? 1 : 0;
+        draws.push_back(std::move(d));
+      }
+      char b[160];
+      std::snprintf(b, sizeof b, "environment %lld of seed %llu: prior %d / %d succeed, posterior %d / %d", static_cast<long long>(spec.index),
+                    static_cast<unsigned long long>(spec.seed), ok[0], k, ok[1], k);
+      status = b;
+      LogInfo("samples view: " + status);
+    } catch (const std::exception& e) {
+      status = e.what();
+      LogError(std::string("samples view: ") + e.what());
+    }
+    std::lock_guard lock(mu_);
+    samples_ = std::move(draws);
+    samples_status_ = status;
+    sampling_ = false;
+  });
+}
+
+void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_folder) {
+  prior_folder_ = prior_folder;
+  const std::string task = runner.task().name();
+  if (task != task_) {
+    std::snprintf(out_, sizeof out_, "%s", folder_.empty() || !task_.empty() ? ("posterior_" + task).c_str() : folder_.c_str());
+    task_ = task;
+  }
+  const bool busy = training_;
+  if (busy) ImGui::BeginDisabled();
+  ImGui::TextWrapped("prior: %s", prior_folder.c_str());
+  ImGui::SetNextItemWidth(-60);
+  ImGui::InputText("folder##post", out_, sizeof out_);
+  ImGui::SetNextItemWidth(70);
+  ImGui::InputInt("N", &n_envs_, 0);
+  n_envs_ = std::clamp(n_envs_, 1, 100000);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(60);
+  ImGui::InputInt("epochs##post", &epochs_, 0);
+  epochs_ = std::clamp(epochs_, 1, 100000);
+  if (busy) ImGui::EndDisabled();
+  if (!busy) {
+    if (ImGui::Button("Fine-tune / resume", ImVec2(-1, 0))) StartTraining(prior_folder);
+  } else if (ImGui::Button("Pause##post", ImVec2(-1, 0))) {
+    cancel_ = true;  // the epoch in flight is dropped; resuming starts it again
+  }
+  std::vector<NesEpochStats> h;
+  std::string status;
+  int epoch = 0, target = 0;
+  {
+    std::lock_guard lock(mu_);
+    h = history_;
+    status = status_;
+    epoch = epoch_;
+    target = target_;
+  }
+  if (target > 0) {
+    const float in_epoch = rollouts_total_ > 0 && busy ? static_cast<float>(rollouts_done_) / static_cast<float>(rollouts_total_) : 0.0f;
+    char label[96];
+    std::snprintf(label, sizeof label, "epoch %d of %d%s", epoch, target, busy ? ", rollouts running" : "");
+    ImGui::ProgressBar((static_cast<float>(epoch) + in_epoch) / static_cast<float>(target), ImVec2(-1, 0), label);
+  }
+  if (!status.empty()) ImGui::TextWrapped("%s", status.c_str());
+  // The guarantee of a finished 'bound --posterior' on this folder's best epoch.
+  if (static_cast<std::uint64_t>(epoch) != guarantee_epoch_) {
+    guarantee_epoch_ = static_cast<std::uint64_t>(epoch);
+    guarantee_.clear();
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(out_, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("bound-", 0) != 0 || e.path().extension() != ".json") continue;
+      try {
+        nlohmann::json b;
+        std::ifstream(e.path()) >> b;
+        if (!b.contains("result")) continue;
+        char line[160];
+        std::snprintf(line, sizeof line, "guaranteed success %.3f (%s estimator, %lld samples)", b["result"]["guaranteed_success"].get<double>(),
+                      b["estimator"].get<std::string>().c_str(), b["result"]["bound_samples"].get<long long>());
+        guarantee_ = line;
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  if (!h.empty()) {
+    std::vector<float> success, bound, kl;
+    for (const auto& e : h) {
+      success.push_back(static_cast<float>(1.0 - e.empirical_cost));
+      bound.push_back(static_cast<float>(e.bound_estimate()));
+      kl.push_back(static_cast<float>(e.kl));
+    }
+    char overlay[96];
+    std::snprintf(overlay, sizeof overlay, "training success %.3f", success.back());
+    ImGui::PlotLines("##succ", success.data(), static_cast<int>(success.size()), 0, overlay, 0.0f, 1.0f, ImVec2(-1, 45));
+    std::snprintf(overlay, sizeof overlay, "1 - Maurer bound %.3f", bound.back());
+    ImGui::PlotLines("##bound", bound.data(), static_cast<int>(bound.size()), 0, overlay, 0.0f, 1.0f, ImVec2(-1, 45));
+    std::snprintf(overlay, sizeof overlay, "KL %.3f nats", kl.back());
+    ImGui::PlotLines("##klp", kl.data(), static_cast<int>(kl.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(-1, 35));
+  }
+  if (!guarantee_.empty()) ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.5f, 1.0f), "%s", guarantee_.c_str());
+  // Samples view.
+  ImGui::Checkbox("samples: prior vs posterior", &samples_on_);
+  if (samples_on_) {
+    ImGui::SetNextItemWidth(-40);
+    ImGui::SliderInt("K", &k_, 1, 50);
+    ImGui::Checkbox("prior (thin)", &show_prior_);
+    ImGui::SameLine();
+    ImGui::Checkbox("posterior (thick)", &show_posterior_);
+    std::lock_guard lock(mu_);
+    ImGui::TextWrapped("%s%s", samples_status_.c_str(), sampling_ ? " (rolling out...)" : "");
+  }
+}
+
+std::vector<SampleDraw> PosteriorPanel::Samples(const TaskSnapshot& snap) {
+  if (!samples_on_ || task_.empty()) return {};
+  int epoch = 0;
+  {
+    std::lock_guard lock(mu_);
+    epoch = epoch_;
+  }
+  if (!sampling_ && (samples_scene_ != snap.scene_version || samples_epoch_ != epoch || samples_k_ != k_)) {
+    samples_scene_ = snap.scene_version;
+    samples_epoch_ = epoch;
+    samples_k_ = k_;
+    StartSamples(snap);
+  }
+  std::lock_guard lock(mu_);
+  return samples_;
+}
+
+}  // namespace pac

@@ -1,0 +1,73 @@
+#pragma once
+// The Posterior section (GUI thread): PAC-Bayes fine-tuning of the Prior
+// section's checkpoint in a background thread (start, pause, resume: the
+// same NesTrainer and RolloutPool as train-posterior, one worker so a core
+// stays with the GUI), live curves over epochs of the empirical success,
+// the bound estimate 1 - Maurer and the KL, the final guarantee once a
+// 'bound --posterior' has finished; and the Samples view: K policies from
+// the prior and K from the posterior rolled out in the environment on
+// screen, drawn green (success) or red (failure) in the viewport.
+#include <Eigen/Core>
+#include <atomic>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/pacbayes/nes.h"
+#include "core/tasks/task_runner.h"
+
+namespace pac {
+
+// One sampled policy's episode, for the viewport.
+struct SampleDraw {
+  bool posterior = false;              // else the prior
+  bool success = false;
+  std::vector<Eigen::Vector3d> path;   // push, nav: the end effector's (base's) path
+  std::optional<Eigen::VectorXd> grasp;  // grasp: the decoded grasp (x, y, z, yaw)
+};
+
+class PosteriorPanel {
+ public:
+  // `folder`: a train-posterior folder to open with the Samples view on (empty: posterior_<task>).
+  explicit PosteriorPanel(const std::string& folder = "");
+  ~PosteriorPanel();
+  bool open_at_start() const { return !folder_.empty(); }
+  // `prior_folder`: the Prior section's checkpoint folder.
+  void Draw(const TaskRunner& runner, const std::string& prior_folder);
+  // The Samples view's episodes for the environment on screen (empty when off).
+  std::vector<SampleDraw> Samples(const TaskSnapshot& snap);
+  bool show_prior() const { return show_prior_; }
+  bool show_posterior() const { return show_posterior_; }
+
+ private:
+  void StartTraining(const std::string& prior);
+  void StartSamples(const TaskSnapshot& snap);
+
+  std::string folder_, task_, prior_folder_;
+  char out_[512] = {};
+  int n_envs_ = 100, epochs_ = 20;
+
+  std::jthread train_thread_;
+  std::atomic<bool> cancel_{false}, training_{false};
+  std::atomic<std::size_t> rollouts_done_{0}, rollouts_total_{0};
+  std::mutex mu_;
+  std::vector<NesEpochStats> history_;  // guarded by mu_
+  std::string status_;                  // guarded by mu_
+  int epoch_ = 0, target_ = 0;          // guarded by mu_
+  std::string guarantee_;               // the finished bound's line, if any
+  std::uint64_t guarantee_epoch_ = ~0ull;
+
+  // Samples view.
+  bool samples_on_ = false, show_prior_ = true, show_posterior_ = true;
+  int k_ = 10;
+  std::jthread samples_thread_;
+  std::atomic<bool> sampling_{false}, quit_{false};
+  std::vector<SampleDraw> samples_;  // guarded by mu_
+  std::string samples_status_;       // guarded by mu_
+  std::uint64_t samples_scene_ = ~0ull;
+  int samples_epoch_ = -1, samples_k_ = 0;
+};
+
+}  // namespace pac
