@@ -14,7 +14,8 @@
 
 namespace pac {
 
-PosteriorPanel::PosteriorPanel(const std::string& folder) : folder_(folder), samples_on_(!folder.empty()) {}
+PosteriorPanel::PosteriorPanel(const std::string& folder, TaskOptions options)
+    : folder_(folder), options_(std::move(options)), samples_on_(!folder.empty()) {}
 
 PosteriorPanel::~PosteriorPanel() {
   cancel_ = true;
@@ -35,7 +36,7 @@ void PosteriorPanel::StartTraining(const std::string& prior) {
   if (train_thread_.joinable()) train_thread_.join();
   train_thread_ = std::jthread([this, config, prior, out] {
     try {
-      RolloutPool pool(prior, kTrainStream, 1);  // one worker: a core stays with the GUI
+      RolloutPool pool(prior, kTrainStream, 1, options_);  // one worker: a core stays with the GUI
       NesTrainer t(pool.latent_dim(), config, out, PosteriorMetadata(pool, prior));
       {
         std::lock_guard lock(mu_);
@@ -83,7 +84,7 @@ void PosteriorPanel::StartSamples(const TaskSnapshot& snap) {
       const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(mu_v.data(), static_cast<Eigen::Index>(mu_v.size()));
       const Eigen::VectorXd sigma = (0.5 * Eigen::Map<const Eigen::VectorXd>(lv_v.data(), static_cast<Eigen::Index>(lv_v.size())).array()).exp();
       const std::string prior = post.at("metadata").at("prior").get<std::string>();  // the prior it was fine-tuned from
-      RolloutPool pool(prior, spec.seed, 1);
+      RolloutPool pool(prior, spec.seed, 1, options_);
       // The same eps for both: the prior's z_k = eps_k, the posterior's mu + sigma eps_k.
       std::vector<CostQuery> q;
       for (int i = 0; i < k; ++i) q.push_back({spec.index, EpisodeLatent(HashString("samples-view"), i, pool.latent_dim())});

@@ -31,7 +31,8 @@ struct SampleDraw {
 class PosteriorPanel {
  public:
   // `folder`: a train-posterior folder to open with the Samples view on (empty: posterior_<task>).
-  explicit PosteriorPanel(const std::string& folder = "");
+  // `options`: the studio's task options (the rollouts build the same environments).
+  explicit PosteriorPanel(const std::string& folder = "", TaskOptions options = {});
   ~PosteriorPanel();
   bool open_at_start() const { return !folder_.empty(); }
   // `prior_folder`: the Prior section's checkpoint folder.
@@ -46,6 +47,7 @@ class PosteriorPanel {
   void StartSamples(const TaskSnapshot& snap);
 
   std::string folder_, task_, prior_folder_;
+  TaskOptions options_;
   char out_[512] = {};
   int n_envs_ = 100, epochs_ = 20;
 

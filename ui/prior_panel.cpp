@@ -12,7 +12,8 @@
 #include "core/util/rng.h"
 
 namespace pac {
-PriorPanel::PriorPanel(const std::string& folder) : folder_(folder), explore_(!folder.empty()) {}
+PriorPanel::PriorPanel(const std::string& folder, TaskOptions options)
+    : folder_(folder), options_(std::move(options)), explore_(!folder.empty()) {}
 
 PriorPanel::~PriorPanel() {
   // Stop and join the jobs here, while the members they use still exist.
@@ -86,7 +87,7 @@ void PriorPanel::StartEvaluation(const std::string& task) {
   eval_thread_ = std::jthread([this, out, count, task] {
     try {
       const PriorPolicy prior = PriorPolicy::Load(out);
-      const auto t = MakeTask(task);
+      const auto t = MakeTask(task, options_);
       EglContext context;  // this thread's own GL context and renderer
       Renderer renderer;
       for (int i = 0; i < count && evaluating_; ++i) {
@@ -288,7 +289,7 @@ void PriorPanel::RolloutWorker(std::stop_token stop) {
           loaded_folder = req.folder;
           loaded_epoch = req.epoch;
         }
-        const auto task = MakeTask(req.spec.task);
+        const auto task = MakeTask(req.spec.task, options_);
         auto env = task->Make(req.spec, &renderer);
         Eigen::VectorXd z(static_cast<Eigen::Index>(req.z.size()));
         for (std::size_t d = 0; d < req.z.size(); ++d) z[static_cast<Eigen::Index>(d)] = req.z[d];

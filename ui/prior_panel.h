@@ -33,7 +33,8 @@ struct ExplorerView {
 class PriorPanel {
  public:
   // `folder`: a checkpoint folder to start from, its explorer on (empty: prior_<task>).
-  explicit PriorPanel(const std::string& folder = "");
+  // `options`: the studio's task options (the explorer's rollouts build the same environments).
+  explicit PriorPanel(const std::string& folder = "", TaskOptions options = {});
   ~PriorPanel();
   bool open_at_start() const { return !folder_.empty(); }
 
@@ -53,6 +54,7 @@ class PriorPanel {
   void RolloutWorker(std::stop_token stop);
 
   std::string folder_;
+  TaskOptions options_;
   char dataset_[512] = {}, out_[512] = {};
   int epochs_ = PriorTrainingConfig{}.epochs, seed_ = 0;
   float kl_weight_ = static_cast<float>(PriorTrainingConfig{}.kl_weight);

@@ -117,8 +117,8 @@ class Studio {
           options.gfx == GraphicsMode::kWindow, options.key_script);
       recording_ = std::make_unique<RecordingPanel>(options.record);
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
-      prior_ = std::make_unique<PriorPanel>(options.prior_folder);
-      posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder);
+      prior_ = std::make_unique<PriorPanel>(options.prior_folder, task_options_);
+      posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
         demo_ = options.run_expert_demo;

@@ -11,8 +11,8 @@
 
 namespace pac {
 
-RolloutPool::RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads)
-    : prior_dir_(prior_dir), stream_(env_stream) {
+RolloutPool::RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads, TaskOptions options)
+    : prior_dir_(prior_dir), stream_(env_stream), options_(std::move(options)) {
   {
     const PriorPolicy probe = PriorPolicy::Load(prior_dir);  // names a bad checkpoint here, on the caller's thread
     task_ = probe.arch().task;
@@ -54,7 +54,7 @@ void RolloutPool::Work(int id) {
     context.emplace();
     renderer.emplace();
     prior.emplace(PriorPolicy::Load(prior_dir_));
-    task = MakeTask(task_);
+    task = MakeTask(task_, options_);
   } catch (const std::exception& e) {
     std::lock_guard lock(mu_);
     error_ = "rollout worker " + std::to_string(id) + ": " + e.what();

@@ -24,8 +24,8 @@ namespace pac {
 
 class RolloutPool {
  public:
-  // `threads` 0: one per core. Throws PriorError naming a checkpoint that does not load.
-  RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads = 0);
+  // `threads` 0: one per core; `options`: the task's (imported meshes, room). Throws PriorError naming a checkpoint that does not load.
+  RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads = 0, TaskOptions options = {});
   ~RolloutPool();
   RolloutPool(const RolloutPool&) = delete;
   RolloutPool& operator=(const RolloutPool&) = delete;
@@ -52,6 +52,7 @@ class RolloutPool {
   std::filesystem::path prior_dir_;
   std::uint64_t stream_ = 0;
   std::string task_;
+  TaskOptions options_;
   int latent_dim_ = 0;
   std::vector<std::thread> workers_;
 

@@ -19,22 +19,19 @@ nlohmann::json ReadJson(const std::filesystem::path& f) {
   return j;
 }
 
-class PosteriorTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(test::OutputDir("posterior"));
-    ASSERT_EQ(RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (*dir_ / "d.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
-    ASSERT_EQ(RunPacstudio("train-prior --dataset '" + (*dir_ / "d.hdf5").string() + "' --out '" + prior() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
-  }
-  static void TearDownTestSuite() { delete dir_; }
-  static std::string prior() { return (*dir_ / "prior").string(); }
-  static std::filesystem::path* dir_;
-};
-std::filesystem::path* PosteriorTest::dir_ = nullptr;
+// A folder with a small push prior of its own (CTest runs each test in its own process, in parallel).
+std::filesystem::path PriorIn(const std::string& name) {
+  const auto dir = test::OutputDir(name);
+  EXPECT_EQ(RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (dir / "d.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
+  EXPECT_EQ(RunPacstudio("train-prior --dataset '" + (dir / "d.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
+  return dir;
+}
 
-TEST_F(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
-  const auto whole = *dir_ / "whole", parts = *dir_ / "parts";
-  const std::string common = "train-posterior --task push-easy --checkpoint '" + prior() + "' --n-envs 4 --threads 2 --json ";
+TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
+  const auto dir = PriorIn("posterior_run");
+  const std::string prior = (dir / "prior").string();
+  const auto whole = dir / "whole", parts = dir / "parts";
+  const std::string common = "train-posterior --task push-easy --checkpoint '" + prior + "' --n-envs 4 --threads 2 --json ";
   auto r = RunPacstudio(common + "--epochs 3 --out '" + whole.string() + "'", "env -u DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("epoch   3/3"), std::string::npos) << r.err;
@@ -79,18 +76,20 @@ TEST_F(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
   EXPECT_NE(table.find("| push-easy | 4 | "), std::string::npos) << table;
 }
 
-TEST_F(PosteriorTest, BadInputsAreNamed) {
-  const auto d = *dir_ / "bad";
-  auto r = RunPacstudio("train-posterior --task grasp --checkpoint '" + prior() + "' --n-envs 4 --out '" + d.string() + "'", "env -u DISPLAY");
+TEST(PosteriorTest, BadInputsAreNamed) {
+  const auto dir = PriorIn("posterior_bad");
+  const std::string prior = (dir / "prior").string();
+  const auto d = dir / "bad";
+  auto r = RunPacstudio("train-posterior --task grasp --checkpoint '" + prior + "' --n-envs 4 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("is a push-easy prior, not grasp"), std::string::npos) << r.err;
-  r = RunPacstudio("train-posterior --checkpoint '" + prior() + "' --n-envs 0 --out '" + d.string() + "'", "env -u DISPLAY");
+  r = RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 0 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("N = 0"), std::string::npos) << r.err;
-  r = RunPacstudio("train-posterior --checkpoint '" + (*dir_ / "no-prior").string() + "' --n-envs 4 --out '" + d.string() + "'", "env -u DISPLAY");
+  r = RunPacstudio("train-posterior --checkpoint '" + (dir / "no-prior").string() + "' --n-envs 4 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no-prior/prior.json"), std::string::npos) << r.err;
-  ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior() + "' --n-envs 2 --epochs 1 --out '" + d.string() + "'", "env -u DISPLAY").exit_code, 0);
+  ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 2 --epochs 1 --out '" + d.string() + "'", "env -u DISPLAY").exit_code, 0);
   r = RunPacstudio("bound --posterior '" + d.string() + "' --samples 0", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--samples 0"), std::string::npos) << r.err;
@@ -101,7 +100,7 @@ TEST_F(PosteriorTest, BadInputsAreNamed) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("is a push-easy posterior, not nav"), std::string::npos) << r.err;
   // The same folder with other settings is another run: refused, named.
-  r = RunPacstudio("train-posterior --checkpoint '" + prior() + "' --n-envs 3 --epochs 2 --out '" + d.string() + "'", "env -u DISPLAY");
+  r = RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 3 --epochs 2 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("other settings"), std::string::npos) << r.err;
 }
