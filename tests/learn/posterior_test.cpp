@@ -22,8 +22,8 @@ nlohmann::json ReadJson(const std::filesystem::path& f) {
 // A folder with a small push prior of its own (CTest runs each test in its own process, in parallel).
 std::filesystem::path PriorIn(const std::string& name) {
   const auto dir = test::OutputDir(name);
-  EXPECT_EQ(RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (dir / "d.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
-  EXPECT_EQ(RunPacstudio("train-prior --dataset '" + (dir / "d.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
+  std::string error;
+  EXPECT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
   return dir;
 }
 

@@ -15,8 +15,8 @@ namespace {
 
 TEST(RolloutPoolTest, OutcomesDoNotDependOnTheNumberOfWorkers) {
   const auto dir = test::OutputDir("pool");
-  ASSERT_EQ(test::RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (dir / "d.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
-  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + (dir / "d.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
+  std::string error;
+  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
   std::vector<CostQuery> queries;
   for (int i = 0; i < 6; ++i) queries.push_back({i % 3, EpisodeLatent(9, i, 5)});
   std::vector<EpisodeTrace> one, two;

@@ -46,4 +46,20 @@ inline CommandResult RunPacstudio(const std::string& args, const std::string& en
   return r;
 }
 
+// A small prior trained as a user would: `collect --expert` on environments
+// 0..1 (2 demos each) into DIR/demos.hdf5, then `train-prior` into DIR/prior.
+// Returns DIR/prior, or an empty path (and a message in `error`) if a step failed.
+inline std::filesystem::path TrainSmallPrior(const std::filesystem::path& dir, const std::string& task, int epochs, std::string* error) {
+  const auto demos = dir / "demos.hdf5", prior = dir / "prior";
+  auto r = RunPacstudio("collect --task " + task + " --expert --envs 0:2 --per-env 2 --out '" + demos.string() + "'", "env -u DISPLAY");
+  if (r.exit_code == 0) {
+    r = RunPacstudio("train-prior --dataset '" + demos.string() + "' --out '" + prior.string() + "' --epochs " + std::to_string(epochs), "env -u DISPLAY");
+  }
+  if (r.exit_code != 0) {
+    *error = r.err;
+    return {};
+  }
+  return prior;
+}
+
 }  // namespace pac::test

@@ -34,6 +34,19 @@ PixelCounts Count(const cv::Mat& bgr, cv::Rect roi) {
   return c;
 }
 
+// Pixels of the viewport (right of the Simulation panel, left of the Camera
+// panel, above the Log) within 8 of an exact colour: what the overlays draw.
+int CountViewportColour(const cv::Mat& bgr, int red, int green, int blue) {
+  int n = 0;
+  for (int y = 0; y < bgr.rows - 190; ++y) {
+    for (int x = 300; x < bgr.cols - 330; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      if (std::abs(p[2] - red) < 8 && std::abs(p[1] - green) < 8 && std::abs(p[0] - blue) < 8) ++n;
+    }
+  }
+  return n;
+}
+
 void CheckScreenshot(const std::string& path, int w, int h) {
   const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty()) << path;
@@ -184,8 +197,8 @@ TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysTh
 // The latent explorer draws the decoder's grasp (magenta) on the mug in the viewport.
 TEST(StudioTest, LatentExplorerDrawsTheDecodedGraspOnTheMug) {
   const auto dir = test::OutputDir("studio_prior");
-  ASSERT_EQ(test::RunPacstudio("collect --task grasp --expert --envs 0:2 --per-env 2 --out '" + (dir / "g.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
-  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + (dir / "g.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 30", "env -u DISPLAY").exit_code, 0);
+  std::string error;
+  ASSERT_FALSE(test::TrainSmallPrior(dir, "grasp", 30, &error).empty()) << error;
   const auto shot = (dir / "explorer.png").string();
   const auto r = test::RunPacstudio("gui --task grasp --seed 2 --prior '" + (dir / "prior").string() + "' --frames 40 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -205,8 +218,8 @@ TEST(StudioTest, LatentExplorerDrawsTheDecodedGraspOnTheMug) {
 // worker and draws the gripper's path, green on success, red on failure.
 TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
   const auto dir = test::OutputDir("studio_prior_push");
-  ASSERT_EQ(test::RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (dir / "p.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
-  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + (dir / "p.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
+  std::string error;
+  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
   const auto shot = (dir / "explorer.png").string();
   const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --prior '" + (dir / "prior").string() + "' --quit-after 8 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -216,14 +229,7 @@ TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
   const bool success = r.err.compare(logged + line.size(), 7, "success") == 0;
   const cv::Mat img = cv::imread(shot);
   ASSERT_FALSE(img.empty());
-  int path = 0;
-  for (int y = 0; y < img.rows - 190; ++y) {
-    for (int x = 300; x < img.cols - 330; ++x) {  // the viewport
-      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
-      const auto near = [&](int red, int green, int blue) { return std::abs(p[2] - red) < 8 && std::abs(p[1] - green) < 8 && std::abs(p[0] - blue) < 8; };
-      if (success ? near(60, 220, 90) : near(235, 60, 50)) ++path;
-    }
-  }
+  const int path = success ? CountViewportColour(img, 60, 220, 90) : CountViewportColour(img, 235, 60, 50);
   EXPECT_GT(path, 40) << "no " << (success ? "green" : "red") << " path in " << shot;
 }
 
@@ -231,8 +237,8 @@ TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
 // environment on screen, their paths drawn green (success) or red (failure).
 TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   const auto dir = test::OutputDir("studio_posterior");
-  ASSERT_EQ(test::RunPacstudio("collect --task push-easy --expert --envs 0:2 --per-env 2 --out '" + (dir / "p.hdf5").string() + "'", "env -u DISPLAY").exit_code, 0);
-  ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + (dir / "p.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 3", "env -u DISPLAY").exit_code, 0);
+  std::string error;
+  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
   ASSERT_EQ(test::RunPacstudio("train-posterior --checkpoint '" + (dir / "prior").string() + "' --n-envs 2 --epochs 1 --out '" + (dir / "post").string() + "'", "env -u DISPLAY").exit_code, 0);
   const auto shot = (dir / "samples.png").string();
   const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --quit-after 12 --screenshot '" + shot + "'");
@@ -246,15 +252,7 @@ TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   EXPECT_EQ(k2, 10);
   const cv::Mat img = cv::imread(shot);
   ASSERT_FALSE(img.empty());
-  int green = 0, red = 0;
-  for (int y = 0; y < img.rows - 190; ++y) {
-    for (int x = 300; x < img.cols - 330; ++x) {  // the viewport
-      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
-      const auto near = [&](int red_, int green_, int blue_) { return std::abs(p[2] - red_) < 8 && std::abs(p[1] - green_) < 8 && std::abs(p[0] - blue_) < 8; };
-      green += near(60, 220, 90) ? 1 : 0;
-      red += near(235, 60, 50) ? 1 : 0;
-    }
-  }
+  const int green = CountViewportColour(img, 60, 220, 90), red = CountViewportColour(img, 235, 60, 50);
   if (prior_ok + posterior_ok > 0) {
     EXPECT_GT(green, 30) << "successes but no green path in " << shot;
   }
