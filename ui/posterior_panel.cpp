@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include "ui/curves.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <cstdio>
@@ -78,31 +80,12 @@ void PosteriorPanel::StartSamples(const TaskSnapshot& snap) {
     std::vector<SampleDraw> draws;
     std::string status;
     try {
-      const nlohmann::json post = NesTrainer::Read(out);
-      if (post.at("best").is_null()) throw NesError("posterior " + out + " has no finished epoch yet");
-      const auto mu_v = post["best"]["mu"].get<std::vector<double>>(), lv_v = post["best"]["log_var"].get<std::vector<double>>();
-      const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(mu_v.data(), static_cast<Eigen::Index>(mu_v.size()));
-      const Eigen::VectorXd sigma = (0.5 * Eigen::Map<const Eigen::VectorXd>(lv_v.data(), static_cast<Eigen::Index>(lv_v.size())).array()).exp();
-      const std::string prior = post.at("metadata").at("prior").get<std::string>();  // the prior it was fine-tuned from
-      RolloutPool pool(prior, spec.seed, 1, options_);
-      // The same eps for both: the prior's z_k = eps_k, the posterior's mu + sigma eps_k.
-      std::vector<CostQuery> q;
-      for (int i = 0; i < k; ++i) q.push_back({spec.index, EpisodeLatent(HashString("samples-view"), i, pool.latent_dim())});
-      for (int i = 0; i < k; ++i) q.push_back({spec.index, mu + sigma.cwiseProduct(q[static_cast<std::size_t>(i)].z)});
-      const auto traces = pool.Run(q, &quit_);
-      int ok[2] = {0, 0};
-      for (std::size_t i = 0; i < traces.size(); ++i) {
-        SampleDraw d;
-        d.posterior = i >= static_cast<std::size_t>(k);
-        d.success = traces[i].success;
-        d.path = traces[i].path;
-        if (pool.task() == "grasp" && !traces[i].actions.empty()) d.grasp = traces[i].actions.front();
-        ok[d.posterior ? 1 : 0] += d.success ? 1 : 0;
-        draws.push_back(std::move(d));
-      }
+      const TrainedPosterior post = LoadTrainedPosterior(out);
+      SampleSet set = RollOutSamples(post, spec, k, 1, options_, &quit_);
+      draws = std::move(set.draws);
       char b[160];
       std::snprintf(b, sizeof b, "environment %lld of seed %llu: prior %d / %d succeed, posterior %d / %d", static_cast<long long>(spec.index),
-                    static_cast<unsigned long long>(spec.seed), ok[0], k, ok[1], k);
+                    static_cast<unsigned long long>(spec.seed), set.prior_successes, k, set.posterior_successes, k);
       status = b;
       LogInfo("samples view: " + status);
     } catch (const std::exception& e) {
@@ -141,6 +124,16 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   } else if (ImGui::Button("Pause##post", ImVec2(-1, 0))) {
     cancel_ = true;  // the epoch in flight is dropped; resuming starts it again
   }
+  // A folder's curves, when no job of this panel writes it.
+  if (!busy && history_watch_.Changed(std::filesystem::path(out_) / "posterior.json")) {
+    try {
+      auto saved = NesTrainer::History(NesTrainer::Read(out_));
+      std::lock_guard lock(mu_);
+      history_ = std::move(saved);
+    } catch (const std::exception& e) {
+      LogError(e.what());
+    }
+  }
   std::vector<NesEpochStats> h;
   std::string status;
   int epoch = 0, target = 0;
@@ -162,6 +155,7 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   if (static_cast<std::uint64_t>(epoch) != guarantee_epoch_) {
     guarantee_epoch_ = static_cast<std::uint64_t>(epoch);
     guarantee_.clear();
+    guaranteed_success_.reset();
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(out_, ec)) {
       const std::string name = e.path().filename().string();
@@ -174,24 +168,18 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
         std::snprintf(line, sizeof line, "guaranteed success %.3f (%s estimator, %lld samples)", b["result"]["guaranteed_success"].get<double>(),
                       b["estimator"].get<std::string>().c_str(), b["result"]["bound_samples"].get<long long>());
         guarantee_ = line;
+        guaranteed_success_ = b["result"]["guaranteed_success"].get<double>();
       } catch (const std::exception&) {
       }
     }
   }
   if (!h.empty()) {
-    std::vector<float> success, bound, kl;
-    for (const auto& e : h) {
-      success.push_back(static_cast<float>(1.0 - e.empirical_cost));
-      bound.push_back(static_cast<float>(e.bound_estimate()));
-      kl.push_back(static_cast<float>(e.kl));
-    }
-    char overlay[96];
-    std::snprintf(overlay, sizeof overlay, "training success %.3f", success.back());
-    ImGui::PlotLines("##succ", success.data(), static_cast<int>(success.size()), 0, overlay, 0.0f, 1.0f, ImVec2(-1, 45));
-    std::snprintf(overlay, sizeof overlay, "1 - Maurer bound %.3f", bound.back());
-    ImGui::PlotLines("##bound", bound.data(), static_cast<int>(bound.size()), 0, overlay, 0.0f, 1.0f, ImVec2(-1, 45));
-    std::snprintf(overlay, sizeof overlay, "KL %.3f nats", kl.back());
-    ImGui::PlotLines("##klp", kl.data(), static_cast<int>(kl.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(-1, 35));
+    ImGui::Text("training success %.3f  1 - Maurer %.3f  KL %.3f nats", 1.0 - h.back().empirical_cost, h.back().bound_estimate(), h.back().kl);
+    PlotSpec success = PosteriorSuccessPlot(h, guaranteed_success_), kl = PosteriorKlPlot(h);
+    success.title.clear();
+    kl.title.clear();
+    PlotWidget("##post_success", success, 190.0f);
+    PlotWidget("##post_kl", kl, 110.0f);
   }
   if (!guarantee_.empty()) ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.5f, 1.0f), "%s", guarantee_.c_str());
   // Samples view.

@@ -13,20 +13,15 @@
 #include <optional>
 #include <string>
 #include <thread>
+
+#include "ui/file_watch.h"
 #include <vector>
 
+#include "core/learn/posterior.h"
 #include "core/pacbayes/nes.h"
 #include "core/tasks/task_runner.h"
 
 namespace pac {
-
-// One sampled policy's episode, for the viewport.
-struct SampleDraw {
-  bool posterior = false;              // else the prior
-  bool success = false;
-  std::vector<Eigen::Vector3d> path;   // push, nav: the end effector's (base's) path
-  std::optional<Eigen::VectorXd> grasp;  // grasp: the decoded grasp (x, y, z, yaw)
-};
 
 class PosteriorPanel {
  public:
@@ -55,10 +50,12 @@ class PosteriorPanel {
   std::atomic<bool> cancel_{false}, training_{false};
   std::atomic<std::size_t> rollouts_done_{0}, rollouts_total_{0};
   std::mutex mu_;
+  FileWatch history_watch_;  // the folder's posterior.json, reloaded when it changes and no job of ours runs
   std::vector<NesEpochStats> history_;  // guarded by mu_
   std::string status_;                  // guarded by mu_
   int epoch_ = 0, target_ = 0;          // guarded by mu_
   std::string guarantee_;               // the finished bound's line, if any
+  std::optional<double> guaranteed_success_;  // and its 1 - C_bound, for the curves
   std::uint64_t guarantee_epoch_ = ~0ull;
 
   // Samples view.

@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include "ui/curves.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <cstdio>
@@ -135,6 +137,16 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   } else if (ImGui::Button("Pause", ImVec2(-1, 0))) {
     cancel_ = true;  // the epoch in flight is dropped; Resume starts from the last checkpoint
   }
+  // A folder's curves, when no job of this panel writes it.
+  if (!busy && history_watch_.Changed(std::filesystem::path(out_) / "prior.json")) {
+    try {
+      auto saved = ReadPriorHistory(out_);
+      std::lock_guard lock(mu_);
+      history_ = std::move(saved);
+    } catch (const std::exception& e) {
+      LogError(e.what());
+    }
+  }
   std::vector<EpochStats> h;
   std::string status;
   int epoch = 0, target = 0;
@@ -152,20 +164,15 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   }
   if (!status.empty()) ImGui::TextWrapped("%s", status.c_str());
   if (!h.empty()) {
-    std::vector<float> rec, valid, kl;
-    for (const auto& e : h) {
-      rec.push_back(static_cast<float>(e.reconstruction));
-      valid.push_back(static_cast<float>(e.valid_reconstruction));
-      kl.push_back(static_cast<float>(e.kl));
-    }
-    const float top = std::max(*std::max_element(rec.begin(), rec.end()), *std::max_element(valid.begin(), valid.end()));
     const auto& last = h.back();
-    char overlay[96];
-    std::snprintf(overlay, sizeof overlay, "train %.3f  valid %.3f", last.reconstruction, last.valid_reconstruction);
-    ImGui::PlotLines("##rec", rec.data(), static_cast<int>(rec.size()), 0, overlay, 0.0f, top, ImVec2(-1, 50));
-    ImGui::PlotLines("##valid", valid.data(), static_cast<int>(valid.size()), 0, "validation reconstruction", 0.0f, top, ImVec2(-1, 50));
-    std::snprintf(overlay, sizeof overlay, "KL %.2f nats, %.0f samples/s", last.kl, last.samples_per_second);
-    ImGui::PlotLines("##kl", kl.data(), static_cast<int>(kl.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(-1, 40));
+    ImGui::Text("train %.3f  valid %.3f  KL %.2f nats  %.0f samples/s", last.reconstruction, last.valid_reconstruction, last.kl,
+                last.samples_per_second);
+    // The section names the plots: no titles.
+    PlotSpec loss = PriorLossPlot(h, task), kl = PriorKlPlot(h);
+    loss.title.clear();
+    kl.title.clear();
+    PlotWidget("##prior_loss", loss, 170.0f);
+    PlotWidget("##prior_kl", kl, 110.0f);
   }
   // Evaluation on held-out environments.
   const bool have_checkpoint = std::filesystem::exists(std::filesystem::path(out_) / "prior.json");

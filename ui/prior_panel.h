@@ -15,6 +15,8 @@
 #include <optional>
 #include <string>
 #include <thread>
+
+#include "ui/file_watch.h"
 #include <vector>
 
 #include "core/learn/prior.h"
@@ -64,6 +66,7 @@ class PriorPanel {
   std::jthread train_thread_;
   std::atomic<bool> cancel_{false}, training_{false};
   mutable std::mutex mu_;
+  FileWatch history_watch_;  // the folder's prior.json, reloaded when it changes and no job of ours runs
   std::vector<EpochStats> history_;  // guarded by mu_
   std::string status_;               // guarded by mu_
   int epoch_ = 0, target_epochs_ = 0;  // guarded by mu_

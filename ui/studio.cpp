@@ -28,6 +28,7 @@
 #include "ui/gl_texture.h"
 #include "ui/prior_panel.h"
 #include "ui/posterior_panel.h"
+#include "ui/sample_overlay.h"
 #include "ui/recording_panel.h"
 #include "ui/teleop_input.h"
 #include "ui/orbit_camera.h"
@@ -552,40 +553,10 @@ class Studio {
       const Eigen::Vector2d u = view.Project(q);
       return ImVec2(origin.x + static_cast<float>(u.x()), origin.y + static_cast<float>(u.y()));
     };
-    if (ex.path.size() >= 2) {
-      const ImU32 c = ex.success ? IM_COL32(60, 220, 90, ex.rolling ? 120 : 255) : IM_COL32(235, 60, 50, ex.rolling ? 120 : 255);
-      std::vector<ImVec2> pts;
-      for (const auto& q : ex.path) pts.push_back(px(q));
-      draw->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, ImDrawFlags_None, 3.0f);
-      draw->AddCircleFilled(pts.front(), 4.0f, c);
-      draw->AddCircle(pts.back(), 7.0f, c, 0, 2.5f);
-    }
-    const auto draw_grasp = [&](const Eigen::VectorXd& a, ImU32 c, float width) {
-      const Eigen::Vector3d p(a[0], a[1], a[2]);
-      const Eigen::Vector3d across(std::sin(a[3]), -std::cos(a[3]), 0.0);
-      const Eigen::Vector3d up(0, 0, 0.05), left = p + 0.04 * across, right = p - 0.04 * across;
-      draw->AddLine(px(left), px(left + up), c, width);
-      draw->AddLine(px(right), px(right + up), c, width);
-      draw->AddLine(px(left + up), px(right + up), c, width);
-      draw->AddLine(px(p + up), px(p + 2.2 * up), c, 0.7f * width);  // the orientation tail
-      draw->AddCircleFilled(px(p), width, c);
-    };
-    if (ex.grasp) draw_grasp(*ex.grasp, IM_COL32(240, 80, 220, 255), 3.0f);
+    DrawPathOverlay(draw, px, ex.path, OutcomeColour(ex.success, ex.rolling ? 120 : 255), 3.0f, true);
+    if (ex.grasp) DrawGraspMarker(draw, px, *ex.grasp, IM_COL32(240, 80, 220, 255), 3.0f);
     // The Samples view: K prior policies (thin) and K posterior ones (thick), green on success, red on failure.
-    if (task_runner_) {
-      for (const SampleDraw& d : posterior_->Samples(task_snap_)) {
-        if (d.posterior ? !posterior_->show_posterior() : !posterior_->show_prior()) continue;
-        const ImU32 c = d.success ? IM_COL32(60, 220, 90, d.posterior ? 255 : 170) : IM_COL32(235, 60, 50, d.posterior ? 255 : 170);
-        const float width = d.posterior ? 3.0f : 1.5f;
-        if (d.grasp) {
-          draw_grasp(*d.grasp, c, width);
-        } else if (d.path.size() >= 2) {
-          std::vector<ImVec2> pts;
-          for (const auto& q : d.path) pts.push_back(px(q));
-          draw->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, ImDrawFlags_None, width);
-        }
-      }
-    }
+    if (task_runner_) DrawSampleDraws(draw, px, posterior_->Samples(task_snap_), posterior_->show_prior(), posterior_->show_posterior());
     // Overlay: reset button, a hint, the keys.
     ImGui::SetCursorScreenPos(ImVec2(origin.x + 8, origin.y + 8));
     if (ImGui::Button("Reset view")) orbit_ = home_;

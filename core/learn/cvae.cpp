@@ -389,6 +389,15 @@ Losses Forward(Cvae& model, const Batch& b, bool sample) {
   return l;
 }
 
+std::vector<EpochStats> HistoryFromJson(const nlohmann::json& history) {
+  std::vector<EpochStats> h;
+  for (const auto& e : history) {
+    h.push_back({e.at("epoch").get<int>(), e.at("reconstruction").get<double>(), e.at("kl").get<double>(),
+                 e.at("valid_reconstruction").get<double>(), e.at("samples_per_second").get<double>(), e.at("seconds").get<double>()});
+  }
+  return h;
+}
+
 }  // namespace
 
 // ---------- architecture ----------
@@ -579,11 +588,20 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
       throw PriorError("checkpoint " + (out_dir / "prior.pt").string() + " does not load: " + e.what());
     }
     m.epoch = meta.at("epochs_done").get<int>();
-    for (const auto& e : meta.at("history")) {
-      m.history.push_back({e.at("epoch").get<int>(), e.at("reconstruction").get<double>(), e.at("kl").get<double>(),
-                           e.at("valid_reconstruction").get<double>(), e.at("samples_per_second").get<double>(), e.at("seconds").get<double>()});
-    }
+    m.history = HistoryFromJson(meta.at("history"));
     LogInfo("prior: resuming " + out_dir.string() + " after epoch " + std::to_string(m.epoch));
+  }
+}
+
+std::vector<EpochStats> ReadPriorHistory(const std::filesystem::path& dir) {
+  const auto file = dir / "prior.json";
+  if (!std::filesystem::exists(file)) return {};
+  try {
+    nlohmann::json meta;
+    std::ifstream(file) >> meta;
+    return HistoryFromJson(meta.at("history"));
+  } catch (const nlohmann::json::exception& e) {
+    throw PriorError("checkpoint " + file.string() + " does not parse: " + e.what());
   }
 }
 

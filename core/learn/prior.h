@@ -71,6 +71,9 @@ struct EpochStats {
   double seconds = 0.0;
 };
 
+// The epochs a checkpoint folder's prior.json records (empty when it has none). Throws PriorError naming a file that does not parse.
+std::vector<EpochStats> ReadPriorHistory(const std::filesystem::path& dir);
+
 class PriorPolicy;
 
 // A training job. The same code runs in the foreground (train-prior) and in

@@ -109,7 +109,13 @@ NesTrainer::NesTrainer(int dim, const NesConfig& config, const std::filesystem::
   v_mu_ = FromVec(j.at("adam").at("v_mu"));
   m_lv_ = FromVec(j.at("adam").at("m_log_var"));
   v_lv_ = FromVec(j.at("adam").at("v_log_var"));
-  for (const auto& e : j.at("history")) history_.push_back(StatsFromJson(e));
+  history_ = History(j);
+}
+
+std::vector<NesEpochStats> NesTrainer::History(const nlohmann::json& j) {
+  std::vector<NesEpochStats> h;
+  for (const auto& e : j.at("history")) h.push_back(StatsFromJson(e));
+  return h;
 }
 
 nlohmann::json NesTrainer::Read(const std::filesystem::path& out_dir) {
@@ -206,7 +212,7 @@ bool NesTrainer::RunEpoch(const CostFunction& cost, const std::atomic<bool>* can
   history_.push_back(s);
   if (best_ < 0 || s.bound_estimate() > history_[static_cast<std::size_t>(best_ - 1)].bound_estimate()) best_ = s.epoch;
   ++epoch_;
-  Save();
+  if (saving_) Save();
   return true;
 }
 

@@ -79,8 +79,13 @@ class NesTrainer {
   // step, the checkpoint. False (nothing changed or written) if cancelled.
   bool RunEpoch(const CostFunction& cost, const std::atomic<bool>* cancel = nullptr);
 
+  // Off on every MPI rank but the first: the same arithmetic, one writer of the folder.
+  void set_saving(bool on) { saving_ = on; }
+
   // The posterior a file written by a trainer holds: its best epoch's (mu, log sigma^2).
   static nlohmann::json Read(const std::filesystem::path& out_dir);
+  // The epochs a posterior.json records.
+  static std::vector<NesEpochStats> History(const nlohmann::json& posterior_file);
 
  private:
   void Save() const;
@@ -92,6 +97,7 @@ class NesTrainer {
   // Adam's moments for (mu, log sigma^2) and its step count.
   Eigen::VectorXd m_mu_, v_mu_, m_lv_, v_lv_;
   std::vector<NesEpochStats> history_;
+  bool saving_ = true;
 };
 
 }  // namespace pac

@@ -1,0 +1,49 @@
+#pragma once
+// A trained posterior read back from its train-posterior folder, and the
+// Samples view's episodes: K policies of the prior and K of the posterior
+// rolled out in one environment (the studio draws them live, the reports
+// save them as figures).
+#include <Eigen/Core>
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/tasks/task.h"
+
+namespace pac {
+
+struct TrainedPosterior {
+  nlohmann::json file;             // posterior.json
+  Eigen::VectorXd mu, log_var;     // its best epoch's
+  double kl = 0.0;                 // KL(N(mu, sigma^2) || N(0, I))
+  long long n_envs = 0;            // N
+  std::string task, prior;         // the prior's folder it was fine-tuned from
+};
+
+// Throws NesError naming the folder: no posterior.json, no finished epoch,
+// a posterior of another task than `task` (when not empty), or a prior
+// whose weights changed since fine-tuning.
+TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const std::string& task = "");
+
+// One sampled policy's episode.
+struct SampleDraw {
+  bool posterior = false;                // else the prior
+  bool success = false;
+  std::vector<Eigen::Vector3d> path;     // push, nav: the end effector's (base's) path
+  std::optional<Eigen::VectorXd> grasp;  // grasp: the decoded grasp (x, y, z, yaw)
+};
+
+struct SampleSet {
+  std::vector<SampleDraw> draws;         // K prior ones, then K posterior ones
+  int k = 0, prior_successes = 0, posterior_successes = 0;
+};
+
+// K prior policies z_k = eps_k and K posterior ones mu + sigma eps_k (the
+// same eps_k) in environment `spec`, on `threads` workers. Empty when cancelled.
+SampleSet RollOutSamples(const TrainedPosterior& posterior, const EnvSpec& spec, int k, int threads, const TaskOptions& options,
+                         const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace pac

@@ -1,0 +1,100 @@
+#include "ui/curves.h"
+
+#include <limits>
+
+namespace pac {
+namespace {
+
+// A constant level across the epochs shown.
+PlotSeries Level(const std::string& label, double value, int epochs, ImU32 colour) {
+  PlotSeries s;
+  s.label = label;
+  s.x = {1.0, static_cast<double>(std::max(1, epochs))};
+  s.y = {value, value};
+  s.colour = colour;
+  s.dashed = true;
+  return s;
+}
+
+}  // namespace
+
+PlotSpec PriorLossPlot(const std::vector<EpochStats>& h, const std::string& task) {
+  PlotSpec p;
+  p.title = task.empty() ? "cVAE reconstruction" : task + " cVAE reconstruction";
+  p.x_label = "epoch";
+  p.y_label = task == "nav" ? "cross-entropy (nats per step)" : "L_rec per sample (action units)";
+  p.integer_x = true;
+  p.y_min = 0.0;
+  PlotSeries train{"training", {}, {}, plot_colour::kBlue}, valid{"validation", {}, {}, plot_colour::kOrange};
+  for (const auto& e : h) {
+    train.x.push_back(e.epoch);
+    train.y.push_back(e.reconstruction);
+    valid.x.push_back(e.epoch);
+    valid.y.push_back(e.valid_reconstruction);
+  }
+  train.markers = valid.markers = h.size() < 30;
+  p.series = {train, valid};
+  return p;
+}
+
+PlotSpec PriorKlPlot(const std::vector<EpochStats>& h) {
+  PlotSpec p;
+  p.title = "cVAE KL term";
+  p.x_label = "epoch";
+  p.y_label = "KL to N(0, I) (nats per sample)";
+  p.integer_x = true;
+  p.y_min = 0.0;
+  PlotSeries kl{"KL", {}, {}, plot_colour::kPurple};
+  for (const auto& e : h) {
+    kl.x.push_back(e.epoch);
+    kl.y.push_back(e.kl);
+  }
+  kl.markers = h.size() < 30;
+  p.series = {kl};
+  return p;
+}
+
+PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& h, std::optional<double> guaranteed, std::optional<double> prior_test,
+                              std::optional<double> posterior_test) {
+  PlotSpec p;
+  p.title = "PAC-Bayes fine-tuning";
+  p.x_label = "NES epoch";
+  p.y_label = "success rate";
+  p.integer_x = true;
+  p.y_min = 0.0;
+  p.y_max = 1.02;  // a curve at 1 stays visible
+  PlotSeries train{"training 1 - C_hat", {}, {}, plot_colour::kBlue};
+  PlotSeries bound{"estimate 1 - (C_hat + sqrt R)", {}, {}, plot_colour::kOrange};
+  for (const auto& e : h) {
+    train.x.push_back(e.epoch);
+    train.y.push_back(1.0 - e.empirical_cost);
+    bound.x.push_back(e.epoch);
+    bound.y.push_back(e.bound_estimate());
+  }
+  train.markers = bound.markers = h.size() < 30;
+  p.series = {train, bound};
+  const int epochs = h.empty() ? 1 : h.back().epoch;
+  if (guaranteed) p.series.push_back(Level("guarantee 1 - C_bound", *guaranteed, epochs, plot_colour::kGreen));
+  if (posterior_test) p.series.push_back(Level("posterior, test envs", *posterior_test, epochs, plot_colour::kPurple));
+  if (prior_test) p.series.push_back(Level("prior, test envs", *prior_test, epochs, plot_colour::kRed));
+  return p;
+}
+
+PlotSpec PosteriorKlPlot(const std::vector<NesEpochStats>& h) {
+  PlotSpec p;
+  p.title = "posterior's distance from the prior";
+  p.x_label = "NES epoch";
+  p.y_label = "KL(P || P0) (nats)";
+  p.integer_x = true;
+  p.y_min = 0.0;
+  PlotSeries kl{"KL", {}, {}, plot_colour::kPurple};
+  for (const auto& e : h) {
+    kl.x.push_back(e.epoch);
+    kl.y.push_back(e.kl);
+  }
+  kl.markers = h.size() < 30;
+  p.series = {kl};
+  return p;
+}
+
+}  // namespace pac

@@ -1,0 +1,24 @@
+#pragma once
+// The training curves as plots: what the studio's Prior and Posterior
+// sections draw live, and what the reports save as PNG figures.
+#include <optional>
+#include <vector>
+
+#include "core/learn/prior.h"
+#include "core/pacbayes/nes.h"
+#include "ui/plot.h"
+
+namespace pac {
+
+// The cVAE's reconstruction loss (training and validation) over epochs.
+PlotSpec PriorLossPlot(const std::vector<EpochStats>& history, const std::string& task);
+// The cVAE's KL term over epochs.
+PlotSpec PriorKlPlot(const std::vector<EpochStats>& history);
+// Over NES epochs: the training success 1 - C_hat, the bound estimate
+// 1 - (C_hat + sqrt(R)) and, once computed, the final guaranteed success 1 - C_bound.
+PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& history, std::optional<double> guaranteed_success,
+                              std::optional<double> prior_test_success = {}, std::optional<double> posterior_test_success = {});
+// KL(P || P0) over NES epochs.
+PlotSpec PosteriorKlPlot(const std::vector<NesEpochStats>& history);
+
+}  // namespace pac

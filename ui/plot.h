@@ -1,0 +1,54 @@
+#pragma once
+// Line plots with axes, ticks, axis labels with units, and a legend, drawn
+// with Dear ImGui's draw list. The studio's panels draw them live
+// (PlotWidget); the reports render the very same plots offscreen into PNG
+// files (ui/figures.h).
+#include <imgui.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pac {
+
+struct PlotSeries {
+  std::string label;          // in the legend
+  std::vector<double> x, y;   // equal sizes; a non-finite y is a gap
+  ImU32 colour = IM_COL32(90, 160, 240, 255);
+  float thickness = 2.0f;
+  bool dashed = false;        // a reference level (a final bound)
+  bool markers = false;       // a dot at every point
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string x_label, y_label;          // with their units: "NES epoch", "success rate (fraction)"
+  std::vector<PlotSeries> series;
+  std::optional<double> y_min, y_max;    // default: the data's range, padded
+  std::optional<double> x_min, x_max;
+  bool integer_x = false;                // ticks only at whole numbers (epochs)
+};
+
+enum class PlotTheme { kDark, kLight };  // the studio's panels; the reports' white figures
+
+// At most about `target` round tick values (1, 2 or 5 times a power of ten) in [lo, hi].
+std::vector<double> NiceTicks(double lo, double hi, int target);
+
+// Draws the plot into the rectangle [min, max] of `draw` (frame, grid, ticks,
+// labels, the series clipped to the axes, the legend in the top-right corner).
+void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& spec, PlotTheme theme = PlotTheme::kDark);
+
+// The current window's full width by `height` pixels; hovering shows each
+// series' value at the nearest x.
+void PlotWidget(const char* id, const PlotSpec& spec, float height);
+
+// The plot colours the studio and the reports share.
+namespace plot_colour {
+inline constexpr ImU32 kBlue = IM_COL32(66, 135, 245, 255);
+inline constexpr ImU32 kOrange = IM_COL32(245, 145, 40, 255);
+inline constexpr ImU32 kGreen = IM_COL32(40, 175, 80, 255);
+inline constexpr ImU32 kPurple = IM_COL32(160, 90, 220, 255);
+inline constexpr ImU32 kRed = IM_COL32(225, 60, 50, 255);
+}  // namespace plot_colour
+
+}  // namespace pac
