@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,22 @@ std::vector<EGLDeviceEXT> QueryDevices(const char* client_ext) {
   return devices;
 }
 
+// The first EGL device of an NVIDIA GPU, if any.
+std::optional<std::size_t> NvidiaDevice(const std::vector<EGLDeviceEXT>& devices) {
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const char* ext = eglQueryDeviceStringEXT(devices[i], EGL_EXTENSIONS);
+    if (ext != nullptr && HasExtension(ext, "EGL_NV_device_cuda")) return i;
+  }
+  return std::nullopt;
+}
+
+// Whether EGL initialises on the device (checked before preferring it to Mesa's surfaceless platform).
+bool InitialisesOn(EGLDeviceEXT device) {
+  const EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, device, nullptr);
+  EGLint major = 0, minor = 0;
+  return d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor) == EGL_TRUE;
+}
+
 SharedDisplay OpenDisplay() {
   SharedDisplay out;
   const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
@@ -96,6 +113,9 @@ SharedDisplay OpenDisplay() {
       throw UsageError(std::string("PACSTUDIO_EGL_DEVICE must be a device index (0, 1, ...), not '") + device_env + "'");
     }
     open_device(static_cast<std::size_t>(index));
+  } else if (const auto gpu = NvidiaDevice(devices); gpu && InitialisesOn(devices[*gpu])) {
+    // An NVIDIA GPU's EGL device (its driver advertises EGL_NV_device_cuda): rendering on the GPU.
+    open_device(*gpu);
   } else if (HasExtension(client_ext, "EGL_MESA_platform_surfaceless")) {
     out.display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     out.platform = "surfaceless";

@@ -18,6 +18,7 @@ GraphicsMode DefaultGraphicsMode();
 
 // An OpenGL 3.3 core context with no window, made current on the creating
 // thread. Platform: the EGL device PACSTUDIO_EGL_DEVICE (an index) names if set,
+// else an NVIDIA GPU's EGL device (EGL_NV_device_cuda) if one initialises,
 // else Mesa's surfaceless platform, else the first EGL device. Any thread may
 // create its own. Throws GraphicsError with a remedy if no context can be made.
 class EglContext {
