@@ -33,6 +33,10 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 find_package(assimp 5 REQUIRED)
+# OpenMPI, for the rollouts across machines (train-posterior --mpi, bound --mpi); only the app links it.
+# Its C API, from C++ (the deprecated C++ bindings skipped).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS CXX)
 if(PACSTUDIO_BUILD_UI)
   find_package(glfw3 3.3 REQUIRED)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)

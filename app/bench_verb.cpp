@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "app/verbs.h"
@@ -277,6 +278,92 @@ nlohmann::json BenchNesEpoch(const std::string& checkpoint, long long n_envs) {
           {"rollouts_per_second", 2.0 * static_cast<double>(n_envs) / wall}};
 }
 
+// The learned policy's rollouts through a RolloutPool (NES's and the bound's
+// work): rollouts per second with 1 worker and with one per core, and the
+// core-seconds of one.
+nlohmann::json BenchPolicyRollouts(const std::filesystem::path& prior, int rollouts) {
+  nlohmann::json out;
+  std::vector<CostQuery> q;
+  for (int i = 0; i < rollouts; ++i) q.push_back({i, EpisodeLatent(kTrainStream, i, 0)});
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (const int threads : {1, cores}) {
+    RolloutPool pool(prior, kTrainStream, threads);
+    for (auto& query : q) query.z = EpisodeLatent(kTrainStream, query.env, pool.latent_dim());
+    const double c0 = CpuSeconds();
+    const auto w0 = Clock::now();
+    pool.Run(q);
+    const double wall = std::chrono::duration<double>(Clock::now() - w0).count(), cpu = CpuSeconds() - c0;
+    out["task"] = pool.task();
+    out["rollouts_per_second_threads_" + std::to_string(threads)] = rollouts / wall;
+    if (threads == 1) out["core_seconds_per_rollout"] = cpu / rollouts;
+  }
+  out["rollouts"] = rollouts;
+  return out;
+}
+
+// A prior to measure with: the pipeline folder's, or a small one trained here
+// (2 epochs on 4 expert demos; the same networks, so the same cost per step).
+std::filesystem::path SuitePrior(const std::string& task_name, const std::string& pipeline, nlohmann::json& source) {
+  if (!pipeline.empty()) {
+    const auto dir = std::filesystem::path(pipeline) / task_name / "prior";
+    if (!std::filesystem::exists(dir / "prior.json")) throw UsageError("bench --pipeline " + pipeline + ": no " + task_name + " prior at " + dir.string());
+    source[task_name] = dir.string();
+    return dir;
+  }
+  const auto dir = ScratchPath("suite-" + task_name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto task = MakeTask(task_name);
+  {
+    EglContext context;
+    Renderer renderer;
+    CollectExpertDemos(*task, 4, dir / "demos.hdf5", renderer);
+  }
+  PriorTrainingConfig config;
+  config.epochs = 2;
+  PriorTrainer trainer(dir / "demos.hdf5", dir / "prior", config);
+  while (!trainer.done()) trainer.RunEpoch();
+  source[task_name] = "scratch: 2 epochs on 4 expert demos";
+  return dir / "prior";
+}
+
+double PeakMemoryMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+// The whole suite: what the issue lists, for the three tasks.
+nlohmann::json BenchSuite(const BenchVerbOptions& o) {
+  nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
+                   {"seconds_per_figure", o.seconds}};
+  const auto step = [](const std::string& what) { std::fprintf(stderr, "bench: %s\n", what.c_str()); };
+  step("render");
+  j["render"] = BenchRender(o.seconds);
+  step("physics");
+  j["physics"] = BenchPhysics(o.seconds);
+  const std::vector<std::string> tasks{"grasp", "push-easy", "nav"};
+  nlohmann::json source;
+  for (const auto& t : tasks) {
+    step("expert rollouts, " + t);
+    j["expert_rollout"][t] = BenchRollout(t, o.rollouts);
+    const auto prior = SuitePrior(t, o.pipeline, source);
+    step("policy rollouts, " + t);
+    j["policy_rollouts"][t] = BenchPolicyRollouts(prior, o.rollouts);
+    step("decoder, " + t);
+    j["decoder"][t] = BenchPrior(prior.string(), o.seconds);
+    if (t == "push-easy") {
+      for (const long long n : o.nes_envs) {
+        step("NES epoch, push-easy, N = " + std::to_string(n));
+        j["nes_epoch_push_easy"].push_back(BenchNesEpoch(prior.string(), n));
+      }
+    }
+  }
+  j["priors"] = source;
+  j["peak_memory_mb"] = PeakMemoryMb();
+  return j;
+}
+
 }  // namespace
 
 int RunBenchVerb(const BenchVerbOptions& o) {
@@ -302,13 +389,17 @@ int RunBenchVerb(const BenchVerbOptions& o) {
     std::printf("%s\n", nlohmann::json{{"collect", BenchCollect(o.task, o.rollouts)}}.dump(2).c_str());
     return 0;
   }
-  if (o.which != "all" && o.which != "render" && o.which != "physics") {
-    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, prior, train-prior, nes, or none for all)");
+  if (o.which == "all") {
+    std::printf("%s\n", BenchSuite(o).dump(2).c_str());
+    return 0;
+  }
+  if (o.which != "render" && o.which != "physics") {
+    throw UsageError("unknown benchmark '" + o.which + "' (render, physics, rollout, collect, prior, train-prior, nes, or none for the whole suite)");
   }
   nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
                    {"seconds_per_figure", o.seconds}};
-  if (o.which == "all" || o.which == "render") j["render"] = BenchRender(o.seconds);
-  if (o.which == "all" || o.which == "physics") j["physics"] = BenchPhysics(o.seconds);
+  if (o.which == "render") j["render"] = BenchRender(o.seconds);
+  if (o.which == "physics") j["physics"] = BenchPhysics(o.seconds);
   std::printf("%s\n", j.dump(2).c_str());
   return 0;
 }

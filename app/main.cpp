@@ -17,7 +17,7 @@ constexpr const char* kUsage =
     "verbs:\n"
     "  gui                     the desktop studio (the default without a verb)\n"
     "  render --out DIR        render a scene's camera to rgb.png, depth.tiff, depth_mm.png, mask.png, camera.json\n"
-    "  bench [render|physics|rollout|collect|prior|train-prior|nes]  benchmarks, printed as JSON\n"
+    "  bench [render|physics|rollout|collect|prior|train-prior|nes]  benchmarks as JSON (none: the whole suite)\n"
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
     "  rollout --task T        run the scripted expert (or --policy prior) on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
     "  export-object --env I   write grasp environment I's mug as OBJ (drawn and collision) and JSON\n"
@@ -29,6 +29,7 @@ constexpr const char* kUsage =
     "  train-posterior --checkpoint PRIOR --n-envs N --out DIR   PAC-Bayes fine-tuning by NES\n"
     "  bound --kl K --emp-cost C --n-envs N --samples L   the PAC-Bayes guarantee (or --posterior DIR --samples M)\n"
     "  eval --posterior DIR --envs A:B   prior and posterior success on test environments, the results table\n"
+    "  pipeline --task T|all --preset smoke|paper --out DIR   all of it headless, resumable, with a report (index.html)\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -96,11 +97,13 @@ int main(int argc, char** argv) {
 
   pac::BenchVerbOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "benchmarks, printed as JSON");
-  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect, prior, train-prior, nes (default: render and physics)");
+  bench_cmd->add_option("which", bench.which, "render, physics, rollout, collect, prior, train-prior, nes (default: the whole suite)");
   bench_cmd->add_option("--task", bench.task, "rollout, collect, train-prior: the task")->capture_default_str();
   bench_cmd->add_option("--rollouts", bench.rollouts, "rollout, collect: how many episodes; train-prior: expert demos to train on; nes: N, the training environments")->check(CLI::Range(1, 100000))->capture_default_str();
   bench_cmd->add_option("--checkpoint", bench.checkpoint, "prior, nes: the train-prior folder");
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
+  bench_cmd->add_option("--pipeline", bench.pipeline, "the suite: measure the priors of this pipeline folder (DIR/TASK/prior) instead of small ones trained here");
+  bench_cmd->add_option("--nes-envs", bench.nes_envs, "the suite: N of each timed NES epoch (push-easy)")->delimiter(',')->check(CLI::Range(1LL, 100000LL));
 
   pac::InspectVerbOptions inspect;
   auto* inspect_cmd = app.add_subcommand("inspect", "a URDF robot's links, joints, mass and a hold-still check");
@@ -176,6 +179,7 @@ int main(int argc, char** argv) {
   train_posterior_cmd->add_flag("--fitness-shaping", train_posterior.config.fitness_shaping, "rank-based utilities instead of centred costs");
   train_posterior_cmd->add_option("--threads", train_posterior.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   train_posterior_cmd->add_flag("--json", train_posterior.json, "print the best epoch as JSON");
+  train_posterior_cmd->add_flag("--mpi", train_posterior.mpi, "under mpirun: split each epoch's rollouts over the ranks (rank 0 writes --out, on a filesystem every rank sees)");
 
   pac::BoundVerbOptions bound;
   auto* bound_cmd = app.add_subcommand("bound", "the PAC-Bayes bounds from KL, empirical cost, N, samples and the deltas");
@@ -187,6 +191,7 @@ int main(int argc, char** argv) {
   bound_cmd->add_option("--estimator", bound.estimator, "--posterior: independent (a fresh z per rollout) or paper (L policies in all N environments)")->capture_default_str();
   bound_cmd->add_option("--seed", bound.seed, "--posterior: the estimate's latents")->capture_default_str();
   bound_cmd->add_option("--threads", bound.threads, "--posterior: rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
+  bound_cmd->add_flag("--mpi", bound.mpi, "--posterior under mpirun: split the rollouts over the ranks");
   for (auto* opt : {kl_opt, cost_opt, n_opt}) {
     opt->excludes(posterior_opt);
   }
@@ -201,6 +206,14 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--envs", eval.envs, "test environments A:B of stream 2")->capture_default_str();
   eval_cmd->add_option("--threads", eval.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   eval_cmd->add_flag("--json", eval.json, "JSON");
+
+  pac::PipelineVerbOptions pipeline;
+  auto* pipeline_cmd = app.add_subcommand("pipeline", "the whole method headless: demos, prior, posterior, bound, evaluation, report (resumes --out)");
+  pipeline_cmd->add_option("--task", pipeline.task, "grasp, push-easy, push-hard, nav, or all (grasp, push-easy, nav)")->capture_default_str();
+  pipeline_cmd->add_option("--preset", pipeline.preset, "smoke (a few minutes) or paper (the paper's sizes: hours)")->capture_default_str()
+      ->check(CLI::IsMember({"smoke", "paper"}));
+  pipeline_cmd->add_option("--out", pipeline.out, "the run's folder (created; an existing one is resumed)")->required();
+  pipeline_cmd->add_option("--threads", pipeline.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
 
   pac::SamplePriorVerbOptions sample_prior;
   auto* sample_prior_cmd = app.add_subcommand("sample-prior", "decode K latents from N(0, I) for one environment (grasp: the rim angles and their spread)");
@@ -268,6 +281,7 @@ int main(int argc, char** argv) {
       throw pac::UsageError("bound needs --kl, --emp-cost and --n-envs, or --posterior DIR");
     }
     if (*eval_cmd) return pac::RunEvalVerb(eval);
+    if (*pipeline_cmd) return pac::RunPipelineVerb(pipeline);
     if (*train_posterior_cmd) return pac::RunTrainPosteriorVerb(train_posterior);
     if (*export_cmd) return pac::RunExportVerb(export_object);
     if (*collect_cmd) return pac::RunCollectVerb(collect);

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <fstream>
 
+#include "app/mpi_job.h"
 #include "app/verbs.h"
+#include "core/learn/posterior.h"
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
 #include "core/pacbayes/bounds.h"
@@ -23,37 +25,12 @@ namespace {
 std::atomic<bool> g_cancel{false};
 void OnInterrupt(int) { g_cancel = true; }
 
-// A trained posterior: its file, its best epoch's (mu, log sigma^2), and a pool for its prior.
-struct Posterior {
-  nlohmann::json file;
-  Eigen::VectorXd mu, log_var;
-  double kl = 0.0;
-  long long n_envs = 0;
-  std::string task, prior;
-};
-
-Posterior LoadPosterior(const std::string& dir, const std::string& task) {
-  Posterior p;
+TrainedPosterior LoadPosterior(const std::string& dir, const std::string& task) {
   try {
-    p.file = NesTrainer::Read(dir);
+    return LoadTrainedPosterior(dir, task);
   } catch (const NesError& e) {
     throw UsageError(e.what());
   }
-  const auto& best = p.file.at("best");
-  if (best.is_null()) throw UsageError("posterior " + dir + "/posterior.json has no finished epoch yet");
-  const auto mu = best.at("mu").get<std::vector<double>>(), lv = best.at("log_var").get<std::vector<double>>();
-  p.mu = Eigen::Map<const Eigen::VectorXd>(mu.data(), static_cast<Eigen::Index>(mu.size()));
-  p.log_var = Eigen::Map<const Eigen::VectorXd>(lv.data(), static_cast<Eigen::Index>(lv.size()));
-  p.kl = GaussianKlToStandard(p.mu, p.log_var);
-  p.n_envs = p.file.at("config").at("n_envs").get<long long>();
-  const auto& meta = p.file.at("metadata");
-  p.task = meta.at("task").get<std::string>();
-  p.prior = meta.at("prior").get<std::string>();
-  if (!task.empty() && task != p.task) throw UsageError("posterior " + dir + " is a " + p.task + " posterior, not " + task);
-  if (HashFile(std::filesystem::path(p.prior) / "prior.pt") != meta.at("prior_hash").get<std::uint64_t>()) {
-    throw UsageError("posterior " + dir + ": its prior " + p.prior + " has changed since fine-tuning (prior.pt's hash differs)");
-  }
-  return p;
 }
 
 std::unique_ptr<RolloutPool> MakePool(const std::string& prior, std::uint64_t stream, int threads) {
@@ -67,6 +44,8 @@ std::unique_ptr<RolloutPool> MakePool(const std::string& prior, std::uint64_t st
 }  // namespace
 
 int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
+  const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
+  const bool root = !mpi || mpi->root();
   std::unique_ptr<RolloutPool> pool;
   try {
     pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads);
@@ -80,30 +59,38 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   } catch (const NesError& e) {
     throw UsageError(e.what());
   }
-  std::fprintf(stderr, "train-posterior %s: N = %lld training environments (stream %llu), epochs %d to %d, %d rollout threads -> %s\n",
-               pool->task().c_str(), o.config.n_envs, static_cast<unsigned long long>(kTrainStream), trainer->epoch() + 1,
-               trainer->epochs(), pool->threads(), o.out.c_str());
+  trainer->set_saving(root);
+  if (root) {
+    std::fprintf(stderr, "train-posterior %s: N = %lld training environments (stream %llu), epochs %d to %d, %d rollout threads%s -> %s\n",
+                 pool->task().c_str(), o.config.n_envs, static_cast<unsigned long long>(kTrainStream), trainer->epoch() + 1,
+                 trainer->epochs(), pool->threads(), mpi ? (" on each of " + std::to_string(mpi->size()) + " MPI ranks").c_str() : "",
+                 o.out.c_str());
+  }
   g_cancel = false;
+  std::atomic<bool> any_cancel{false};  // with MPI: set on every rank once any rank was interrupted
   const auto previous = std::signal(SIGINT, OnInterrupt);
+  const auto progress = [&](std::size_t done, std::size_t total) {
+    if (root) std::fprintf(stderr, "\r  epoch %d: %zu / %zu rollouts%s", trainer->epoch() + 1, done, total, mpi ? " (rank 0's share)" : "");
+  };
   const auto cost = [&](const std::vector<CostQuery>& q, const std::atomic<bool>* cancel) {
-    return pool->Costs(q, cancel, [&](std::size_t done, std::size_t total) {
-      std::fprintf(stderr, "\r  epoch %d: %zu / %zu rollouts", trainer->epoch() + 1, done, total);
-    });
+    if (!mpi) return pool->Costs(q, cancel, progress);
+    return mpi->Costs(q, [&](const std::vector<CostQuery>& mine) { return pool->Costs(mine, &g_cancel, progress); }, g_cancel, any_cancel);
   };
   while (!trainer->done()) {
-    if (!trainer->RunEpoch(cost, &g_cancel)) {
-      std::fprintf(stderr, "\ncancelled in epoch %d: run the same command again to resume after epoch %d\n", trainer->epoch() + 1,
+    if (!trainer->RunEpoch(cost, mpi ? &any_cancel : &g_cancel)) {
+      if (root) std::fprintf(stderr, "\ncancelled in epoch %d: run the same command again to resume after epoch %d\n", trainer->epoch() + 1,
                    trainer->epoch());
       std::signal(SIGINT, previous);
       return 130;
     }
     const NesEpochStats& e = trainer->history().back();
-    std::fprintf(stderr, "\repoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s\n", e.epoch,
+    if (root) std::fprintf(stderr, "\repoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s\n", e.epoch,
                  trainer->epochs(), 1.0 - e.empirical_cost, e.kl, e.R, e.maurer, e.bound_estimate(),
                  trainer->best_epoch() == e.epoch ? "  (best)" : "", e.seconds);
   }
   std::signal(SIGINT, previous);
   const NesEpochStats& best = trainer->history()[static_cast<std::size_t>(trainer->best_epoch() - 1)];
+  if (!root) return 0;
   if (o.json) {
     std::printf("%s\n", nlohmann::json{{"task", pool->task()}, {"out", o.out}, {"epochs", trainer->epoch()},
                                        {"best_epoch", trainer->best_epoch()}, {"empirical_success", 1.0 - best.empirical_cost},
@@ -121,7 +108,9 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
 // DIR/bound-ESTIMATOR-M.json as they finish (a stopped job resumes after the
 // last chunk), then the sample convergence and final bounds.
 int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
-  const Posterior p = LoadPosterior(o.posterior, "");
+  const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
+  const bool root = !mpi || mpi->root();
+  const TrainedPosterior p = LoadPosterior(o.posterior, "");
   Estimator estimator;
   try {
     estimator = ParseEstimator(o.estimator);
@@ -140,13 +129,14 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
     std::ifstream(file) >> saved;
     if (saved.value("posterior_best_epoch", -1) == state["posterior_best_epoch"] && saved.value("seed", ~0ull) == o.seed) {
       state = saved;
-      std::fprintf(stderr, "bound: resuming %s after %lld of %lld rollouts\n", file.c_str(), state["rollouts_done"].get<long long>(),
+      if (root) std::fprintf(stderr, "bound: resuming %s after %lld of %lld rollouts\n", file.c_str(), state["rollouts_done"].get<long long>(),
                    plan.rollouts());
     }
   }
   auto pool = MakePool(p.prior, kTrainStream, o.threads);
   const long long chunk = std::max<long long>(64, 16LL * pool->threads());
   g_cancel = false;
+  std::atomic<bool> any_cancel{false};
   const auto previous = std::signal(SIGINT, OnInterrupt);
   const auto t0 = std::chrono::steady_clock::now();
   const long long start = state["rollouts_done"].get<long long>();
@@ -154,14 +144,17 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
     const long long first = state["rollouts_done"].get<long long>(), last = std::min(plan.rollouts(), first + chunk);
     std::vector<CostQuery> queries;
     for (long long k = first; k < last; ++k) queries.push_back(plan.Query(k, p.mu, p.log_var));
-    const auto costs = pool->Costs(queries, &g_cancel, [&](std::size_t done, std::size_t) {
+    const auto progress = [&](std::size_t done, std::size_t) {
+      if (!root) return;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = static_cast<double>(first - start + static_cast<long long>(done)) / std::max(1e-9, elapsed);
       std::fprintf(stderr, "\r  %lld / %lld rollouts (%s estimator), %.1f per second, %.0f s left   ", first + static_cast<long long>(done),
                    plan.rollouts(), EstimatorName(estimator), rate, static_cast<double>(plan.rollouts() - first - static_cast<long long>(done)) / std::max(1e-9, rate));
-    });
-    if (g_cancel) {
-      std::fprintf(stderr, "\ncancelled: %lld rollouts are saved in %s; run the same command to resume\n", first, file.c_str());
+    };
+    const auto costs = mpi ? mpi->Costs(queries, [&](const std::vector<CostQuery>& mine) { return pool->Costs(mine, &g_cancel, progress); }, g_cancel, any_cancel)
+                           : pool->Costs(queries, &g_cancel, progress);
+    if (mpi ? any_cancel.load() : g_cancel.load()) {
+      if (root) std::fprintf(stderr, "\ncancelled: %lld rollouts are saved in %s; run the same command to resume\n", first, file.c_str());
       std::signal(SIGINT, previous);
       return 130;
     }
@@ -169,7 +162,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
     for (const double c : costs) sum += c;
     state["cost_sum"] = state["cost_sum"].get<double>() + sum;
     state["rollouts_done"] = last;
-    WriteJsonAtomically(file, state);
+    if (root) WriteJsonAtomically(file, state);
   }
   std::signal(SIGINT, previous);
   const double c_hat = state["cost_sum"].get<double>() / static_cast<double>(plan.rollouts());
@@ -183,6 +176,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
                      {"delta", o.delta},     {"delta_prime", o.delta_prime}, {"R", r.R},
                      {"maurer", r.maurer},   {"c_bar", r.c_bar},            {"c_bound", r.c_bound},
                      {"guaranteed_success", r.guaranteed_success()}};
+  if (!root) return 0;
   WriteJsonAtomically(file, state);
   if (o.json) {
     std::printf("%s\n", state.dump(2).c_str());
@@ -201,7 +195,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
 // eps, the posterior's mu + sigma eps); writes DIR/results.json and the
 // paper's table as DIR/results.md, with the bound if one was computed.
 int RunEvalVerb(const EvalVerbOptions& o) {
-  const Posterior p = LoadPosterior(o.posterior, o.task);
+  const TrainedPosterior p = LoadPosterior(o.posterior, o.task);
   const EnvRange range = ParseEnvRange(o.envs);
   auto pool = MakePool(p.prior, kTestStream, o.threads);
   std::vector<CostQuery> prior_q, post_q;

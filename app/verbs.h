@@ -28,11 +28,13 @@ struct RenderVerbOptions {
 int RunRenderVerb(const RenderVerbOptions& options);
 
 struct BenchVerbOptions {
-  std::string which = "all";  // all | render | physics | rollout
+  std::string which = "all";  // all (the suite) | render | physics | rollout | collect | prior | train-prior | nes
   double seconds = 2.0;       // measuring time per figure
   std::string task = "grasp"; // rollout: the task
   int rollouts = 30;          // rollout: how many
   std::string checkpoint;     // prior: a train-prior folder
+  std::string pipeline;       // the suite: take the priors from this pipeline folder (DIR/TASK/prior)
+  std::vector<long long> nes_envs{100, 500, 1000};  // the suite: N of the NES epochs timed
 };
 int RunBenchVerb(const BenchVerbOptions& options);
 
@@ -143,8 +145,9 @@ struct TrainPosteriorVerbOptions {
   std::string checkpoint;  // the prior (train-prior's folder)
   std::string out;
   NesConfig config;        // --n-envs, --epochs, --seed, --lr-mu, --lr-logvar, --delta, --fitness-shaping
-  int threads = 0;         // rollout workers (0: one per core)
+  int threads = 0;         // rollout workers (0: one per core), per MPI rank
   bool json = false;
+  bool mpi = false;        // split each epoch's rollouts over the ranks of an mpirun job
 };
 int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& options);
 
@@ -162,6 +165,7 @@ struct BoundVerbOptions {
   std::string estimator = "independent";
   std::uint64_t seed = 0;
   int threads = 0;
+  bool mpi = false;  // --posterior: split each chunk's rollouts over the ranks of an mpirun job
 };
 int RunBoundVerb(const BoundVerbOptions& options);
 int RunPosteriorBoundVerb(const BoundVerbOptions& options);
@@ -173,5 +177,15 @@ struct EvalVerbOptions {
   bool json = false;
 };
 int RunEvalVerb(const EvalVerbOptions& options);
+
+struct PipelineVerbOptions {
+  std::string task = "grasp";     // a task, or all (grasp, push-easy, nav)
+  std::string preset = "smoke";   // smoke (minutes) | paper (the paper's sizes; hours)
+  std::string out;
+  int threads = 0;                // rollout workers (0: one per core)
+};
+// Demos, prior, posterior, bound, evaluation per task, each stage resumed or
+// skipped when done; then OUT/results.json, results.md, figures/, index.html.
+int RunPipelineVerb(const PipelineVerbOptions& options);
 
 }  // namespace pac

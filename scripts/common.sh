@@ -12,6 +12,7 @@ PACKAGES=(
   libopencv-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev libimgui-dev libstb-dev libfreetype-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libhdf5-dev python3-h5py libspnav-dev libx11-dev libtorch-dev
+  libopenmpi-dev openmpi-bin fonts-dejavu-core
   xvfb xauth
 )
 

@@ -11,13 +11,17 @@ void WriteFileAtomically(const std::filesystem::path& file, const std::function<
   std::filesystem::rename(tmp, file);
 }
 
-void WriteJsonAtomically(const std::filesystem::path& file, const nlohmann::json& j, int indent) {
+void WriteTextAtomically(const std::filesystem::path& file, const std::string& text) {
   WriteFileAtomically(file, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);
-    out << j.dump(indent) << "\n";
+    out << text;
     out.flush();
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   });
+}
+
+void WriteJsonAtomically(const std::filesystem::path& file, const nlohmann::json& j, int indent) {
+  WriteTextAtomically(file, j.dump(indent) + "\n");
 }
 
 }  // namespace pac

@@ -1,0 +1,49 @@
+#include "app/mpi_job.h"
+
+#include <mpi.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace pac {
+
+MpiJob::MpiJob() {
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised && MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("--mpi: MPI_Init failed");
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiJob::~MpiJob() {
+  int finalised = 0;
+  MPI_Finalized(&finalised);
+  if (!finalised) MPI_Finalize();
+}
+
+std::vector<double> MpiJob::Costs(const std::vector<CostQuery>& queries,
+                                  const std::function<std::vector<double>(const std::vector<CostQuery>&)>& local,
+                                  const std::atomic<bool>& local_cancel, std::atomic<bool>& cancelled) const {
+  const auto n = static_cast<long long>(queries.size());
+  std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) {
+    const long long first = n * r / size_, last = n * (r + 1) / size_;
+    displs[static_cast<std::size_t>(r)] = static_cast<int>(first);
+    counts[static_cast<std::size_t>(r)] = static_cast<int>(last - first);
+  }
+  const auto first = static_cast<std::size_t>(displs[static_cast<std::size_t>(rank_)]);
+  const auto mine_n = static_cast<std::size_t>(counts[static_cast<std::size_t>(rank_)]);
+  const std::vector<CostQuery> mine(queries.begin() + static_cast<std::ptrdiff_t>(first),
+                                    queries.begin() + static_cast<std::ptrdiff_t>(first + mine_n));
+  std::vector<double> local_costs = mine.empty() ? std::vector<double>{} : local(mine);
+  local_costs.resize(mine_n, 0.0);  // a cancelled block's missing costs; unused, as every rank stops
+  int stop = local_cancel.load() ? 1 : 0, any = 0;
+  MPI_Allreduce(&stop, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  std::vector<double> all(static_cast<std::size_t>(n));
+  MPI_Allgatherv(local_costs.data(), static_cast<int>(mine_n), MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 MPI_COMM_WORLD);
+  if (any != 0) cancelled = true;
+  return all;
+}
+
+}  // namespace pac

@@ -1,0 +1,40 @@
+#pragma once
+// Scale-out over MPI (OpenMPI) for the rollouts: train-posterior --mpi and
+// bound --posterior --mpi. Every rank runs the same program on the same
+// files; a batch of rollouts is split into contiguous blocks, one per rank
+// (each rank's RolloutPool uses its --threads), and the costs are gathered
+// in order on every rank, so each rank computes the same gradient and
+// bounds from the same numbers as a single process would. Rank 0 alone
+// writes files and prints.
+#include <atomic>
+#include <functional>
+#include <vector>
+
+#include "core/pacbayes/nes.h"
+
+namespace pac {
+
+class MpiJob {
+ public:
+  MpiJob();   // MPI_Init (a singleton job without mpirun)
+  ~MpiJob();  // MPI_Finalize
+  MpiJob(const MpiJob&) = delete;
+  MpiJob& operator=(const MpiJob&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool root() const { return rank_ == 0; }
+
+  // The costs of all `queries`: this rank computes its block with `local`
+  // (told whether its own cancel flag is up), and the blocks are gathered in
+  // order on every rank. `cancelled` is set on every rank if any rank's
+  // `local_cancel` was set (every rank then stops at the same point).
+  std::vector<double> Costs(const std::vector<CostQuery>& queries,
+                            const std::function<std::vector<double>(const std::vector<CostQuery>&)>& local,
+                            const std::atomic<bool>& local_cancel, std::atomic<bool>& cancelled) const;
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+}  // namespace pac

@@ -1,0 +1,247 @@
+// pipeline: the whole method headless, per task: expert demonstrations, the
+// prior, the posterior, the final bound, the evaluation; then the report.
+// Each stage that finished leaves OUT/TASK/STAGE.done next to its output and
+// is skipped next time; a stage cut short resumes where it stopped (the
+// verbs' own resume); a stage that runs again makes the later stages'
+// outputs stale, and they are moved aside to NAME.old and redone.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include "app/verbs.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+#include "core/util/log.h"
+#include "ui/report.h"
+
+namespace pac {
+namespace {
+
+// What one task runs under a preset.
+struct TaskPlan {
+  std::string task;
+  std::int64_t demo_envs = 0;
+  int per_env = 1;
+  PriorTrainingConfig prior;
+  NesConfig posterior;
+  long long bound_samples = 0;  // M, rollouts per training environment (independent estimator)
+  std::int64_t test_envs = 0;
+  nlohmann::json ToJson() const {
+    return {{"task", task},
+            {"demos", {{"envs", {0, demo_envs}}, {"per_env", per_env}, {"stream", kDemoStream}}},
+            {"prior", prior.ToJson()},
+            {"posterior", posterior.ToJson()},
+            {"bound", {{"estimator", "independent"}, {"samples_per_env", bound_samples}, {"delta", 0.009}, {"delta_prime", 0.001}}},
+            {"eval", {{"envs", {0, test_envs}}, {"stream", kTestStream}}}};
+  }
+};
+
+// The paper's sizes (SPEC.md), and our best prior settings per task (docs/LEARNING.md); or a few minutes' worth.
+TaskPlan Plan(const std::string& task, const std::string& preset) {
+  TaskPlan p;
+  p.task = task;
+  const bool paper = preset == "paper";
+  if (task == "grasp") {
+    p.demo_envs = paper ? 60 : 6;
+    p.per_env = 5;
+    p.prior.epochs = paper ? 350 : 30;
+    p.prior.kl_anneal_epochs = paper ? 60 : 10;
+    p.bound_samples = paper ? 20 : 4;  // N m = 10000: the paper's L for grasping
+    p.test_envs = paper ? 500 : 48;
+  } else if (task == "nav") {
+    p.demo_envs = paper ? 100 : 8;
+    p.per_env = 2;
+    p.prior.epochs = paper ? 14 : 6;
+    p.prior.kl_weight = 0.5;
+    p.prior.kl_anneal_epochs = paper ? 5 : 2;
+    p.prior.final_lr_fraction = 0.1;
+    p.bound_samples = paper ? 50 : 4;  // N m = 25000: the paper's L for navigation
+    p.test_envs = paper ? 500 : 48;
+  } else {  // push-easy, push-hard
+    p.demo_envs = paper ? 150 : 8;
+    p.per_env = 2;
+    p.prior.epochs = paper ? 20 : 8;
+    p.prior.batch_size = 16;
+    p.prior.kl_anneal_epochs = paper ? 10 : 2;
+    p.bound_samples = paper ? 50 : 4;  // N m = 25000: the paper's L for pushing
+    p.test_envs = paper ? 2000 : 48;
+  }
+  p.posterior.n_envs = paper ? 500 : 32;
+  p.posterior.epochs = paper ? 50 : 5;
+  return p;
+}
+
+using Clock = std::chrono::steady_clock;
+
+class TaskPipeline {
+ public:
+  TaskPipeline(const std::filesystem::path& out, TaskPlan plan, int threads) : dir_(out / plan.task), plan_(std::move(plan)), threads_(threads) {
+    std::filesystem::create_directories(dir_);
+  }
+
+  // 0 when every stage is done, else the failing stage's exit code (130: cancelled).
+  int Run() {
+    const std::filesystem::path demos = dir_ / "demos.hdf5", prior = dir_ / "prior", posterior = dir_ / "posterior";
+    const std::string bound_file = "bound-independent-" + std::to_string(plan_.bound_samples) + ".json";
+    const std::vector<Stage> stages{
+        {"demos", demos, [&] {
+           CollectVerbOptions c;
+           c.task = plan_.task;
+           c.expert = true;
+           c.envs = "0:" + std::to_string(plan_.demo_envs);
+           c.per_env = plan_.per_env;
+           c.seed = kDemoStream;
+           c.out = demos.string();
+           c.resume = std::filesystem::exists(demos);
+           return RunCollectVerb(c);
+         }},
+        {"prior", prior / "prior.json", [&] {
+           TrainPriorVerbOptions t;
+           t.task = plan_.task;
+           t.dataset = demos.string();
+           t.out = prior.string();
+           t.config = plan_.prior;
+           return RunTrainPriorVerb(t);
+         }},
+        {"posterior", posterior / "posterior.json", [&] {
+           TrainPosteriorVerbOptions t;
+           t.task = plan_.task;
+           t.checkpoint = prior.string();
+           t.out = posterior.string();
+           t.config = plan_.posterior;
+           t.threads = threads_;
+           return RunTrainPosteriorVerb(t);
+         }},
+        {"bound", posterior / bound_file, [&] {
+           BoundVerbOptions b;
+           b.posterior = posterior.string();
+           b.samples = plan_.bound_samples;
+           b.threads = threads_;
+           return RunPosteriorBoundVerb(b);
+         }},
+        {"eval", posterior / "results.json", [&] {
+           EvalVerbOptions e;
+           e.posterior = posterior.string();
+           e.task = plan_.task;
+           e.envs = "0:" + std::to_string(plan_.test_envs);
+           e.threads = threads_;
+           return RunEvalVerb(e);
+         }},
+    };
+    bool redo_rest = false;
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      const Stage& s = stages[i];
+      const auto marker = dir_ / (s.name + ".done");
+      const nlohmann::json key = StageKey(stages, i);
+      const bool done = !redo_rest && std::filesystem::exists(marker) && std::filesystem::exists(s.output) && MarkerMatches(marker, key);
+      if (done) {
+        std::fprintf(stderr, "pipeline %s: stage %zu/%zu %s: done (%s)\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(), marker.c_str());
+        continue;
+      }
+      if (std::filesystem::exists(marker)) {
+        // Finished once, but its output or its settings are gone: redone, and so are the stages after it.
+        std::filesystem::remove(marker);
+        redo_rest = true;
+      }
+      if (redo_rest) MoveAsideFrom(stages, i);
+      std::fprintf(stderr, "pipeline %s: stage %zu/%zu %s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str());
+      const auto t0 = Clock::now();
+      const int rc = s.run();
+      if (rc != 0) return rc;
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      WriteJsonAtomically(marker, {{"stage", s.name}, {"settings", key}, {"seconds", seconds}});
+      redo_rest = true;  // what follows was made from the old output, if anything
+    }
+    return 0;
+  }
+
+ private:
+  struct Stage {
+    std::string name;
+    std::filesystem::path output;
+    std::function<int()> run;
+  };
+
+  // The settings stage i's output depends on: its own and the earlier stages'.
+  nlohmann::json StageKey(const std::vector<Stage>& stages, std::size_t i) const {
+    const nlohmann::json all = plan_.ToJson();
+    nlohmann::json key{{"task", plan_.task}};
+    for (std::size_t k = 0; k <= i; ++k) key[stages[k].name] = all.at(stages[k].name);
+    return key;
+  }
+
+  static bool MarkerMatches(const std::filesystem::path& marker, const nlohmann::json& key) {
+    try {
+      nlohmann::json j;
+      std::ifstream(marker) >> j;
+      return j.at("settings") == key;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+
+  // The outputs of stage `first` and later ones (files, or the prior's and
+  // posterior's folders), moved to NAME.old: stale, but kept rather than lost.
+  void MoveAsideFrom(const std::vector<Stage>& stages, std::size_t first) const {
+    for (std::size_t k = first; k < stages.size(); ++k) {
+      std::filesystem::remove(dir_ / (stages[k].name + ".done"));
+      std::filesystem::path target = stages[k].output;
+      if (stages[k].name == "prior" || stages[k].name == "posterior") target = target.parent_path();
+      if (!std::filesystem::exists(target)) continue;
+      const auto old = std::filesystem::path(target.string() + ".old");
+      std::filesystem::remove_all(old);
+      std::filesystem::rename(target, old);
+      LogInfo("pipeline: " + target.string() + " is stale (an earlier stage or its settings changed): moved to " + old.string());
+    }
+  }
+
+  std::filesystem::path dir_;
+  TaskPlan plan_;
+  int threads_ = 0;
+};
+
+}  // namespace
+
+int RunPipelineVerb(const PipelineVerbOptions& o) {
+  if (o.preset != "smoke" && o.preset != "paper") throw UsageError("--preset " + o.preset + ": smoke or paper");
+  std::vector<std::string> tasks;
+  if (o.task == "all") {
+    tasks = {"grasp", "push-easy", "nav"};
+  } else {
+    const auto names = TaskNames();
+    if (std::find(names.begin(), names.end(), o.task) == names.end()) throw UsageError("--task " + o.task + ": grasp, push-easy, push-hard, nav or all");
+    tasks = {o.task};
+  }
+  const std::filesystem::path out(o.out);
+  std::filesystem::create_directories(out);
+  nlohmann::json settings = nlohmann::json::object();
+  const auto t0 = Clock::now();
+  for (const auto& task : tasks) {
+    const TaskPlan plan = Plan(task, o.preset);
+    settings[task] = plan.ToJson();
+    const int rc = TaskPipeline(out, plan, o.threads).Run();
+    if (rc == 130) {
+      std::fprintf(stderr, "pipeline: cancelled in %s; run the same command again to resume\n", task.c_str());
+      return rc;
+    }
+    if (rc != 0) return rc;
+  }
+  std::fprintf(stderr, "pipeline: report\n");
+  ReportOptions r;
+  r.out = out;
+  r.tasks = tasks;
+  r.preset = o.preset;
+  r.settings = settings;
+  r.threads = o.threads;
+  r.sample_envs = o.preset == "paper" ? 3 : 1;
+  r.samples = o.preset == "paper" ? 10 : 4;
+  const nlohmann::json results = WriteReport(r);
+  std::printf("%s", [&] {
+    std::ifstream in(out / "results.md");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }().c_str());
+  std::printf("report: %s (%.0f s)\n", (out / "index.html").c_str(), std::chrono::duration<double>(Clock::now() - t0).count());
+  return 0;
+}
+
+}  // namespace pac

@@ -1,0 +1,59 @@
+// MPI scale-out as a user runs it: `mpirun -np 2 pacstudio train-posterior
+// --mpi` and `bound --posterior --mpi` on one machine, against the same
+// commands in one process: the same posterior and the same bound.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "tests/support/test_paths.h"
+
+namespace pac {
+namespace {
+
+nlohmann::json ReadJson(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+
+TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
+  const auto dir = test::OutputDir("mpi");
+  std::string error;
+  const auto prior = test::TrainSmallPrior(dir, "grasp", 3, &error);
+  ASSERT_FALSE(prior.empty()) << error;
+  const std::string mpirun = std::string("env -u DISPLAY mpirun ") + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np 2";
+  // N = 5: 10 rollouts an epoch, 15 for the bound, split 5/5 and 7/8 over the ranks.
+  const std::string train = "train-posterior --checkpoint '" + prior.string() + "' --n-envs 5 --epochs 3 --threads 1 --out ";
+  auto r = test::RunPacstudio(train + "'" + (dir / "single").string() + "'", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::RunPacstudio(train + "'" + (dir / "ranks").string() + "' --mpi", mpirun);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("on each of 2 MPI ranks"), std::string::npos) << r.err;
+  const auto a = ReadJson(dir / "single" / "posterior.json"), b = ReadJson(dir / "ranks" / "posterior.json");
+  ASSERT_EQ(a["history"].size(), 3u);
+  ASSERT_EQ(b["history"].size(), 3u);
+  for (std::size_t e = 0; e < 3; ++e) {
+    EXPECT_NEAR(a["history"][e]["empirical_cost"].get<double>(), b["history"][e]["empirical_cost"].get<double>(), 1e-12) << e;
+  }
+  for (const char* key : {"mu", "log_var"}) {
+    const auto x = a[key].get<std::vector<double>>(), y = b[key].get<std::vector<double>>();
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], y[i], 1e-6) << key << " " << i;
+  }
+  // The fine-tuning moved the posterior: the comparison is not of two priors.
+  EXPECT_GT(std::abs(a["mu"][0].get<double>()) + std::abs(a["log_var"][0].get<double>()), 1e-6);
+  r = test::RunPacstudio("bound --posterior '" + (dir / "single").string() + "' --samples 3 --threads 1", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::RunPacstudio("bound --posterior '" + (dir / "ranks").string() + "' --samples 3 --threads 1 --mpi", mpirun);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto ba = ReadJson(dir / "single" / "bound-independent-3.json")["result"], bb = ReadJson(dir / "ranks" / "bound-independent-3.json")["result"];
+  for (const char* key : {"emp_cost", "c_bar", "c_bound", "guaranteed_success", "kl"}) {
+    EXPECT_NEAR(ba[key].get<double>(), bb[key].get<double>(), 1e-6) << key;
+  }
+}
+
+}  // namespace
+}  // namespace pac

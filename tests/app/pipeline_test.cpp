@@ -1,0 +1,209 @@
+// The headless pipeline as a user runs it: the real binary, the smoke preset
+// on all three tasks under EGL with no display, then the files it leaves
+// (results, the paper's table, figures, index.html) read back and checked;
+// and a run killed at several stages that resumes to the same numbers.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <regex>
+#include <fcntl.h>
+#include <spawn.h>
+#include <functional>
+#include <thread>
+
+#include "tests/support/test_paths.h"
+
+extern char** environ;
+
+namespace pac {
+namespace {
+
+nlohmann::json ReadJson(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+
+std::string Slurp(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Pixels of a colour within a tolerance.
+int CountColour(const cv::Mat& bgr, int r, int g, int b, int tol) {
+  int n = 0;
+  for (int y = 0; y < bgr.rows; ++y) {
+    for (int x = 0; x < bgr.cols; ++x) {
+      const auto p = bgr.at<cv::Vec3b>(y, x);
+      n += std::abs(p[2] - r) <= tol && std::abs(p[1] - g) <= tol && std::abs(p[0] - b) <= tol ? 1 : 0;
+    }
+  }
+  return n;
+}
+
+// The smoke preset's tolerance for "the posterior no worse than the prior":
+// 48 test environments, 5 NES epochs on N = 32 from a prior of a few demos.
+constexpr double kPosteriorTolerance = 0.15;
+
+TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
+  const auto out = test::OutputDir("pipeline_all");
+  const auto r = test::RunPacstudio("pipeline --task all --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json results = ReadJson(out / "results.json");
+  EXPECT_EQ(results["format"], "pacstudio-results-1");
+  EXPECT_EQ(results["preset"], "smoke");
+  ASSERT_EQ(results["tasks"].size(), 3u);
+  const std::string md = Slurp(out / "results.md"), html = Slurp(out / "index.html");
+  EXPECT_NE(md.find("| task | N | 1 - C_bound | prior success | posterior success |"), std::string::npos) << md;
+  std::vector<std::string> names;
+  for (const auto& t : results["tasks"]) {
+    const std::string task = t["task"].get<std::string>();
+    names.push_back(task);
+    SCOPED_TRACE(task);
+    EXPECT_EQ(t["n_envs"].get<long long>(), 32);
+    for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "kl"}) {
+      const double v = t[key].get<double>();
+      EXPECT_TRUE(std::isfinite(v)) << key;
+      EXPECT_GE(v, 0.0) << key;
+      if (std::string(key) != "kl") {
+        EXPECT_LE(v, 1.0) << key;
+      }
+    }
+    // The bound's chain: C_hat <= C_bar <= C_bound <= 1, by the independent estimator, with the paper's deltas.
+    const auto& b = t["bound"];
+    EXPECT_EQ(t["estimator"], "independent");
+    EXPECT_EQ(b["bound_samples"].get<long long>(), 32 * 4);
+    EXPECT_DOUBLE_EQ(b["delta"].get<double>(), 0.009);
+    EXPECT_DOUBLE_EQ(b["delta_prime"].get<double>(), 0.001);
+    EXPECT_LE(b["emp_cost"].get<double>(), b["c_bar"].get<double>());
+    EXPECT_LE(b["c_bar"].get<double>(), b["c_bound"].get<double>());
+    EXPECT_LE(b["c_bound"].get<double>(), 1.0);
+    EXPECT_NEAR(t["guaranteed_success"].get<double>(), 1.0 - b["c_bound"].get<double>(), 1e-12);
+    EXPECT_NEAR(b["kl"].get<double>(), t["kl"].get<double>(), 1e-9);
+    EXPECT_TRUE(t["guarantee_holds"].get<bool>()) << "1 - C_bound " << t["guaranteed_success"] << " > posterior " << t["posterior_success"];
+    EXPECT_GE(t["posterior_success"].get<double>(), t["prior_success"].get<double>() - kPosteriorTolerance);
+    EXPECT_EQ(t["test_stream"].get<int>(), 2);
+    EXPECT_EQ(t["train_stream"].get<int>(), 1);
+    // A table row per task.
+    EXPECT_TRUE(std::regex_search(md, std::regex("\\| " + task + " \\| 32 \\| [01]\\.[0-9]{3} \\| [01]\\.[0-9]{3} \\| [01]\\.[0-9]{3} \\|"))) << md;
+    // Every stage left its marker.
+    for (const char* stage : {"demos", "prior", "posterior", "bound", "eval"}) {
+      EXPECT_TRUE(std::filesystem::exists(out / task / (std::string(stage) + ".done"))) << stage;
+    }
+    // Figures: in the page, readable PNGs of the stated size, with something drawn in them.
+    ASSERT_EQ(t["figures"].size(), 3u);
+    for (const auto& f : t["figures"]) {
+      const std::string file = f["file"].get<std::string>();
+      SCOPED_TRACE(file);
+      EXPECT_NE(html.find("src=\"" + file + "\""), std::string::npos);
+      const cv::Mat img = cv::imread((out / file).string(), cv::IMREAD_COLOR);
+      ASSERT_FALSE(img.empty());
+      if (file.find("_samples_") != std::string::npos) {
+        EXPECT_EQ(img.cols, 720);
+        EXPECT_EQ(img.rows, 540);
+        // The 2K policies in green (success) or red (failure).
+        EXPECT_GT(CountColour(img, 60, 220, 90, 12) + CountColour(img, 235, 60, 50, 12), 30);
+        EXPECT_LE(f["prior_successes"].get<int>(), 4);
+      } else {
+        EXPECT_EQ(img.cols, 1240);
+        EXPECT_EQ(img.rows, 400);
+        EXPECT_GT(CountColour(img, 66, 135, 245, 10) + CountColour(img, 160, 90, 220, 10), 100) << "no curve drawn";
+        EXPECT_GT(CountColour(img, 60, 60, 60, 5), 300) << "no axes drawn";
+      }
+    }
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"grasp", "push-easy", "nav"}));
+  EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
+}
+
+// Starts the binary, waits until `ready` says so (checked every 20 ms), and SIGKILLs it.
+// Returns true if it was killed, false if it finished first.
+bool KillWhen(const std::vector<std::string>& args, const std::function<bool()>& ready) {
+  std::vector<char*> argv{const_cast<char*>(PACSTUDIO_BINARY)};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, PACSTUDIO_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  while (true) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    if (ready()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return true;
+}
+
+TEST(PipelineTest, RunKilledInSeveralStagesResumesToTheUninterruptedNumbers) {
+  const auto base = test::OutputDir("pipeline_kill");
+  const auto whole = base / "whole", killed = base / "killed";
+  auto r = test::RunPacstudio("pipeline --task grasp --preset smoke --out '" + whole.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> args{"--gfx", "egl", "pipeline", "--task", "grasp", "--preset", "smoke", "--out", killed.string()};
+  const auto g = killed / "grasp";
+  // Mid-collection, mid-fine-tuning (an epoch saved, not all), mid-bound (a chunk saved, not all).
+  int kills = 0;
+  kills += KillWhen(args, [&] { return std::filesystem::exists(g / "demos.hdf5"); });
+  kills += KillWhen(args, [&] { return std::filesystem::exists(g / "posterior" / "posterior.json") && !std::filesystem::exists(g / "posterior.done"); });
+  kills += KillWhen(args, [&] { return std::filesystem::exists(g / "posterior" / "bound-independent-4.json") && !std::filesystem::exists(g / "bound.done"); });
+  EXPECT_GE(kills, 2) << "the runs finished before they could be killed";
+  r = test::RunPacstudio("pipeline --task grasp --preset smoke --out '" + killed.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto a = ReadJson(whole / "results.json")["tasks"][0], b = ReadJson(killed / "results.json")["tasks"][0];
+  for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "kl", "best_epoch", "bound"}) {
+    EXPECT_EQ(a[key], b[key]) << key;
+  }
+  // The same posterior, to the bit.
+  EXPECT_EQ(ReadJson(whole / "grasp" / "posterior" / "posterior.json")["best"], ReadJson(g / "posterior" / "posterior.json")["best"]);
+}
+
+TEST(PipelineTest, RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt) {
+  const auto out = test::OutputDir("pipeline_redo");
+  auto r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto before = ReadJson(out / "results.json")["tasks"][0];
+  // Nothing to do a second time.
+  r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const char* stages[] = {"demos", "prior", "posterior", "bound", "eval"};
+  for (int i = 0; i < 5; ++i) {
+    const std::string line = "stage " + std::to_string(i + 1) + "/5 " + stages[i] + ": done";
+    EXPECT_NE(r.err.find(line), std::string::npos) << line << "\n" << r.err;
+  }
+  // Delete the bound's output: the bound and the evaluation run again; the prior and posterior do not.
+  std::filesystem::remove(out / "push-easy" / "posterior" / "bound-independent-4.json");
+  r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("stage 3/5 posterior: done"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("stage 4/5 bound: done"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out / "push-easy" / "posterior" / "results.json.old"));
+  const auto after = ReadJson(out / "results.json")["tasks"][0];
+  EXPECT_EQ(before["bound"], after["bound"]);
+  EXPECT_EQ(before["posterior_success"], after["posterior_success"]);
+}
+
+TEST(PipelineTest, BadPresetOrTaskIsAUsageError) {
+  const auto out = test::OutputDir("pipeline_bad");
+  auto r = test::RunPacstudio("pipeline --task grasp --preset huge --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("huge"), std::string::npos) << r.err;
+  r = test::RunPacstudio("pipeline --task juggling --preset smoke --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("juggling"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace pac

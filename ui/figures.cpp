@@ -1,0 +1,106 @@
+#include "ui/figures.h"
+
+#include <epoxy/gl.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <cstdint>
+
+#include "core/render/gl_context.h"
+#include "core/render/renderer.h"
+#include "datasets/image_io.h"
+
+namespace pac {
+namespace {
+
+// The reports' font, where Debian's fonts-dejavu-core put it; ImGui's own otherwise.
+constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+constexpr float kFontPixels = 17.0f;
+
+}  // namespace
+
+struct FigureCanvas::Impl {
+  EglContext context;
+  ImGuiContext* imgui = nullptr;
+  RenderTarget target;
+  std::unique_ptr<Renderer> renderer;
+};
+
+FigureCanvas::FigureCanvas() : impl_(std::make_unique<Impl>()) {
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  impl_->imgui = ImGui::CreateContext();
+  ImGui::SetCurrentContext(impl_->imgui);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  ImGui::StyleColorsLight();
+  if (std::filesystem::exists(kFontFile)) {
+    io.Fonts->AddFontFromFileTTF(kFontFile, kFontPixels);
+  } else {
+    ImFontConfig c;
+    c.SizePixels = kFontPixels;
+    io.Fonts->AddFontDefault(&c);
+  }
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  ImGui::SetCurrentContext(previous);
+}
+
+FigureCanvas::~FigureCanvas() {
+  impl_->context.MakeCurrent();
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGui::SetCurrentContext(impl_->imgui);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext(impl_->imgui);
+  ImGui::SetCurrentContext(previous == impl_->imgui ? nullptr : previous);
+  impl_->renderer.reset();
+}
+
+Renderer& FigureCanvas::renderer() {
+  impl_->context.MakeCurrent();
+  if (!impl_->renderer) impl_->renderer = std::make_unique<Renderer>();
+  return *impl_->renderer;
+}
+
+void FigureCanvas::Save(const std::filesystem::path& png, int width, int height, const std::function<void(ImDrawList*, ImVec2)>& draw) {
+  impl_->context.MakeCurrent();
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGui::SetCurrentContext(impl_->imgui);
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
+  io.DeltaTime = 1.0f / 60.0f;
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  ImDrawList* list = ImGui::GetBackgroundDrawList();
+  list->AddRectFilled(ImVec2(0, 0), io.DisplaySize, IM_COL32(255, 255, 255, 255));
+  draw(list, io.DisplaySize);
+  ImGui::Render();
+  impl_->target.Resize(width, height);
+  glBindFramebuffer(GL_FRAMEBUFFER, impl_->target.framebuffer());
+  const GLenum color_only = GL_COLOR_ATTACHMENT0;
+  glDrawBuffers(1, &color_only);
+  glViewport(0, 0, width, height);
+  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  RgbImage image;
+  impl_->target.ReadRgb(image);
+  if (png.has_parent_path()) EnsureWritableDir(png.parent_path());
+  WritePng(png, image);
+  ImGui::SetCurrentContext(previous);
+}
+
+void FigureCanvas::SavePlot(const std::filesystem::path& png, int width, int height, const PlotSpec& spec) {
+  SavePlots(png, width, height, {spec});
+}
+
+void FigureCanvas::SavePlots(const std::filesystem::path& png, int width, int height, const std::vector<PlotSpec>& specs) {
+  const int n = std::max<int>(1, static_cast<int>(specs.size()));
+  Save(png, width * n, height, [&](ImDrawList* d, ImVec2) {
+    for (int i = 0; i < static_cast<int>(specs.size()); ++i) {
+      const float x0 = static_cast<float>(i * width);
+      DrawPlot(d, ImVec2(x0 + 8.0f, 8.0f), ImVec2(x0 + static_cast<float>(width) - 8.0f, static_cast<float>(height) - 8.0f),
+               specs[static_cast<std::size_t>(i)], PlotTheme::kLight);
+    }
+  });
+}
+
+}  // namespace pac

@@ -1,0 +1,248 @@
+#include "ui/report.h"
+
+#include <imgui.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/learn/posterior.h"
+#include "core/learn/prior.h"
+#include "core/pacbayes/nes.h"
+#include "core/render/renderer.h"
+#include "core/scene/camera.h"
+#include "core/sim/world.h"
+#include "core/util/atomic_file.h"
+#include "core/util/log.h"
+#include "ui/curves.h"
+#include "ui/figures.h"
+#include "ui/gl_texture.h"
+#include "ui/sample_overlay.h"
+
+namespace pac {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+nlohmann::json ReadJson(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("report: " + file.string() + " is missing (its pipeline stage has not finished)");
+  try {
+    nlohmann::json j;
+    in >> j;
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("report: " + file.string() + " does not parse: " + e.what());
+  }
+}
+
+// The samples figure's view of an environment: close over the mug, above the
+// pushing workspace, or high over the nav room (Camera's OpenCV frame).
+Camera SamplesCamera(const EnvSpec& spec, int width, int height) {
+  Camera c;
+  c.width = width;
+  c.height = height;
+  c.near_m = 0.02;
+  c.far_m = 30.0;
+  if (spec.task == "grasp") {
+    const auto& pose = spec.params.at("pose");
+    const Eigen::Vector3d mug(pose.at(0).get<double>(), pose.at(1).get<double>(), 0.05);
+    c.fov_y_rad = 40.0 * kPi / 180.0;
+    c.X_WC = LookAt(mug + Eigen::Vector3d(0.28, -0.22, 0.36), mug, Eigen::Vector3d::UnitZ());
+  } else if (spec.task == "nav") {
+    c.fov_y_rad = 50.0 * kPi / 180.0;
+    c.X_WC = LookAt(Eigen::Vector3d(-2.2, -2.2, 8.4), Eigen::Vector3d(-2.2, 0.3, 0.0), Eigen::Vector3d::UnitZ());
+  } else {
+    c.fov_y_rad = 45.0 * kPi / 180.0;
+    c.X_WC = LookAt(Eigen::Vector3d(0.64, -0.30, 0.80), Eigen::Vector3d(0.66, 0.0, 0.0), Eigen::Vector3d::UnitZ());
+  }
+  return c;
+}
+
+// Prior against posterior in one environment, with its legend and a scale bar.
+void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const TrainedPosterior& post, const EnvSpec& spec,
+                   const SampleSet& set) {
+  const int w = 720, h = 540;
+  const Camera camera = SamplesCamera(spec, w, h);
+  Renderer& renderer = canvas.renderer();
+  const auto task = MakeTask(spec.task);
+  auto env = task->Make(spec, &renderer);
+  std::vector<Eigen::Isometry3d> poses;
+  env->world().VisualPoses(poses);
+  RenderTarget scene;
+  RenderOptions opts;
+  opts.draw_grid = false;
+  renderer.Render(camera, poses, opts, scene);
+  const auto px = [&](const Eigen::Vector3d& q) {
+    const Eigen::Vector2d u = camera.Project(q);
+    return ImVec2(static_cast<float>(u.x()), static_cast<float>(u.y()));
+  };
+  canvas.Save(png, w, h, [&](ImDrawList* d, ImVec2 size) {
+    d->AddImage(ToImTexture(scene.color_texture()), ImVec2(0, 0), size, ImVec2(0, 1), ImVec2(1, 0));
+    DrawSampleDraws(d, px, set.draws, true, true);
+    // Legend.
+    const float fs = ImGui::GetFontSize();
+    char title[160], prior_line[96], post_line[96];
+    std::snprintf(title, sizeof title, "%s, test environment %lld (stream %llu)", spec.task.c_str(), static_cast<long long>(spec.index),
+                  static_cast<unsigned long long>(spec.seed));
+    std::snprintf(prior_line, sizeof prior_line, "prior: %d of %d succeed", set.prior_successes, set.k);
+    std::snprintf(post_line, sizeof post_line, "posterior: %d of %d succeed (KL %.2f)", set.posterior_successes, set.k, post.kl);
+    const ImVec2 box0(8, 8), box1(8 + std::max(ImGui::CalcTextSize(title).x, 21.0f * fs) + 16.0f, 8 + 5.0f * (fs + 4.0f) + 10.0f);
+    d->AddRectFilled(box0, box1, IM_COL32(255, 255, 255, 225));
+    d->AddRect(box0, box1, IM_COL32(120, 120, 120, 255));
+    float y = box0.y + 6.0f;
+    d->AddText(ImVec2(box0.x + 8, y), IM_COL32(0, 0, 0, 255), title);
+    y += fs + 4.0f;
+    const auto entry = [&](float width, ImU32 c, const char* text) {
+      d->AddLine(ImVec2(box0.x + 10, y + 0.5f * fs), ImVec2(box0.x + 10 + 2.0f * fs, y + 0.5f * fs), c, width);
+      d->AddText(ImVec2(box0.x + 18 + 2.0f * fs, y), IM_COL32(0, 0, 0, 255), text);
+      y += fs + 4.0f;
+    };
+    entry(1.5f, IM_COL32(90, 90, 90, 255), prior_line);
+    entry(3.0f, IM_COL32(90, 90, 90, 255), post_line);
+    entry(3.0f, OutcomeColour(true), "success");
+    entry(3.0f, OutcomeColour(false), "failure");
+    // Scale bar on the ground, along the image's horizontal.
+    const double length_m = spec.task == "nav" ? 1.0 : 0.1;
+    Eigen::Vector3d at = spec.task == "nav" ? Eigen::Vector3d(-3.9, -1.6, 0.0) : Eigen::Vector3d(0.55, -0.18, 0.0);
+    if (spec.task == "grasp") {
+      const auto& pose = spec.params.at("pose");
+      at = Eigen::Vector3d(pose.at(0).get<double>() - 0.02, pose.at(1).get<double>() - 0.14, 0.0);
+    }
+    Eigen::Vector3d right = camera.X_WC.linear().col(0);
+    right.z() = 0.0;
+    right.normalize();
+    const ImVec2 a = px(at), b = px(at + length_m * right);
+    const char* label = spec.task == "nav" ? "1 m on the floor" : "10 cm on the table";
+    const float label_w = ImGui::CalcTextSize(label).x;
+    d->AddRectFilled(ImVec2(a.x - 6, a.y - fs - 10), ImVec2(std::max(b.x, a.x + label_w) + 6, a.y + 8), IM_COL32(255, 255, 255, 210));
+    d->AddLine(ImVec2(a.x, a.y), ImVec2(b.x, a.y), IM_COL32(0, 0, 0, 255), 3.0f);
+    d->AddLine(ImVec2(a.x, a.y - 5), ImVec2(a.x, a.y + 5), IM_COL32(0, 0, 0, 255), 2.0f);
+    d->AddLine(ImVec2(b.x, a.y - 5), ImVec2(b.x, a.y + 5), IM_COL32(0, 0, 0, 255), 2.0f);
+    d->AddText(ImVec2(a.x, a.y - fs - 6), IM_COL32(0, 0, 0, 255), label);
+  });
+}
+
+std::string Fixed(double v, int decimals = 3) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+std::string HtmlEscape(const std::string& s) {
+  std::string o;
+  for (const char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else o += c;
+  }
+  return o;
+}
+
+}  // namespace
+
+nlohmann::json WriteReport(const ReportOptions& o) {
+  FigureCanvas canvas;
+  const auto figures = o.out / "figures";
+  nlohmann::json results{{"format", "pacstudio-results-1"}, {"preset", o.preset}, {"settings", o.settings}, {"tasks", nlohmann::json::array()}};
+  std::ostringstream md, html_tasks;
+  md << "| task | N | 1 - C_bound | prior success | posterior success |\n| --- | --- | --- | --- | --- |\n";
+  std::ostringstream notes;
+  for (const std::string& name : o.tasks) {
+    const auto dir = o.out / name;
+    const auto eval = ReadJson(dir / "posterior" / "results.json");
+    const TrainedPosterior post = LoadTrainedPosterior(dir / "posterior", name);
+    const auto prior_history = ReadPriorHistory(dir / "prior");
+    const auto nes_history = NesTrainer::History(post.file);
+    std::optional<double> guaranteed;
+    if (eval.contains("bound")) guaranteed = eval["bound"]["result"]["guaranteed_success"].get<double>();
+    const double prior_success = eval.at("prior_success").get<double>(), posterior_success = eval.at("posterior_success").get<double>();
+    nlohmann::json row{{"task", name},
+                       {"n_envs", post.n_envs},
+                       {"prior_success", prior_success},
+                       {"posterior_success", posterior_success},
+                       {"kl", post.kl},
+                       {"best_epoch", post.file.at("best_epoch")},
+                       {"nes_epochs", nes_history.size()},
+                       {"prior_epochs", prior_history.size()},
+                       {"test_envs", eval.at("test_envs")},
+                       {"train_stream", eval.at("train_stream")},
+                       {"test_stream", eval.at("test_stream")}};
+    if (guaranteed) {
+      row["guaranteed_success"] = *guaranteed;
+      row["bound"] = eval["bound"]["result"];
+      row["estimator"] = eval["bound"]["estimator"];
+      row["guarantee_holds"] = *guaranteed <= posterior_success;
+    }
+    md << "| " << name << " | " << post.n_envs << " | " << (guaranteed ? Fixed(*guaranteed) : std::string("-")) << " | " << Fixed(prior_success)
+       << " | " << Fixed(posterior_success) << " |\n";
+    notes << "- " << name << ": test environments " << eval["test_envs"][0].get<long long>() << ".." << eval["test_envs"][1].get<long long>() - 1
+          << " of stream " << eval["test_stream"].get<long long>() << "; training environments 0.." << post.n_envs - 1 << " of stream "
+          << eval["train_stream"].get<long long>();
+    if (guaranteed) {
+      notes << "; bound by the " << eval["bound"]["estimator"].get<std::string>() << " estimator (" << eval["bound"]["result"]["bound_samples"].get<long long>()
+            << " samples, delta " << eval["bound"]["result"]["delta"].get<double>() << ", delta' " << eval["bound"]["result"]["delta_prime"].get<double>() << ")";
+    }
+    notes << ".\n";
+    // Figures.
+    nlohmann::json figs = nlohmann::json::array();
+    const auto prior_png = figures / (name + "_prior.png");
+    canvas.SavePlots(prior_png, 620, 400, {PriorLossPlot(prior_history, name), PriorKlPlot(prior_history)});
+    figs.push_back({{"file", "figures/" + prior_png.filename().string()}, {"caption", "The cVAE prior's training curves: reconstruction loss (training, validation) and KL term per epoch."}});
+    const auto post_png = figures / (name + "_posterior.png");
+    canvas.SavePlots(post_png, 620, 400, {PosteriorSuccessPlot(nes_history, guaranteed, prior_success, posterior_success), PosteriorKlPlot(nes_history)});
+    figs.push_back({{"file", "figures/" + post_png.filename().string()},
+                    {"caption", "PAC-Bayes fine-tuning by NES: training success and the bound estimate per epoch, the final guarantee and the test successes (dashed); KL to the prior."}});
+    const auto task = MakeTask(name);
+    for (int e = 0; e < o.sample_envs; ++e) {
+      const EnvSpec spec = task->Sample(kTestStream, e);
+      const SampleSet set = RollOutSamples(post, spec, o.samples, o.threads, {});
+      const auto png = figures / (name + "_samples_env" + std::to_string(e) + ".png");
+      SamplesFigure(canvas, png, post, spec, set);
+      figs.push_back({{"file", "figures/" + png.filename().string()},
+                      {"caption", std::to_string(o.samples) + " prior policies (thin) and " + std::to_string(o.samples) +
+                                      " posterior policies (thick) in test environment " + std::to_string(e) + ": green succeeded, red failed."},
+                      {"prior_successes", set.prior_successes}, {"posterior_successes", set.posterior_successes}});
+    }
+    row["figures"] = figs;
+    results["tasks"].push_back(row);
+    html_tasks << "<section><h2>" << HtmlEscape(name) << "</h2>\n<p>N = " << post.n_envs << " training environments; guaranteed success "
+               << (guaranteed ? Fixed(*guaranteed) : std::string("not computed")) << "; prior " << Fixed(prior_success) << ", posterior "
+               << Fixed(posterior_success) << " on test environments; KL(P || P0) " << Fixed(post.kl) << " nats.</p>\n";
+    for (const auto& f : figs) {
+      html_tasks << "<figure><img src=\"" << f["file"].get<std::string>() << "\" alt=\"" << HtmlEscape(f["caption"].get<std::string>())
+                 << "\"><figcaption>" << HtmlEscape(f["caption"].get<std::string>()) << "</figcaption></figure>\n";
+    }
+    html_tasks << "</section>\n";
+    LogInfo("report: " + name + " done");
+  }
+  md << "\n" << notes.str();
+  WriteJsonAtomically(o.out / "results.json", results);
+  WriteTextAtomically(o.out / "results.md", "# pacstudio results (" + o.preset + " preset)\n\n" + md.str());
+  // The table again, as HTML.
+  std::ostringstream table;
+  table << "<table><tr><th>task</th><th>N</th><th>1 - C<sub>bound</sub></th><th>prior success</th><th>posterior success</th></tr>\n";
+  for (const auto& r : results["tasks"]) {
+    table << "<tr><td>" << HtmlEscape(r["task"].get<std::string>()) << "</td><td>" << r["n_envs"].get<long long>() << "</td><td>"
+          << (r.contains("guaranteed_success") ? Fixed(r["guaranteed_success"].get<double>()) : std::string("-")) << "</td><td>"
+          << Fixed(r["prior_success"].get<double>()) << "</td><td>" << Fixed(r["posterior_success"].get<double>()) << "</td></tr>\n";
+  }
+  table << "</table>\n";
+  const std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>pacstudio results (" + HtmlEscape(o.preset) +
+      ")</title>\n<style>body{font-family:sans-serif;max-width:1320px;margin:2em auto;padding:0 1em;color:#222}"
+      "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.35em .8em;text-align:right}"
+      "td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:.5em;vertical-align:top;max-width:100%}"
+      "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555;max-width:720px}</style></head><body>\n"
+      "<h1>Generalization guarantees for imitation learning: results</h1>\n<p>Preset <b>" + HtmlEscape(o.preset) +
+      "</b>. The guarantee 1 - C<sub>bound</sub> holds with probability at least 0.99 (delta + delta' = 0.01) over the draw of the training environments; "
+      "success rates are fractions of environments.</p>\n" + table.str() + "<pre>" + HtmlEscape(notes.str()) + "</pre>\n" + html_tasks.str() +
+      "<p>Files: <a href=\"results.json\">results.json</a>, <a href=\"results.md\">results.md</a>.</p>\n</body></html>\n";
+  WriteTextAtomically(o.out / "index.html", html);
+  return results;
+}
+
+}  // namespace pac

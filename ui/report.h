@@ -1,0 +1,31 @@
+#pragma once
+// The pipeline's report: results.json, results.md (the paper's table),
+// PNG figures drawn offscreen with the studio's plotting and overlay code
+// (training curves of the prior, the bound over NES epochs, prior against
+// posterior samples in a few test environments), and an index.html that
+// shows them together. It reads what the pipeline's stages wrote under
+// OUT/TASK/ (prior/, posterior/ with its bound and evaluation).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/tasks/task.h"
+
+namespace pac {
+
+struct ReportOptions {
+  std::filesystem::path out;            // the pipeline's folder
+  std::vector<std::string> tasks;       // those with a folder OUT/TASK
+  std::string preset;                   // named in the report
+  int sample_envs = 3;                  // test environments with a samples figure, per task
+  int samples = 10;                     // K prior and K posterior policies in each
+  int threads = 0;                      // rollout workers for the samples (0: one per core)
+  nlohmann::json settings;              // the preset's settings, for the report
+};
+
+// Writes the report and returns results.json's content. Throws
+// std::runtime_error naming the file of a stage that has not finished.
+nlohmann::json WriteReport(const ReportOptions& options);
+
+}  // namespace pac
