@@ -4,9 +4,11 @@
 // is skipped next time; a stage cut short resumes where it stopped (the
 // verbs' own resume); a stage that runs again makes the later stages'
 // outputs stale, and they are moved aside to NAME.old and redone.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 
 #include "app/verbs.h"
 #include "core/util/atomic_file.h"

@@ -9,22 +9,22 @@ namespace pac {
 
 class FileWatch {
  public:
-  // True when `path` differs from the last call's or its modification time changed (false while it does not exist).
+  // True when `path` differs from the last call's, or its modification time
+  // changed, or it appeared or disappeared since.
   bool Changed(const std::filesystem::path& path) {
     std::error_code ec;
     const auto stamp = std::filesystem::last_write_time(path, ec);
-    if (ec) {
-      path_.clear();
-      return false;
-    }
-    if (path.string() == path_ && stamp == stamp_) return false;
+    const bool exists = !ec;
+    if (path.string() == path_ && exists == exists_ && (!exists || stamp == stamp_)) return false;
     path_ = path.string();
-    stamp_ = stamp;
+    exists_ = exists;
+    stamp_ = exists ? stamp : std::filesystem::file_time_type{};
     return true;
   }
 
  private:
   std::string path_;
+  bool exists_ = false;
   std::filesystem::file_time_type stamp_{};
 };
 

@@ -127,7 +127,8 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   // A folder's curves, when no job of this panel writes it.
   if (!busy && history_watch_.Changed(std::filesystem::path(out_) / "posterior.json")) {
     try {
-      auto saved = NesTrainer::History(NesTrainer::Read(out_));
+      auto saved = std::filesystem::exists(std::filesystem::path(out_) / "posterior.json") ? NesTrainer::History(NesTrainer::Read(out_))
+                                                                                          : std::vector<NesEpochStats>{};
       std::lock_guard lock(mu_);
       history_ = std::move(saved);
     } catch (const std::exception& e) {
