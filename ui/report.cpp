@@ -235,7 +235,7 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>pacstudio results (" + HtmlEscape(o.preset) +
       ")</title>\n<style>body{font-family:sans-serif;max-width:1320px;margin:2em auto;padding:0 1em;color:#222}"
       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.35em .8em;text-align:right}"
-      "td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:.5em;vertical-align:top;max-width:100%}"
+      "pre{white-space:pre-wrap}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:.5em;vertical-align:top;max-width:100%}"
       "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555;max-width:720px}</style></head><body>\n"
       "<h1>Generalization guarantees for imitation learning: results</h1>\n<p>Preset <b>" + HtmlEscape(o.preset) +
       "</b>. The guarantee 1 - C<sub>bound</sub> holds with probability at least 0.99 (delta + delta' = 0.01) over the draw of the training environments; "
