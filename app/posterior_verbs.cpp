@@ -134,7 +134,8 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
     }
   }
   auto pool = MakePool(p.prior, kTrainStream, o.threads);
-  const long long chunk = std::max<long long>(64, 16LL * pool->threads());
+  // A chunk gives every worker of every rank some 16 rollouts between saves.
+  const long long chunk = std::max<long long>(64, 16LL * pool->threads() * (mpi ? mpi->size() : 1));
   g_cancel = false;
   std::atomic<bool> any_cancel{false};
   const auto previous = std::signal(SIGINT, OnInterrupt);
