@@ -82,6 +82,11 @@ void PosteriorPanel::StartSamples(const TaskSnapshot& snap) {
     try {
       const TrainedPosterior post = LoadTrainedPosterior(out);
       SampleSet set = RollOutSamples(post, spec, k, 1, options_, &quit_);
+      if (set.k == 0) {  // the studio is closing
+        std::lock_guard lock(mu_);
+        sampling_ = false;
+        return;
+      }
       draws = std::move(set.draws);
       char b[160];
       std::snprintf(b, sizeof b, "environment %lld of seed %llu: prior %d / %d succeed, posterior %d / %d", static_cast<long long>(spec.index),
@@ -127,8 +132,14 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   // A folder's curves, when no job of this panel writes it.
   if (!busy && history_watch_.Changed(std::filesystem::path(out_) / "posterior.json")) {
     try {
-      auto saved = std::filesystem::exists(std::filesystem::path(out_) / "posterior.json") ? NesTrainer::History(NesTrainer::Read(out_))
-                                                                                          : std::vector<NesEpochStats>{};
+      std::vector<NesEpochStats> saved;
+      if (std::filesystem::exists(std::filesystem::path(out_) / "posterior.json")) {
+        const nlohmann::json file = NesTrainer::Read(out_);
+        saved = NesTrainer::History(file);
+        // Resuming this folder needs its N; its epochs are the target so far.
+        n_envs_ = file.at("config").at("n_envs").get<int>();
+        epochs_ = std::max(epochs_, file.at("config").at("epochs").get<int>());
+      }
       std::lock_guard lock(mu_);
       history_ = std::move(saved);
     } catch (const std::exception& e) {
