@@ -16,6 +16,25 @@ PlotSeries Level(const std::string& label, double value, int epochs, ImU32 colou
   return s;
 }
 
+// A KL term over epochs (the prior's and the posterior's stats both hold epoch and kl).
+template <typename Stats>
+PlotSpec KlPlot(const std::vector<Stats>& h, const char* title, const char* x_label, const char* y_label) {
+  PlotSpec p;
+  p.title = title;
+  p.x_label = x_label;
+  p.y_label = y_label;
+  p.integer_x = true;
+  p.y_min = 0.0;
+  PlotSeries kl{"KL", {}, {}, plot_colour::kPurple};
+  for (const auto& e : h) {
+    kl.x.push_back(e.epoch);
+    kl.y.push_back(e.kl);
+  }
+  kl.markers = h.size() < 30;
+  p.series = {kl};
+  return p;
+}
+
 }  // namespace
 
 PlotSpec PriorLossPlot(const std::vector<EpochStats>& h, const std::string& task) {
@@ -38,20 +57,7 @@ PlotSpec PriorLossPlot(const std::vector<EpochStats>& h, const std::string& task
 }
 
 PlotSpec PriorKlPlot(const std::vector<EpochStats>& h) {
-  PlotSpec p;
-  p.title = "cVAE KL term";
-  p.x_label = "epoch";
-  p.y_label = "KL to N(0, I) (nats per sample)";
-  p.integer_x = true;
-  p.y_min = 0.0;
-  PlotSeries kl{"KL", {}, {}, plot_colour::kPurple};
-  for (const auto& e : h) {
-    kl.x.push_back(e.epoch);
-    kl.y.push_back(e.kl);
-  }
-  kl.markers = h.size() < 30;
-  p.series = {kl};
-  return p;
+  return KlPlot(h, "cVAE KL term", "epoch", "KL to N(0, I) (nats per sample)");
 }
 
 PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& h, std::optional<double> guaranteed, std::optional<double> prior_test,
@@ -81,20 +87,7 @@ PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& h, std::optional
 }
 
 PlotSpec PosteriorKlPlot(const std::vector<NesEpochStats>& h) {
-  PlotSpec p;
-  p.title = "posterior's distance from the prior";
-  p.x_label = "NES epoch";
-  p.y_label = "KL(P || P0) (nats)";
-  p.integer_x = true;
-  p.y_min = 0.0;
-  PlotSeries kl{"KL", {}, {}, plot_colour::kPurple};
-  for (const auto& e : h) {
-    kl.x.push_back(e.epoch);
-    kl.y.push_back(e.kl);
-  }
-  kl.markers = h.size() < 30;
-  p.series = {kl};
-  return p;
+  return KlPlot(h, "posterior's distance from the prior", "NES epoch", "KL(P || P0) (nats)");
 }
 
 }  // namespace pac

@@ -12,12 +12,7 @@
 namespace pac {
 namespace {
 
-nlohmann::json ReadJson(const std::filesystem::path& f) {
-  std::ifstream in(f);
-  nlohmann::json j;
-  in >> j;
-  return j;
-}
+using test::ReadJson;
 
 TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
   const auto dir = test::OutputDir("mpi");

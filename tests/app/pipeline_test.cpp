@@ -24,12 +24,7 @@ extern char** environ;
 namespace pac {
 namespace {
 
-nlohmann::json ReadJson(const std::filesystem::path& f) {
-  std::ifstream in(f);
-  nlohmann::json j;
-  in >> j;
-  return j;
-}
+using test::ReadJson;
 
 std::string Slurp(const std::filesystem::path& f) {
   std::ifstream in(f);

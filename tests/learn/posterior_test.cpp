@@ -11,13 +11,8 @@
 namespace pac {
 namespace {
 
+using test::ReadJson;
 using test::RunPacstudio;
-
-nlohmann::json ReadJson(const std::filesystem::path& f) {
-  nlohmann::json j;
-  std::ifstream(f) >> j;
-  return j;
-}
 
 // A folder with a small push prior of its own (CTest runs each test in its own process, in parallel).
 std::filesystem::path PriorIn(const std::string& name) {

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -44,6 +45,14 @@ inline CommandResult RunPacstudio(const std::string& args, const std::string& en
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+// A JSON file the binary wrote.
+inline nlohmann::json ReadJson(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  nlohmann::json j;
+  in >> j;
+  return j;
 }
 
 // A small prior trained as a user would: `collect --expert` on environments
