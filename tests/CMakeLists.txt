@@ -50,4 +50,5 @@ target_include_directories(pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pipeline_tests PRIVATE PACSTUDIO_BINARY="$<TARGET_FILE:pacstudio>" PACSTUDIO_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 pacstudio_target_warnings(pipeline_tests)
 add_dependencies(pipeline_tests pacstudio)
-gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS pipeline)
+# Each uses both cores (rollout pools, torch): none runs beside another test, which it would starve (a nav training test timed out beside one).
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS pipeline PROCESSORS 2)
