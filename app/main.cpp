@@ -163,6 +163,9 @@ int main(int argc, char** argv) {
   train_prior_cmd->add_option("--kl-weight", train_prior.config.kl_weight, "lambda, the KL term's weight")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   train_prior_cmd->add_option("--kl-anneal", train_prior.config.kl_anneal_epochs, "lambda ramps up over this many epochs")->check(CLI::Range(0, 100000));
   train_prior_cmd->add_option("--final-lr", train_prior.config.final_lr_fraction, "the learning rate falls along a half cosine to this fraction of 1e-3 (1: constant)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  train_prior_cmd->add_flag_function(
+      "--no-rotate-augment", [&](std::int64_t) { train_prior.config.rotate_augment = false; },
+      "grasp: do not turn each sample by a random angle about the camera's axis (image and grasp together)");
   train_prior_cmd->add_flag("--json", train_prior.json, "print the final losses as JSON");
 
   pac::TrainPosteriorVerbOptions train_posterior;

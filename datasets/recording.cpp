@@ -80,6 +80,7 @@ nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
           {"envs", {p.env_begin, p.env_end}},
           {"per_env", p.per_env},
           {"source", p.source},
+          {"observation_camera", ObservationCameraJson(*MakeTask(p.task))},
           {"software", "pacstudio 0.1.0"}};
 }
 
@@ -95,6 +96,8 @@ Dataset OpenForRecording(const RecordingPlan& p) {
   }();
   const std::string task = d.env_args().value("task", std::string());
   if (task != p.task) throw UsageError("dataset " + p.file.string() + " holds task '" + task + "', not '" + p.task + "'");
+  const std::string camera = ObservationCameraMismatch(*MakeTask(task), d.env_args().value("observation_camera", nlohmann::json()));
+  if (!camera.empty()) throw UsageError("dataset " + p.file.string() + ": its demos were " + camera + ": record into a new file");
   return d;
 }
 

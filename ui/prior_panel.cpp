@@ -34,6 +34,7 @@ void PriorPanel::StartTraining(const std::string& task) {
   config.epochs = epochs_;
   config.seed = static_cast<std::uint64_t>(seed_);
   config.kl_weight = kl_weight_;
+  config.rotate_augment = rotate_augment_ && task == "grasp";
   config.threads = 1;  // a core stays with the GUI and the simulation
   const std::string dataset = dataset_, out = out_;
   cancel_ = false;
@@ -131,6 +132,11 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   ImGui::SetNextItemWidth(60);
   ImGui::InputFloat("lambda", &kl_weight_, 0, 0, "%.3f");
   kl_weight_ = std::clamp(kl_weight_, 0.0f, 100.0f);
+  if (task == "grasp") {
+    ImGui::SameLine();
+    ImGui::Checkbox("turn", &rotate_augment_);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("each sample turned by a random angle about the camera's axis, image and grasp together");
+  }
   if (busy) ImGui::EndDisabled();
   if (!busy) {
     if (ImGui::Button("Train / resume", ImVec2(-1, 0))) StartTraining(task);

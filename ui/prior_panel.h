@@ -60,6 +60,7 @@ class PriorPanel {
   char dataset_[512] = {}, out_[512] = {};
   int epochs_ = PriorTrainingConfig{}.epochs, seed_ = 0;
   float kl_weight_ = static_cast<float>(PriorTrainingConfig{}.kl_weight);
+  bool rotate_augment_ = PriorTrainingConfig{}.rotate_augment;  // grasp only: docs/LEARNING.md
   std::string task_;
 
   // Training job (its thread owns the trainer).

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/learn/prior.h"
+#include "core/tasks/tabletop_setup.h"
 #include "core/util/atomic_file.h"
 #include "core/util/log.h"
 #include "core/util/rng.h"
@@ -239,6 +240,33 @@ Eigen::VectorXd EnvAction(const PriorArch& a, const Normalisation& n, const floa
   for (int k = 0; k < scaled; ++k) out[k] = net[k] * n.action_std[static_cast<std::size_t>(k)] + n.action_mean[static_cast<std::size_t>(k)];
   if (a.task == "grasp") out[3] = 0.5 * std::atan2(net[3], net[4]);
   return out;
+}
+
+// Grasp's rotation augmentation. The task camera looks straight down its axis
+// with the principal point at the image centre, image right along world -y and
+// image down along -x; so turning the scene by theta (counter-clockwise seen
+// from above) about the axis moves pixel (u, v), taken from the centre, to
+// (u cos + v sin, -u sin + v cos). images [N, C, H, W] (square), theta [N].
+torch::Tensor RotateImages(const torch::Tensor& images, const torch::Tensor& theta) {
+  namespace F = torch::nn::functional;
+  const torch::Tensor c = torch::cos(theta), s = torch::sin(theta), zero = torch::zeros_like(theta);
+  // The grid says where each output pixel samples the input: the inverse turn. The
+  // border's replicas are the table (depth along the axis is flat).
+  const torch::Tensor inverse = torch::stack({torch::stack({c, -s, zero}, 1), torch::stack({s, c, zero}, 1)}, 1);  // [N, 2, 3]
+  const torch::Tensor grid = F::affine_grid(inverse, images.sizes(), /*align_corners=*/true);
+  return F::grid_sample(images, grid, F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(true));
+}
+
+// The grasp network's targets [N, 5] (scaled x, y, z; sin 2 yaw, cos 2 yaw) of the same scene turned by theta [N].
+torch::Tensor RotateGraspActions(const Normalisation& n, const torch::Tensor& a, const torch::Tensor& theta) {
+  const torch::Tensor x = a.select(1, 0) * n.action_std[0] + (n.action_mean[0] - kTaskCameraAxisX);
+  const torch::Tensor y = a.select(1, 1) * n.action_std[1] + (n.action_mean[1] - kTaskCameraAxisY);
+  const torch::Tensor c = torch::cos(theta), s = torch::sin(theta), c2 = torch::cos(2 * theta), s2 = torch::sin(2 * theta);
+  const torch::Tensor sin2 = a.select(1, 3), cos2 = a.select(1, 4);
+  return torch::stack({(c * x - s * y + (kTaskCameraAxisX - n.action_mean[0])) / n.action_std[0],
+                       (s * x + c * y + (kTaskCameraAxisY - n.action_mean[1])) / n.action_std[1], a.select(1, 2),
+                       sin2 * c2 + cos2 * s2, cos2 * c2 - sin2 * s2},
+                      1);
 }
 
 // Every step of the demos as flat tensors, and the items (runs of steps) the encoder sees.
@@ -471,7 +499,7 @@ nlohmann::json PriorTrainingConfig::ToJson() const {
   return {{"epochs", epochs}, {"batch_size", batch_size}, {"learning_rate", learning_rate}, {"weight_decay", weight_decay},
           {"final_lr_fraction", final_lr_fraction},
           {"kl_weight", kl_weight}, {"kl_anneal_epochs", kl_anneal_epochs}, {"seed", seed}, {"valid_fraction", valid_fraction},
-          {"threads", threads}};
+          {"threads", threads}, {"rotate_augment", rotate_augment}};
 }
 
 // ---------- trainer ----------
@@ -522,6 +550,9 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
   const std::string task = data.env_args().value("task", std::string());
   if (data.demos().empty()) throw PriorError("dataset " + dataset.string() + " has no demos to train on");
   m.arch = PriorArchFor(task);
+  const std::string camera = ObservationCameraMismatch(*MakeTask(task), data.env_args().value("observation_camera", nlohmann::json()));
+  if (!camera.empty()) throw PriorError("dataset " + dataset.string() + ": its demos were " + camera + ": record them again");
+  m.config.rotate_augment = config.rotate_augment && task == "grasp";
   // Train and validation demos: the file's masks, else a seeded split.
   std::vector<std::string> names, valid_names = data.Mask("valid"), train_names = data.Mask("train");
   for (const auto& d : data.demos()) names.push_back(d.name);
@@ -552,7 +583,8 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
   for (const auto& d : data.demos()) seeds.insert(d.env.seed);
   m.dataset_info = {{"path", std::filesystem::absolute(dataset).string()}, {"hash", HashFile(dataset)}, {"demos", names.size()},
                     {"env_seeds", seeds},
-                    {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}, {"task", task}};
+                    {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}, {"task", task},
+                    {"observation_camera", ObservationCameraJson(*MakeTask(task))}};
 
   const auto meta_file = out_dir / "prior.json";
   nlohmann::json meta;
@@ -634,7 +666,12 @@ bool PriorTrainer::RunEpoch(const std::atomic<bool>* cancel) {
   for (std::size_t s = 0; s < m.train.items.size(); s += static_cast<std::size_t>(m.config.batch_size)) {
     if (cancel != nullptr && cancel->load()) return false;
     std::vector<std::int64_t> ids(ord + s, ord + std::min(m.train.items.size(), s + static_cast<std::size_t>(m.config.batch_size)));
-    const Batch b = MakeBatch(m.train, ids);
+    Batch b = MakeBatch(m.train, ids);
+    if (m.config.rotate_augment) {  // grasp: one step per item; a fresh angle per sample, from this epoch's seed
+      const torch::Tensor theta = (torch::rand({b.images.size(0)}, torch::kDouble) * 2.0 - 1.0).mul(M_PI).to(torch::kFloat);
+      b.images = RotateImages(b.images.flatten(0, 1), theta).reshape(b.images.sizes());
+      b.actions = RotateGraspActions(m.norm, b.actions.flatten(0, 1), theta).reshape(b.actions.sizes());
+    }
     const Losses l = Forward(m.model, b, true);
     const torch::Tensor loss = (l.rec + lambda * l.kl) / static_cast<double>(ids.size());
     m.optimizer->zero_grad();
@@ -666,6 +703,21 @@ bool PriorTrainer::RunEpoch(const std::atomic<bool>* cancel) {
 }
 
 // ---------- policy ----------
+
+void RotateGraspExample(DepthImage& depth, Eigen::VectorXd& action, double theta) {
+  if (depth.width != depth.height || action.size() != 4) throw std::invalid_argument("RotateGraspExample: a square depth image and a grasp (x, y, z, yaw)");
+  const PriorArch arch = PriorArchFor("grasp");
+  Normalisation n;
+  n.action_mean = {0.0, 0.0, 0.0};
+  n.action_std = {1.0, 1.0, 1.0};
+  const torch::Tensor angle = torch::full({1}, theta, torch::kFloat);
+  const torch::Tensor img = torch::from_blob(depth.data.data(), {1, 1, depth.height, depth.width}, torch::kFloat);
+  const torch::Tensor turned = RotateImages(img, angle).contiguous();
+  std::copy_n(turned.data_ptr<float>(), depth.data.size(), depth.data.begin());
+  const std::vector<float> net = NetAction(arch, n, action.cast<float>());
+  const torch::Tensor a = RotateGraspActions(n, torch::tensor(net).reshape({1, 5}), angle).contiguous();
+  action = EnvAction(arch, n, a.data_ptr<float>());
+}
 
 void SetTorchThreads(int threads) { torch::set_num_threads(std::max(1, threads)); }
 
@@ -723,6 +775,9 @@ PriorPolicy PriorPolicy::Load(const std::filesystem::path& dir) {
   } catch (const std::exception& e) {
     throw PriorError("checkpoint " + meta_file.string() + ": " + e.what());
   }
+  const std::string camera =
+      ObservationCameraMismatch(*MakeTask(impl->arch.task), impl->meta.at("dataset").value("observation_camera", nlohmann::json()));
+  if (!camera.empty()) throw PriorError("checkpoint " + meta_file.string() + ": its demos were " + camera + ": train it again on demos recorded now");
   impl->model = Cvae(impl->arch);
   try {
     torch::load(impl->model, (dir / "prior.pt").string());

@@ -59,6 +59,11 @@ struct PriorTrainingConfig {
   std::uint64_t seed = 0;
   double valid_fraction = 0.1;  // when the dataset has no mask/valid
   int threads = 0;              // torch's CPU threads: 0 all cores (the studio uses 1, leaving the GUI a core)
+  // Grasp: every training sample is turned by a fresh random angle about the
+  // task camera's vertical axis, image and grasp together (RotateGraspExample;
+  // docs/LEARNING.md). The other tasks have no such symmetry: for them it is
+  // off, whatever this says, and the checkpoint records it so.
+  bool rotate_augment = true;
   nlohmann::json ToJson() const;
 };
 
@@ -75,6 +80,13 @@ struct EpochStats {
 std::vector<EpochStats> ReadPriorHistory(const std::filesystem::path& dir);
 
 class PriorPolicy;
+
+// Grasp's rotation augmentation, the one training applies: the overhead depth
+// image and the grasp (x, y, z, yaw) of the scene turned by theta (radians,
+// counter-clockwise seen from above) about the task camera's vertical axis
+// (kTaskCameraAxisX/Y). Exact for the camera looking straight down at a flat
+// table, up to the image's interpolation; the yaw comes back in [-pi/2, pi/2).
+void RotateGraspExample(DepthImage& depth, Eigen::VectorXd& action, double theta);
 
 // A training job. The same code runs in the foreground (train-prior) and in
 // the studio's background thread: RunEpoch does one epoch and writes the

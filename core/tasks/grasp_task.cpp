@@ -25,6 +25,10 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kLiftRequired_m = 0.10;  // SPEC.md
 constexpr double kLift_m = 0.15;
 constexpr double kApproachAbove_m = 0.05;  // SPEC.md
+// The overhead view spans 0.58 m of table (4.5 mm a pixel; a mug 19 to 29
+// pixels across). The mug, wherever it stands and however the rotation
+// augmentation turns it, stays inside the image's inscribed circle.
+constexpr double kGraspCameraFov_deg = 45.0;
 
 
 // Gripper pointing down, fingers closing along the direction at angle yaw + 90 deg... i.e. the hand's
@@ -65,7 +69,7 @@ class GraspEnvironment : public ArmTaskEnvironment {
     rim_ = model.rim;
     mesh_ = std::make_shared<TriangleMesh>(model.mesh);
 
-    scene_ = TabletopTaskScene("grasp", 128);
+    scene_ = TabletopTaskScene("grasp", 128, kGraspCameraFov_deg);
     // The mug's body frame is its centre of mass; shapes and the mesh are shifted to it.
     const Eigen::Isometry3d X_MB(Eigen::Translation3d(model.com_M));
     BodyDesc mug;

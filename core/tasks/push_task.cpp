@@ -67,7 +67,7 @@ class PushEnvironment : public ArmTaskEnvironment {
     const auto& r = p.at("region");
     region_ = Eigen::Vector4d(r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>());
 
-    scene_ = TabletopTaskScene(spec_.task, 150);
+    scene_ = TabletopTaskScene(spec_.task, 150, 90.0);  // 1.4 m of table: start, target and the way between
     // The target region: a thin static marker, flush with the table (no collision role).
     BodyDesc target;
     target.name = "target";

@@ -19,7 +19,7 @@ std::shared_ptr<const RobotModel> PandaLikeArm() {
   return model;
 }
 
-SceneDesc TabletopTaskScene(const std::string& name, int camera_size) {
+SceneDesc TabletopTaskScene(const std::string& name, int camera_size, double fov_deg) {
   SceneDesc scene;
   scene.name = name;
   scene.grid_z_m = -0.625;
@@ -37,10 +37,10 @@ SceneDesc TabletopTaskScene(const std::string& name, int camera_size) {
   scene.bodies.push_back(table);
   Camera cam;
   cam.width = cam.height = camera_size;
-  cam.fov_y_rad = std::numbers::pi / 2;
+  cam.fov_y_rad = fov_deg * std::numbers::pi / 180.0;
   cam.near_m = 0.05;
   cam.far_m = 3.0;
-  cam.X_WC = LookAt({0.5, 0.0, 0.7}, {0.5, 0.0, 0.0}, {1, 0, 0});
+  cam.X_WC = LookAt({kTaskCameraAxisX, kTaskCameraAxisY, 0.7}, {kTaskCameraAxisX, kTaskCameraAxisY, 0.0}, {1, 0, 0});
   scene.cameras[kTaskCamera] = cam;
   return scene;
 }

@@ -15,9 +15,13 @@ namespace pac {
 Eigen::VectorXd ArmReadyPose();
 // Our Panda-like arm, parsed once per process and shared.
 std::shared_ptr<const RobotModel> PandaLikeArm();
+// Where the overhead task camera's optical axis meets the table (m): it looks
+// straight down, image right along -y and image down along -x.
+inline constexpr double kTaskCameraAxisX = 0.5, kTaskCameraAxisY = 0.0;
 // A scene with the floor (z = -0.625) and the 1.6 x 1.6 m table top at z = 0,
-// and the overhead task camera: size x size pixels, 90 degrees, 0.7 m above (0.5, 0).
-SceneDesc TabletopTaskScene(const std::string& name, int camera_size);
+// and the overhead task camera: size x size pixels, fov_deg (vertical and
+// horizontal), 0.7 m above the axis.
+SceneDesc TabletopTaskScene(const std::string& name, int camera_size, double fov_deg);
 // The arm at the origin with joints q (7) and each finger at `finger_m`.
 RobotDesc ArmAt(const Eigen::VectorXd& q, double finger_m);
 

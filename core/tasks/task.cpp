@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <numbers>
 
 #include "core/sim/world.h"
 #include "core/util/error.h"
@@ -46,6 +49,30 @@ std::vector<std::string> ObjectFiles(const TaskOptions& options) {
     throw UsageError("--objects " + dir.string() + " holds no mesh files (.obj, .stl, .dae, .ply, .off, .gltf, .glb, .fbx, .3ds)");
   }
   return files;
+}
+
+nlohmann::json ObservationCameraJson(const Task& task) {
+  const Camera c = task.Make(task.Sample(0, 0), nullptr)->TaskCamera();
+  return {{"width", c.width}, {"height", c.height}, {"fov_y_deg", c.fov_y_rad * 180.0 / std::numbers::pi}};
+}
+
+std::string ObservationCameraMismatch(const Task& task, const nlohmann::json& recorded) {
+  const nlohmann::json now = ObservationCameraJson(task);
+  // Files from before they named their camera saw grasp through its first
+  // one (90 degrees, docs/TASKS.md); the other tasks' cameras are unchanged.
+  const nlohmann::json seen = !recorded.is_null()       ? recorded
+                              : task.name() == "grasp" ? nlohmann::json{{"width", 128}, {"height", 128}, {"fov_y_deg", 90.0}}
+                                                        : now;
+  const auto describe = [](const nlohmann::json& c) {
+    char fov[32];
+    std::snprintf(fov, sizeof fov, "%g", c.value("fov_y_deg", 0.0));
+    return std::to_string(c.value("width", 0)) + " x " + std::to_string(c.value("height", 0)) + " px, " + fov + " degrees";
+  };
+  if (seen.value("width", 0) == now.at("width").get<int>() && seen.value("height", 0) == now.at("height").get<int>() &&
+      std::abs(seen.value("fov_y_deg", 0.0) - now.at("fov_y_deg").get<double>()) < 1e-6) {
+    return "";
+  }
+  return "seen through a camera of " + describe(seen) + "; the " + task.name() + " task's has " + describe(now);
 }
 
 }  // namespace pac

@@ -143,6 +143,15 @@ struct TaskOptions {
 // throws UsageError naming a missing or empty folder or a bad scale.
 std::vector<std::string> ObjectFiles(const TaskOptions& options);
 
+// The task camera's intrinsics, as datasets and priors record what their
+// observations were seen through: {"width", "height", "fov_y_deg"}.
+nlohmann::json ObservationCameraJson(const Task& task);
+// Empty when `recorded` (a dataset's or prior's observation_camera; null for
+// files from before they named it) is the task's camera now, else what
+// differs, e.g. "seen through a camera of 128 x 128 px, 90 degrees; the
+// grasp task's has 128 x 128 px, 45 degrees".
+std::string ObservationCameraMismatch(const Task& task, const nlohmann::json& recorded);
+
 // grasp, push-easy, push-hard, nav; throws UsageError listing the tasks.
 std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& options = {});
 std::vector<std::string> TaskNames();

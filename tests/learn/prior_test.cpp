@@ -6,10 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <numbers>
 
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
+#include "core/tasks/grasp_task.h"
+#include "core/tasks/tabletop_setup.h"
 #include "datasets/hdf5_dataset.h"
 #include "tests/support/test_paths.h"
 
@@ -45,7 +49,9 @@ PriorTrainingConfig Quick(int epochs, int batch_size = 8, double learning_rate =
 // The training loss (the encoder sees the action: with lambda = 0 nothing stops it) falls to a small share of where it began.
 void ExpectFits(const std::string& task, const std::string& args, int epochs, int batch_size, double share) {
   const auto file = Demos(task, args);
-  PriorTrainer t(file, test::OutputDir("prior_fit_" + task), Quick(epochs, batch_size, 3e-3));
+  PriorTrainingConfig c = Quick(epochs, batch_size, 3e-3);
+  c.rotate_augment = false;  // the same samples every epoch, so that they can be fitted
+  PriorTrainer t(file, test::OutputDir("prior_fit_" + task), c);
   while (!t.done()) t.RunEpoch();
   const double first = t.history().front().reconstruction, last = t.history().back().reconstruction;
   EXPECT_LT(last, share * first) << task << ": from " << first << " to " << last;
@@ -70,7 +76,7 @@ TEST(PriorTest, CheckpointsReloadBitForBitAndSeedsFixTheWeights) {
   EXPECT_EQ(loaded, in_memory) << "reloaded: " << loaded.transpose() << "\nin memory: " << in_memory.transpose();
   PriorTrainer b(file, dir_b, Quick(3));
   while (!b.done()) b.RunEpoch();
-  EXPECT_EQ(PriorPolicy::Load(dir_b).Act(o, z), loaded) << "the same seed, the same weights";
+  EXPECT_EQ(PriorPolicy::Load(dir_b).Act(o, z), loaded) << "the same seed, the same weights (the rotation augmentation's angles included)";
   PriorTrainingConfig other = Quick(3);
   other.seed = 7;
   PriorTrainer c(file, test::OutputDir("prior_ckpt_c"), other);
@@ -143,6 +149,78 @@ TEST(PriorTest, BadInputsAreNamed) {
   r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + (dir / "grasp_prior").string() + "' --envs 0:1 --seed 0");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("the stream the prior's demonstrations came from"), std::string::npos) << r.err;
+  // Demos seen through another camera than the task's: a file from before
+  // datasets named theirs saw grasp through the first one, 90 degrees.
+  {
+    const Dataset real = Dataset::Open(grasp);
+    nlohmann::json args = real.env_args();
+    ASSERT_EQ(args.at("observation_camera").at("fov_y_deg").get<double>(), 45.0);
+    args.erase("observation_camera");
+    Dataset old = Dataset::Create(dir / "old_camera.hdf5", args);
+    old.Append(real.Read("demo_0"));
+  }
+  const std::string old_camera = "its demos were seen through a camera of 128 x 128 px, 90 degrees; the grasp task's has 128 x 128 px, 45 degrees";
+  r = test::RunPacstudio("train-prior --dataset '" + (dir / "old_camera.hdf5").string() + "' --out '" + (dir / "p_old").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("old_camera.hdf5: " + old_camera + ": record them again"), std::string::npos) << r.err;
+  r = test::RunPacstudio("collect --expert --task grasp --envs 0:2 --per-env 1 --resume --out '" + (dir / "old_camera.hdf5").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("old_camera.hdf5: " + old_camera + ": record into a new file"), std::string::npos) << r.err;
+  EXPECT_EQ(Dataset::Open(dir / "old_camera.hdf5").demos().size(), 1u) << "the file is left as it was";
+  // A prior of such demos (from before priors named the camera).
+  nlohmann::json meta;
+  std::ifstream(dir / "grasp_prior" / "prior.json") >> meta;
+  meta.at("dataset").erase("observation_camera");
+  std::ofstream(dir / "grasp_prior" / "prior.json") << meta.dump();
+  r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + (dir / "grasp_prior").string() + "' --envs 0:1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("grasp_prior/prior.json: " + old_camera + ": train it again on demos recorded now"), std::string::npos) << r.err;
+}
+
+// Of the pixels where either depth image shows the mug (nearer than the table
+// at 0.7 m), the share where they differ by more than 5 mm.
+double MugMismatch(const DepthImage& a, const DepthImage& b) {
+  int mug = 0, bad = 0;
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    if (a.data[i] > 0.695f && b.data[i] > 0.695f) continue;
+    ++mug;
+    bad += std::abs(a.data[i] - b.data[i]) > 0.005f;
+  }
+  return mug > 0 ? static_cast<double>(bad) / mug : 1.0;
+}
+
+// The augmentation training applies to grasp samples is what the real scene
+// gives: the mug turned about the camera's axis, rendered, and the expert's
+// grasp of it.
+TEST(PriorTest, GraspRotationAugmentationIsTheSceneTurned) {
+  EglContext context;
+  Renderer renderer;
+  GraspTask task;
+  const EnvSpec spec = task.Sample(2, 7);
+  auto env = task.Make(spec, &renderer);
+  const DepthImage depth = env->Observe().depth;
+  const Eigen::VectorXd grasp = task.ExpertAction(*env, 1);
+  for (const double theta : {0.9, -2.4}) {
+    EnvSpec turned = spec;
+    const double x = turned.params["pose"][0].get<double>() - kTaskCameraAxisX, y = turned.params["pose"][1].get<double>() - kTaskCameraAxisY;
+    turned.params["pose"] = {kTaskCameraAxisX + std::cos(theta) * x - std::sin(theta) * y, kTaskCameraAxisY + std::sin(theta) * x + std::cos(theta) * y,
+                             turned.params["pose"][2].get<double>() + theta};
+    auto env2 = task.Make(turned, &renderer);
+    const DepthImage seen = env2->Observe().depth;
+    const Eigen::VectorXd expert = task.ExpertAction(*env2, 1);
+    DepthImage d = depth, wrong = depth;
+    Eigen::VectorXd a = grasp, a_wrong = grasp;
+    RotateGraspExample(d, a, theta);
+    RotateGraspExample(wrong, a_wrong, -theta);
+    // Only edges may differ (interpolation across the rim, its walls 1 or 2
+    // pixels wide): a quarter of the mug's pixels here, three quarters for a wrong turn.
+    EXPECT_LT(MugMismatch(d, seen), 0.3) << "theta " << theta;
+    EXPECT_GT(MugMismatch(wrong, seen), 0.6) << "theta " << theta << ": the test tells a wrong turn apart";
+    EXPECT_NEAR(a[0], expert[0], 1e-6) << theta;
+    EXPECT_NEAR(a[1], expert[1], 1e-6) << theta;
+    EXPECT_NEAR(a[2], expert[2], 1e-6) << theta;
+    EXPECT_NEAR(std::remainder(a[3] - expert[3], std::numbers::pi), 0.0, 1e-6) << theta << ": the gripper is the same under a half turn";
+  }
 }
 
 TEST(PriorTest, RolloutWithThePriorSamplesOneLatentPerEpisodeOnTheTestStream) {
