@@ -4,6 +4,7 @@
 #include <exception>
 #include <string>
 
+#include "app/mpi_job.h"
 #include "app/verbs.h"
 #include "core/render/gl_context.h"
 #include "core/util/error.h"
@@ -298,9 +299,12 @@ int main(int argc, char** argv) {
     }
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {
-    return UsageFailure(e.what());
+    const int code = UsageFailure(e.what());
+    pac::AbortMpiJob(code);  // under mpirun the other ranks may be waiting for this one
+    return code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pacstudio: error: %s\n", e.what());
+    pac::AbortMpiJob(1);
     return 1;
   }
 }

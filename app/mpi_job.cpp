@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -13,9 +14,11 @@ MpiJob::MpiJob() {
   if (!initialised && MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("--mpi: MPI_Init failed");
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  uncaught_ = std::uncaught_exceptions();
 }
 
 MpiJob::~MpiJob() {
+  if (std::uncaught_exceptions() > uncaught_) return;
   int finalised = 0;
   MPI_Finalized(&finalised);
   if (!finalised) MPI_Finalize();
@@ -44,6 +47,13 @@ std::vector<double> MpiJob::Costs(const std::vector<CostQuery>& queries,
                  MPI_COMM_WORLD);
   if (any != 0) cancelled = true;
   return all;
+}
+
+void AbortMpiJob(int code) {
+  int initialised = 0, finalised = 0;
+  MPI_Initialized(&initialised);
+  MPI_Finalized(&finalised);
+  if (initialised != 0 && finalised == 0) MPI_Abort(MPI_COMM_WORLD, code);
 }
 
 }  // namespace pac

@@ -17,7 +17,9 @@ namespace pac {
 class MpiJob {
  public:
   MpiJob();   // MPI_Init (a singleton job without mpirun)
-  ~MpiJob();  // MPI_Finalize
+  // MPI_Finalize; not while an error unwinds, as the other ranks may be
+  // waiting for this one in a collective: main reports it and AbortMpiJob ends them.
+  ~MpiJob();
   MpiJob(const MpiJob&) = delete;
   MpiJob& operator=(const MpiJob&) = delete;
 
@@ -35,6 +37,12 @@ class MpiJob {
 
  private:
   int rank_ = 0, size_ = 1;
+  int uncaught_ = 0;  // std::uncaught_exceptions() when the job began
 };
+
+// Ends every rank of the MPI job this process is in, with exit code `code`
+// (an error here, which the others would otherwise wait for); nothing when
+// MPI is not running.
+void AbortMpiJob(int code);
 
 }  // namespace pac

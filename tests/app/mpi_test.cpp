@@ -14,12 +14,16 @@ namespace {
 
 using test::ReadJson;
 
+std::string Mpirun(const std::string& before = "") {
+  return "env -u DISPLAY " + before + "mpirun " + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np 2";
+}
+
 TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
   const auto dir = test::OutputDir("mpi");
   std::string error;
   const auto prior = test::TrainSmallPrior(dir, "grasp", 3, &error);
   ASSERT_FALSE(prior.empty()) << error;
-  const std::string mpirun = std::string("env -u DISPLAY mpirun ") + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np 2";
+  const std::string mpirun = Mpirun();
   // N = 5: 10 rollouts an epoch, 15 for the bound, split 5/5 and 7/8 over the ranks.
   const std::string train = "train-posterior --checkpoint '" + prior.string() + "' --n-envs 5 --epochs 3 --threads 1 --out ";
   auto r = test::RunPacstudio(train + "'" + (dir / "single").string() + "'", "env -u DISPLAY");
@@ -48,6 +52,24 @@ TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
   for (const char* key : {"emp_cost", "c_bar", "c_bound", "guaranteed_success", "kl"}) {
     EXPECT_NEAR(ba[key].get<double>(), bb[key].get<double>(), 1e-6) << key;
   }
+}
+
+// An error on one rank alone ends the whole job, named, instead of leaving the
+// other ranks waiting for it in the next gather: here rank 0, the one that
+// writes, cannot create --out after the first epoch.
+TEST(MpiTest, AnErrorOnOneRankEndsEveryRank) {
+  const auto dir = test::OutputDir("mpi_error");
+  std::string error;
+  const auto prior = test::TrainSmallPrior(dir, "grasp", 3, &error);
+  ASSERT_FALSE(prior.empty()) << error;
+  std::ofstream(dir / "a_file") << "not a folder\n";
+  const auto r = test::RunPacstudio("train-posterior --checkpoint '" + prior.string() + "' --n-envs 2 --epochs 3 --threads 1 --mpi --out '" +
+                                        (dir / "a_file" / "out").string() + "'",
+                                    Mpirun("timeout 300 "));
+  EXPECT_NE(r.exit_code, 124) << "the ranks were still waiting when timeout stopped them";
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("pacstudio: error:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a_file/out"), std::string::npos) << r.err;
 }
 
 }  // namespace
