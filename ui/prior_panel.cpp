@@ -133,8 +133,7 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   ImGui::InputFloat("lambda", &kl_weight_, 0, 0, "%.3f");
   kl_weight_ = std::clamp(kl_weight_, 0.0f, 100.0f);
   if (task == "grasp") {
-    ImGui::SameLine();
-    ImGui::Checkbox("turn", &rotate_augment_);
+    ImGui::Checkbox("turn samples about the camera's axis", &rotate_augment_);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("each sample turned by a random angle about the camera's axis, image and grasp together");
   }
   if (busy) ImGui::EndDisabled();
