@@ -124,11 +124,7 @@ int RunDatasetVerb(const DatasetVerbOptions& o) {
     // Rebuild each demo's environment from the file, re-simulate its actions
     // and compare the re-rendered observations with the stored ones.
     const Dataset d = Dataset::Open(o.file);
-    const nlohmann::json& cfg = d.env_args().value("task_config", nlohmann::json::object());
-    TaskOptions options;
-    options.objects_dir = cfg.value("objects", std::string());
-    options.object_scale = cfg.value("object_scale", 1.0);
-    options.config_file = cfg.value("config_file", std::string());
+    const TaskOptions options = TaskOptionsFromJson(d.env_args().value("task_config", nlohmann::json::object()));
     const auto task = MakeTask(d.env_args().at("task").get<std::string>(), options);
     EglContext context;
     Renderer renderer;

@@ -74,7 +74,7 @@ int RunSamplePriorVerb(const SamplePriorVerbOptions& o) {
     }
   }();
   const std::string task_name = prior.arch().task;
-  const auto task = MakeTask(task_name);
+  const auto task = MakeTask(task_name, prior.task_options());  // where its demonstrations were recorded
   EglContext context;
   Renderer renderer;
   const EnvSpec spec = task->Sample(o.seed, o.env);

@@ -108,7 +108,6 @@ EnvRange ParseEnvRange(const std::string& text) {
 
 int RunRolloutVerb(const RolloutVerbOptions& o) {
   if (o.policy != "expert" && o.policy != "prior") throw UsageError("unknown policy '" + o.policy + "' (expert, prior)");
-  const auto task = MakeTask(o.task, o.task_options);
   // The prior: its decoder with one z ~ N(0, I) per episode, on environments of a stream the demonstrations did not use.
   std::optional<PriorPolicy> prior;
   if (o.policy == "prior") {
@@ -128,6 +127,11 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
       }
     }
   }
+  // A prior runs where its demonstrations were recorded (their imported
+  // meshes or room), unless the command names other options.
+  const bool options_given = !o.task_options.objects_dir.empty() || !o.task_options.config_file.empty();
+  const TaskOptions options = prior && !options_given ? prior->task_options() : o.task_options;
+  const auto task = MakeTask(o.task, options);
   const EnvRange range = ParseEnvRange(o.envs);
   EglContext context;
   Renderer renderer;
@@ -172,6 +176,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
                    {"policy", o.policy},
                    {"seed", o.seed},
                    {"envs", {range.begin, range.end}},
+                   {"task_config", TaskOptionsJson(options)},
                    {"episodes", range.end - range.begin},
                    {"success_rate", successes / n},
                    {"mean_cost", cost_sum / n},

@@ -196,10 +196,12 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     canvas.SavePlots(post_png, 620, 400, {PosteriorSuccessPlot(nes_history, guaranteed, prior_success, posterior_success), PosteriorKlPlot(nes_history)});
     figs.push_back({{"file", "figures/" + post_png.filename().string()},
                     {"caption", "PAC-Bayes fine-tuning by NES: training success and the bound estimate per epoch, the final guarantee and the test successes (dashed); KL to the prior."}});
-    const auto task = MakeTask(name);
+    // The test environments as the prior's demonstrations had them (imported meshes, a room file).
+    const TaskOptions options = PriorPolicy::Load(post.prior).task_options();
+    const auto task = MakeTask(name, options);
     for (int e = 0; e < o.sample_envs; ++e) {
       const EnvSpec spec = task->Sample(kTestStream, e);
-      const SampleSet set = RollOutSamples(post, spec, o.samples, o.threads, {});
+      const SampleSet set = RollOutSamples(post, spec, o.samples, o.threads, options);
       const auto png = figures / (name + "_samples_env" + std::to_string(e) + ".png");
       SamplesFigure(canvas, png, post, spec, set);
       figs.push_back({{"file", "figures/" + png.filename().string()},

@@ -584,7 +584,8 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
   m.dataset_info = {{"path", std::filesystem::absolute(dataset).string()}, {"hash", HashFile(dataset)}, {"demos", names.size()},
                     {"env_seeds", seeds},
                     {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}, {"task", task},
-                    {"observation_camera", ObservationCameraJson(*MakeTask(task))}};
+                    {"observation_camera", ObservationCameraJson(*MakeTask(task))},
+                    {"task_config", TaskOptionsJson(TaskOptionsFromJson(data.env_args().value("task_config", nlohmann::json::object())))}};
 
   const auto meta_file = out_dir / "prior.json";
   nlohmann::json meta;
@@ -754,6 +755,8 @@ PriorPolicy& PriorPolicy::operator=(PriorPolicy&&) noexcept = default;
 PriorPolicy::~PriorPolicy() = default;
 const PriorArch& PriorPolicy::arch() const { return impl_->arch; }
 const nlohmann::json& PriorPolicy::metadata() const { return impl_->meta; }
+
+TaskOptions PriorPolicy::task_options() const { return TaskOptionsFromJson(impl_->meta.at("dataset").value("task_config", nlohmann::json::object())); }
 
 std::int64_t PriorPolicy::decoder_parameters() const {
   std::int64_t n = 0;

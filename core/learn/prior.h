@@ -138,6 +138,9 @@ class PriorPolicy {
 
   const PriorArch& arch() const;
   const nlohmann::json& metadata() const;
+  // The task options its demonstrations were recorded with (imported meshes,
+  // a room file): the environments its rollouts should run in.
+  TaskOptions task_options() const;
   // Weights in the decoder (the policy's CNN and MLP; the paper's push decoder has about 20k).
   std::int64_t decoder_parameters() const;
   // The action for observation o with latent z (arch().latent_dim).

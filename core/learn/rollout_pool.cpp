@@ -11,12 +11,14 @@
 
 namespace pac {
 
-RolloutPool::RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads, TaskOptions options)
-    : prior_dir_(prior_dir), stream_(env_stream), options_(std::move(options)) {
+RolloutPool::RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads,
+                         const std::optional<TaskOptions>& options)
+    : prior_dir_(prior_dir), stream_(env_stream) {
   {
     const PriorPolicy probe = PriorPolicy::Load(prior_dir);  // names a bad checkpoint here, on the caller's thread
     task_ = probe.arch().task;
     latent_dim_ = probe.arch().latent_dim;
+    options_ = options.value_or(probe.task_options());
   }
   SetTorchThreads(1);  // the workers are the parallelism
   const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -146,7 +148,8 @@ nlohmann::json PosteriorMetadata(const RolloutPool& pool, const std::filesystem:
           {"prior", std::filesystem::absolute(prior_dir).lexically_normal().string()},
           {"prior_hash", HashFile(prior_dir / "prior.pt")},
           {"latent_dim", pool.latent_dim()},
-          {"train_stream", pool.stream()}};
+          {"train_stream", pool.stream()},
+          {"task_config", TaskOptionsJson(pool.task_options())}};
 }
 
 }  // namespace pac

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -24,8 +25,11 @@ namespace pac {
 
 class RolloutPool {
  public:
-  // `threads` 0: one per core; `options`: the task's (imported meshes, room). Throws PriorError naming a checkpoint that does not load.
-  RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads = 0, TaskOptions options = {});
+  // `threads` 0: one per core. The environments are the task's with
+  // `options` (imported meshes, a room file), by default the ones the prior's
+  // demonstrations were recorded with. Throws PriorError naming a checkpoint that does not load.
+  RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads = 0,
+              const std::optional<TaskOptions>& options = std::nullopt);
   ~RolloutPool();
   RolloutPool(const RolloutPool&) = delete;
   RolloutPool& operator=(const RolloutPool&) = delete;
@@ -34,6 +38,7 @@ class RolloutPool {
   const std::string& task() const { return task_; }
   std::uint64_t stream() const { return stream_; }
   int latent_dim() const { return latent_dim_; }
+  const TaskOptions& task_options() const { return options_; }
 
   // The rollouts of `queries` (environment index in the pool's stream,
   // latent), in order; `progress(done, total)` is called on the calling

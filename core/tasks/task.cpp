@@ -75,4 +75,17 @@ std::string ObservationCameraMismatch(const Task& task, const nlohmann::json& re
   return "seen through a camera of " + describe(seen) + "; the " + task.name() + " task's has " + describe(now);
 }
 
+nlohmann::json TaskOptionsJson(const TaskOptions& options) {
+  return {{"objects", options.objects_dir}, {"object_scale", options.object_scale}, {"config_file", options.config_file}};
+}
+
+TaskOptions TaskOptionsFromJson(const nlohmann::json& j) {
+  TaskOptions o;
+  if (!j.is_object()) return o;
+  o.objects_dir = j.value("objects", std::string());
+  o.object_scale = j.value("object_scale", 1.0);
+  o.config_file = j.value("config_file", std::string());
+  return o;
+}
+
 }  // namespace pac

@@ -139,6 +139,11 @@ struct TaskOptions {
   std::string config_file;   // nav: a room JSON instead of assets/tasks/nav_room.json
 };
 
+// As datasets' env_args (task_config) and priors record them: {"objects",
+// "object_scale", "config_file"}; missing keys read as the defaults.
+nlohmann::json TaskOptionsJson(const TaskOptions& options);
+TaskOptions TaskOptionsFromJson(const nlohmann::json& j);
+
 // The mesh files in options.objects_dir (any format assimp reads), sorted;
 // throws UsageError naming a missing or empty folder or a bad scale.
 std::vector<std::string> ObjectFiles(const TaskOptions& options);
