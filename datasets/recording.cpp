@@ -74,8 +74,7 @@ DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Rende
 
 nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
   return {{"task", p.task},
-          {"task_config", {{"objects", p.options.objects_dir}, {"object_scale", p.options.object_scale},
-                           {"config_file", p.options.config_file}}},
+          {"task_config", TaskOptionsJson(p.options)},
           {"seed", p.seed},
           {"envs", {p.env_begin, p.env_end}},
           {"per_env", p.per_env},
