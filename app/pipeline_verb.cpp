@@ -30,7 +30,8 @@ struct TaskPlan {
   std::int64_t test_envs = 0;
   nlohmann::json ToJson() const {
     return {{"task", task},
-            {"demos", {{"envs", {0, demo_envs}}, {"per_env", per_env}, {"stream", kDemoStream}}},
+            // The camera is part of what the demos are: a task camera changed since redoes them (and so all after).
+            {"demos", {{"envs", {0, demo_envs}}, {"per_env", per_env}, {"stream", kDemoStream}, {"observation_camera", ObservationCameraJson(*MakeTask(task))}}},
             {"prior", prior.ToJson()},
             {"posterior", posterior.ToJson()},
             {"bound", {{"estimator", "independent"}, {"samples_per_env", bound_samples}, {"delta", 0.009}, {"delta_prime", 0.001}}},
