@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <numbers>
 
 #include "core/sim/world.h"
@@ -52,8 +54,18 @@ std::vector<std::string> ObjectFiles(const TaskOptions& options) {
 }
 
 nlohmann::json ObservationCameraJson(const Task& task) {
-  const Camera c = task.Make(task.Sample(0, 0), nullptr)->TaskCamera();
-  return {{"width", c.width}, {"height", c.height}, {"fov_y_deg", c.fov_y_rad * 180.0 / std::numbers::pi}};
+  // A constant of the task (no option changes it), so an environment is built
+  // for it once per process and task: loading a prior asks for it, in every
+  // rollout worker and on the studio's GUI thread after each epoch.
+  static std::mutex mu;
+  static std::map<std::string, nlohmann::json> known;
+  std::lock_guard lock(mu);
+  auto it = known.find(task.name());
+  if (it == known.end()) {
+    const Camera c = task.Make(task.Sample(0, 0), nullptr)->TaskCamera();
+    it = known.emplace(task.name(), nlohmann::json{{"width", c.width}, {"height", c.height}, {"fov_y_deg", c.fov_y_rad * 180.0 / std::numbers::pi}}).first;
+  }
+  return it->second;
 }
 
 std::string ObservationCameraMismatch(const Task& task, const nlohmann::json& recorded) {

@@ -149,7 +149,8 @@ TaskOptions TaskOptionsFromJson(const nlohmann::json& j);
 std::vector<std::string> ObjectFiles(const TaskOptions& options);
 
 // The task camera's intrinsics, as datasets and priors record what their
-// observations were seen through: {"width", "height", "fov_y_deg"}.
+// observations were seen through: {"width", "height", "fov_y_deg"}. The same
+// for every option of a task; computed once per process and task.
 nlohmann::json ObservationCameraJson(const Task& task);
 // Empty when `recorded` (a dataset's or prior's observation_camera; null for
 // files from before they named it) is the task's camera now, else what
