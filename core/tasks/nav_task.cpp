@@ -27,6 +27,12 @@ constexpr double kCameraPitch_rad = 15.0 * kPi / 180.0;  // looking down
 constexpr double kCameraFov_rad = 60.0 * kPi / 180.0;
 constexpr double kSweepStep_m = 0.01, kSweepTurn_rad = 0.02;
 constexpr double kPlanMargin_m = 0.08;  // beyond the robot's radius, on the expert's map
+// The expert keeps its distance where the room allows: within kClearance_m of
+// the margin's edge a grid step costs up to 1 + kClearanceWeight times its
+// length, so a route runs down the middle of a gap and stays off the furniture
+// in the open, as a person driving would (a shortest path skims the margin).
+constexpr double kClearance_m = 0.4;
+constexpr double kClearanceWeight = 4.0;
 constexpr double kLookahead_m = 0.4;
 constexpr double kTurnThreshold_rad = 0.12;
 
@@ -179,10 +185,39 @@ double DistanceOutside(const Polygon& poly, const Eigen::Vector2d& p) {
   return inside ? 0.0 : best;
 }
 
+// Each cell's distance (m) to the nearest occupied cell of g, up to `cap`
+// (8-connected chamfer distance, a multi-source Dijkstra).
+std::vector<double> ClearanceField(const OccupancyGrid& g, double cap) {
+  std::vector<double> d(g.cells.size(), cap);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  for (std::size_t c = 0; c < g.cells.size(); ++c) {
+    if (g.cells[c] != 0) d[c] = 0.0, open.push({0.0, c});
+  }
+  while (!open.empty()) {
+    const auto [dc, c] = open.top();
+    open.pop();
+    if (dc > d[c]) continue;
+    const int x = static_cast<int>(c) % g.nx, y = static_cast<int>(c) / g.nx;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || x + dx < 0 || y + dy < 0 || x + dx >= g.nx || y + dy >= g.ny) continue;
+        const std::size_t n = static_cast<std::size_t>((y + dy) * g.nx + x + dx);
+        const double nd = dc + g.resolution * ((dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0);
+        if (nd < d[n]) d[n] = nd, open.push({nd, n});
+      }
+    }
+  }
+  return d;
+}
+
 // A* on the grid (8-connected) from a to b; cells in `blocked` are walls too.
+// A step into a cell near the occupied ones costs more (kClearance_m); the
+// heuristic, the plain octile distance, stays admissible.
 std::vector<Eigen::Vector2d> PlanPath(const OccupancyGrid& g, const std::vector<std::uint8_t>& blocked, Eigen::Vector2d a,
                                       Eigen::Vector2d b) {
   const int sx = g.Ix(a.x()), sy = g.Iy(a.y()), tx = g.Ix(b.x()), ty = g.Iy(b.y());
+  const std::vector<double> clearance = ClearanceField(g, kClearance_m);
   const auto free = [&](int x, int y) { return !g.Occupied(x, y) && blocked[static_cast<std::size_t>(y * g.nx + x)] == 0; };
   if (!free(tx, ty)) return {};
   const auto id = [&](int x, int y) { return static_cast<std::size_t>(y * g.nx + x); };
@@ -207,8 +242,9 @@ std::vector<Eigen::Vector2d> PlanPath(const OccupancyGrid& g, const std::vector<
         if ((dx == 0 && dy == 0) || !free(x + dx, y + dy)) continue;
         // No corner cutting: a diagonal needs both side cells free.
         if (dx != 0 && dy != 0 && (!free(x + dx, y) || !free(x, y + dy))) continue;
-        const double nc = cost[c] + ((dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0);
         const std::size_t n = id(x + dx, y + dy);
+        const double near = 1.0 - clearance[n] / kClearance_m;
+        const double nc = cost[c] + ((dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0) * (1.0 + kClearanceWeight * near);
         if (nc < cost[n]) {
           cost[n] = nc;
           from[n] = static_cast<int>(c);

@@ -102,6 +102,24 @@ TEST(NavTaskTest, TheTwoRoutesPassTheFurnitureOnDifferentSides) {
   EXPECT_GE(around_both_ways, 10) << "of 20 environments with both ways around all the furniture";
 }
 
+TEST(NavTaskTest, InAnOpenRoomTheExpertsRoutesKeepWellClearOfTheFurniture) {
+  // The table and the chair one behind the other on the room's centre line:
+  // more than 2 m free on either side. A shortest path would skim the
+  // expert's 0.33 m margin; the routes keep 0.3 m beyond it everywhere.
+  NavTask task;
+  auto env = task.Make(WithFurnitureAt(task, -2.0, 0.25, -3.2, 0.25), nullptr);
+  auto& nav = dynamic_cast<NavEnvironment&>(*env);
+  const OccupancyGrid wide = nav.Map(0.25 + 0.08 + 0.3);
+  for (int demo = 0; demo < 2; ++demo) {
+    const auto& route = nav.Route(demo);
+    ASSERT_FALSE(route.empty());
+    for (const auto& p : route) {
+      ASSERT_FALSE(wide.Occupied(wide.Ix(p.x()), wide.Iy(p.y()))) << "demo " << demo << " at (" << p.x() << ", " << p.y() << ")";
+    }
+  }
+  ASSERT_TRUE(nav.route_around_all(0) && nav.route_around_all(1));
+}
+
 TEST(NavTaskTest, MovesIntoAWallOrAChairLegAreCollisions) {
   NavTask task;
   // Furniture out of the way in the room's front left corner.
