@@ -197,7 +197,7 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     figs.push_back({{"file", "figures/" + post_png.filename().string()},
                     {"caption", "PAC-Bayes fine-tuning by NES: training success and the bound estimate per epoch, the final guarantee and the test successes (dashed); KL to the prior."}});
     // The test environments as the prior's demonstrations had them (imported meshes, a room file).
-    const TaskOptions options = PriorPolicy::Load(post.prior).task_options();
+    const TaskOptions options = ReadPriorTaskOptions(post.prior);
     const auto task = MakeTask(name, options);
     for (int e = 0; e < o.sample_envs; ++e) {
       const EnvSpec spec = task->Sample(kTestStream, e);

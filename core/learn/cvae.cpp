@@ -638,6 +638,25 @@ std::vector<EpochStats> ReadPriorHistory(const std::filesystem::path& dir) {
   }
 }
 
+namespace {
+TaskOptions TaskOptionsOfMeta(const nlohmann::json& meta) {
+  return TaskOptionsFromJson(meta.at("dataset").value("task_config", nlohmann::json::object()));
+}
+}  // namespace
+
+TaskOptions ReadPriorTaskOptions(const std::filesystem::path& dir) {
+  const auto file = dir / "prior.json";
+  std::ifstream in(file);
+  if (!in) throw PriorError("checkpoint " + file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
+  try {
+    nlohmann::json meta;
+    in >> meta;
+    return TaskOptionsOfMeta(meta);
+  } catch (const nlohmann::json::exception& e) {
+    throw PriorError("checkpoint " + file.string() + " does not parse: " + e.what());
+  }
+}
+
 PriorTrainer::~PriorTrainer() = default;
 const PriorArch& PriorTrainer::arch() const { return impl_->arch; }
 int PriorTrainer::epoch() const { return impl_->epoch; }
@@ -756,7 +775,7 @@ PriorPolicy::~PriorPolicy() = default;
 const PriorArch& PriorPolicy::arch() const { return impl_->arch; }
 const nlohmann::json& PriorPolicy::metadata() const { return impl_->meta; }
 
-TaskOptions PriorPolicy::task_options() const { return TaskOptionsFromJson(impl_->meta.at("dataset").value("task_config", nlohmann::json::object())); }
+TaskOptions PriorPolicy::task_options() const { return TaskOptionsOfMeta(impl_->meta); }
 
 std::int64_t PriorPolicy::decoder_parameters() const {
   std::int64_t n = 0;

@@ -78,6 +78,10 @@ struct EpochStats {
 
 // The epochs a checkpoint folder's prior.json records (empty when it has none). Throws PriorError naming a file that does not parse.
 std::vector<EpochStats> ReadPriorHistory(const std::filesystem::path& dir);
+// Where a checkpoint folder's demonstrations were recorded (imported meshes, a
+// room file), from its prior.json alone, without loading the weights. Throws
+// PriorError naming the file when it is missing or does not parse.
+TaskOptions ReadPriorTaskOptions(const std::filesystem::path& dir);
 
 class PriorPolicy;
 
