@@ -116,8 +116,8 @@ TEST(StudioTest, TaskModeRunsTheGraspExpertLive) {
 TEST(StudioTest, NavModeShowsTheRobotsViewAndTheMapWithTheTrajectory) {
   const auto dir = test::OutputDir("studio_nav");
   const std::string shot = (dir / "studio.png").string();
-  // Environment 3's right-hand route takes 22 primitives, 5.5 s at 0.25 s each.
-  const auto r = test::RunPacstudio("gui --task nav --env 3 --run-expert 1 --frames 450 --screenshot '" + shot + "'");
+  // Environment 3's right-hand route takes 31 primitives, 7.75 s at 0.25 s each.
+  const auto r = test::RunPacstudio("gui --task nav --env 3 --run-expert 1 --frames 700 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("nav expert, demo 1: success"), std::string::npos) << r.err;
   const cv::Mat img = cv::imread(shot, cv::IMREAD_COLOR);
