@@ -626,35 +626,35 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
   }
 }
 
-std::vector<EpochStats> ReadPriorHistory(const std::filesystem::path& dir) {
-  const auto file = dir / "prior.json";
-  if (!std::filesystem::exists(file)) return {};
+namespace {
+// `read` applied to a checkpoint's prior.json; a file that does not parse, or
+// lacks what `read` looks up, is a PriorError naming it.
+template <typename F>
+auto FromPriorJson(const std::filesystem::path& file, F read) {
   try {
     nlohmann::json meta;
     std::ifstream(file) >> meta;
-    return HistoryFromJson(meta.at("history"));
+    return read(meta);
   } catch (const nlohmann::json::exception& e) {
     throw PriorError("checkpoint " + file.string() + " does not parse: " + e.what());
   }
 }
 
-namespace {
 TaskOptions TaskOptionsOfMeta(const nlohmann::json& meta) {
   return TaskOptionsFromJson(meta.at("dataset").value("task_config", nlohmann::json::object()));
 }
 }  // namespace
 
+std::vector<EpochStats> ReadPriorHistory(const std::filesystem::path& dir) {
+  const auto file = dir / "prior.json";
+  if (!std::filesystem::exists(file)) return {};
+  return FromPriorJson(file, [](const nlohmann::json& meta) { return HistoryFromJson(meta.at("history")); });
+}
+
 TaskOptions ReadPriorTaskOptions(const std::filesystem::path& dir) {
   const auto file = dir / "prior.json";
-  std::ifstream in(file);
-  if (!in) throw PriorError("checkpoint " + file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
-  try {
-    nlohmann::json meta;
-    in >> meta;
-    return TaskOptionsOfMeta(meta);
-  } catch (const nlohmann::json::exception& e) {
-    throw PriorError("checkpoint " + file.string() + " does not parse: " + e.what());
-  }
+  if (!std::ifstream(file)) throw PriorError("checkpoint " + file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
+  return FromPriorJson(file, TaskOptionsOfMeta);
 }
 
 PriorTrainer::~PriorTrainer() = default;

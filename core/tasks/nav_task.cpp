@@ -212,12 +212,12 @@ std::vector<double> ClearanceField(const OccupancyGrid& g, double cap) {
 }
 
 // A* on the grid (8-connected) from a to b; cells in `blocked` are walls too.
-// A step into a cell near the occupied ones costs more (kClearance_m); the
-// heuristic, the plain octile distance, stays admissible.
-std::vector<Eigen::Vector2d> PlanPath(const OccupancyGrid& g, const std::vector<std::uint8_t>& blocked, Eigen::Vector2d a,
-                                      Eigen::Vector2d b) {
+// A step into a cell near the occupied ones costs more (`clearance`, g's
+// ClearanceField up to kClearance_m); the heuristic, the plain octile
+// distance, stays admissible.
+std::vector<Eigen::Vector2d> PlanPath(const OccupancyGrid& g, const std::vector<double>& clearance,
+                                      const std::vector<std::uint8_t>& blocked, Eigen::Vector2d a, Eigen::Vector2d b) {
   const int sx = g.Ix(a.x()), sy = g.Iy(a.y()), tx = g.Ix(b.x()), ty = g.Iy(b.y());
-  const std::vector<double> clearance = ClearanceField(g, kClearance_m);
   const auto free = [&](int x, int y) { return !g.Occupied(x, y) && blocked[static_cast<std::size_t>(y * g.nx + x)] == 0; };
   if (!free(tx, ty)) return {};
   const auto id = [&](int x, int y) { return static_cast<std::size_t>(y * g.nx + x); };
@@ -623,6 +623,7 @@ void NavEnvironment::DrawPath(RgbImage& map, const std::vector<Eigen::Vector2d>&
 void NavEnvironment::PlanRoutes() {
   planned_ = true;
   const OccupancyGrid g = Map(room_.robot_radius + kPlanMargin_m);
+  const std::vector<double> clearance = ClearanceField(g, kClearance_m);  // shared by the (up to 4) plans below
   // Rays from the furniture to a side wall block one way round: blocking
   // upwards (+y) from every piece leaves only the way below all of them (the
   // robot's left, facing -x). Where that way is closed, the ray from the
@@ -647,7 +648,7 @@ void NavEnvironment::PlanRoutes() {
         if (cx < 0 || cx >= g.nx) continue;
         for (int iy = g.Iy(p.y()); iy >= 0 && iy < g.ny; iy += block_up ? 1 : -1) blocked[static_cast<std::size_t>(iy * g.nx + cx)] = 1;
       }
-      routes_[d] = PlanPath(g, blocked, start, goal);
+      routes_[d] = PlanPath(g, clearance, blocked, start, goal);
       route_around_all_[d] = all;
       if (!routes_[d].empty()) break;
     }
