@@ -15,6 +15,7 @@
 #include "core/pacbayes/bounds.h"
 #include "core/pacbayes/estimator.h"
 #include "core/pacbayes/nes.h"
+#include "core/pacbayes/paired.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/rng.h"
@@ -205,19 +206,38 @@ int RunEvalVerb(const EvalVerbOptions& o) {
     prior_q.push_back({i, eps});
     post_q.push_back({i, p.mu + (0.5 * p.log_var.array()).exp().matrix().cwiseProduct(eps)});
   }
-  const auto rate = [&](const std::vector<CostQuery>& q, const char* what) {
-    const auto traces = pool->Run(q, nullptr, [&](std::size_t done, std::size_t total) {
+  const auto run = [&](const std::vector<CostQuery>& q, const char* what) {
+    return pool->Run(q, nullptr, [&](std::size_t done, std::size_t total) {
       std::fprintf(stderr, "\r  %s: %zu / %zu test environments   ", what, done, total);
     });
-    double s = 0.0;
-    for (const auto& t : traces) s += t.success ? 1.0 : 0.0;
-    return s / static_cast<double>(traces.size());
   };
-  const double prior_success = rate(prior_q, "prior"), posterior_success = rate(post_q, "posterior");
+  const auto prior_traces = run(prior_q, "prior"), post_traces = run(post_q, "posterior");
   std::fprintf(stderr, "\n");
+  // Every environment's outcome for both, so a user can find where they differ (and open it in the Samples view).
+  std::vector<bool> prior_ok, post_ok;
+  nlohmann::json episodes{{"env", nlohmann::json::array()},           {"prior_success", nlohmann::json::array()},
+                          {"posterior_success", nlohmann::json::array()}, {"prior_cost", nlohmann::json::array()},
+                          {"posterior_cost", nlohmann::json::array()}};
+  for (std::size_t k = 0; k < prior_traces.size(); ++k) {
+    prior_ok.push_back(prior_traces[k].success);
+    post_ok.push_back(post_traces[k].success);
+    episodes["env"].push_back(prior_q[k].env);
+    episodes["prior_success"].push_back(prior_traces[k].success);
+    episodes["posterior_success"].push_back(post_traces[k].success);
+    episodes["prior_cost"].push_back(prior_traces[k].cost);
+    episodes["posterior_cost"].push_back(post_traces[k].cost);
+  }
+  const PairedComparison paired = ComparePaired(prior_ok, post_ok);
+  const double prior_success = static_cast<double>(paired.both + paired.prior_only) / static_cast<double>(paired.n);
+  const double posterior_success = static_cast<double>(paired.both + paired.posterior_only) / static_cast<double>(paired.n);
   nlohmann::json j{{"task", p.task}, {"posterior", o.posterior}, {"prior", p.prior}, {"n_envs", p.n_envs},
                    {"train_stream", kTrainStream}, {"test_stream", kTestStream}, {"test_envs", {range.begin, range.end}},
-                   {"prior_success", prior_success}, {"posterior_success", posterior_success}, {"kl", p.kl}};
+                   {"prior_success", prior_success}, {"posterior_success", posterior_success}, {"kl", p.kl},
+                   {"paired", {{"n", paired.n}, {"both", paired.both}, {"prior_only", paired.prior_only},
+                               {"posterior_only", paired.posterior_only}, {"neither", paired.neither},
+                               {"difference", paired.difference()}, {"difference_se", paired.difference_se()},
+                               {"mcnemar_p", paired.mcnemar_p()}}},
+                   {"episodes", episodes}};
   // The guarantee, if 'bound --posterior' has finished (the independent estimator preferred, then the paper's).
   nlohmann::json bound;
   for (const auto& e : std::filesystem::directory_iterator(o.posterior)) {
@@ -244,11 +264,12 @@ int RunEvalVerb(const EvalVerbOptions& o) {
                             std::to_string(kTestStream) + "; training environments 0.." + std::to_string(p.n_envs - 1) + " of stream " +
                             std::to_string(kTrainStream) + (bound.is_null() ? "" : "; bound by the " + bound["estimator"].get<std::string>() +
                             " estimator (" + std::to_string(bound["result"]["bound_samples"].get<long long>()) + " samples)") + ".\n";
-  std::ofstream(std::filesystem::path(o.posterior) / "results.md") << table;
+  const std::string paired_line = PairedSentence(paired) + "\n";
+  std::ofstream(std::filesystem::path(o.posterior) / "results.md") << table << "\n" << paired_line;
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("%s", table.c_str());
+    std::printf("%s\n%s", table.c_str(), paired_line.c_str());
   }
   return 0;
 }

@@ -8,6 +8,7 @@ add_library(pacstudio_core
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
   pacbayes/estimator.cpp
+  pacbayes/paired.cpp
   tasks/task.cpp
   tasks/mug.cpp
   tasks/tabletop_setup.cpp

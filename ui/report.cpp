@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/learn/posterior.h"
 #include "core/learn/prior.h"
 #include "core/pacbayes/nes.h"
+#include "core/pacbayes/paired.h"
 #include "core/render/renderer.h"
 #include "core/scene/camera.h"
 #include "core/sim/world.h"
@@ -177,6 +179,14 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       row["estimator"] = eval["bound"]["estimator"];
       row["guarantee_holds"] = *guaranteed <= posterior_success;
     }
+    // The paired comparison of eval (absent from results.json files written before it).
+    std::optional<PairedComparison> paired;
+    if (eval.contains("paired")) {
+      const auto& q = eval["paired"];
+      paired = PairedComparison{q.at("n").get<long long>(), q.at("both").get<long long>(), q.at("prior_only").get<long long>(),
+                                q.at("posterior_only").get<long long>(), q.at("neither").get<long long>()};
+      row["paired"] = q;
+    }
     md << "| " << name << " | " << post.n_envs << " | " << (guaranteed ? Fixed(*guaranteed) : std::string("-")) << " | " << Fixed(prior_success)
        << " | " << Fixed(posterior_success) << " |\n";
     notes << "- " << name << ": test environments " << eval["test_envs"][0].get<long long>() << ".." << eval["test_envs"][1].get<long long>() - 1
@@ -186,7 +196,9 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       notes << "; bound by the " << eval["bound"]["estimator"].get<std::string>() << " estimator (" << eval["bound"]["result"]["bound_samples"].get<long long>()
             << " samples, delta " << eval["bound"]["result"]["delta"].get<double>() << ", delta' " << eval["bound"]["result"]["delta_prime"].get<double>() << ")";
     }
-    notes << ".\n";
+    notes << ".";
+    if (paired) notes << " " << PairedSentence(*paired);
+    notes << "\n";
     // Figures.
     nlohmann::json figs = nlohmann::json::array();
     const auto prior_png = figures / (name + "_prior.png");
@@ -213,7 +225,8 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     results["tasks"].push_back(row);
     html_tasks << "<section><h2>" << HtmlEscape(name) << "</h2>\n<p>N = " << post.n_envs << " training environments; guaranteed success "
                << (guaranteed ? Fixed(*guaranteed) : std::string("not computed")) << "; prior " << Fixed(prior_success) << ", posterior "
-               << Fixed(posterior_success) << " on test environments; KL(P || P0) " << Fixed(post.kl) << " nats.</p>\n";
+               << Fixed(posterior_success) << " on test environments; KL(P || P0) " << Fixed(post.kl) << " nats."
+               << (paired ? " " + HtmlEscape(PairedSentence(*paired)) : std::string()) << "</p>\n";
     for (const auto& f : figs) {
       html_tasks << "<figure><img src=\"" << f["file"].get<std::string>() << "\" alt=\"" << HtmlEscape(f["caption"].get<std::string>())
                  << "\"><figcaption>" << HtmlEscape(f["caption"].get<std::string>()) << "</figcaption></figure>\n";

@@ -86,6 +86,37 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
     EXPECT_GE(t["posterior_success"].get<double>(), t["prior_success"].get<double>() - kPosteriorTolerance);
     EXPECT_EQ(t["test_stream"].get<int>(), 2);
     EXPECT_EQ(t["train_stream"].get<int>(), 1);
+    // The paired comparison: its counts are the test successes, and eval's per-environment lists give the same counts.
+    const auto& q = t["paired"];
+    const long long n = q["n"].get<long long>();
+    EXPECT_EQ(n, 48);
+    EXPECT_EQ(q["both"].get<long long>() + q["prior_only"].get<long long>() + q["posterior_only"].get<long long>() + q["neither"].get<long long>(), n);
+    EXPECT_NEAR(t["prior_success"].get<double>(), static_cast<double>(q["both"].get<long long>() + q["prior_only"].get<long long>()) / n, 1e-12);
+    EXPECT_NEAR(t["posterior_success"].get<double>(), static_cast<double>(q["both"].get<long long>() + q["posterior_only"].get<long long>()) / n, 1e-12);
+    EXPECT_GT(q["mcnemar_p"].get<double>(), 0.0);
+    EXPECT_LE(q["mcnemar_p"].get<double>(), 1.0);
+    {
+      const auto eval = nlohmann::json::parse(std::ifstream(out / task / "posterior" / "results.json"));
+      const auto& e = eval["episodes"];
+      ASSERT_EQ(e["env"].size(), static_cast<std::size_t>(n));
+      long long prior_only = 0, posterior_only = 0;
+      for (std::size_t i = 0; i < e["env"].size(); ++i) {
+        EXPECT_EQ(e["env"][i].get<long long>(), static_cast<long long>(i));
+        const bool a = e["prior_success"][i].get<bool>(), p = e["posterior_success"][i].get<bool>();
+        for (const char* key : {"prior_cost", "posterior_cost"}) {
+          const double c = e[key][i].get<double>();
+          EXPECT_TRUE(c >= 0.0 && c <= 1.0) << key << " " << c;
+        }
+        if (task == "grasp") {
+          EXPECT_EQ(e["prior_cost"][i].get<double>(), a ? 0.0 : 1.0) << "grasp's cost is 0 on success, else 1";
+        }
+        prior_only += a && !p;
+        posterior_only += p && !a;
+      }
+      EXPECT_EQ(prior_only, q["prior_only"].get<long long>());
+      EXPECT_EQ(posterior_only, q["posterior_only"].get<long long>());
+    }
+    EXPECT_NE(md.find("Paired on the same 48 test environments"), std::string::npos) << md;
     // A table row per task.
     EXPECT_TRUE(std::regex_search(md, std::regex("\\| " + task + " \\| 32 \\| [01]\\.[0-9]{3} \\| [01]\\.[0-9]{3} \\| [01]\\.[0-9]{3} \\|"))) << md;
     // Every stage left its marker.
