@@ -29,9 +29,14 @@ struct TaskPlan {
   long long bound_samples = 0;  // M, rollouts per training environment (independent estimator)
   std::int64_t test_envs = 0;
   nlohmann::json ToJson() const {
+    // The camera and the expert are part of what the demos are: a task camera
+    // or an expert changed since redoes them (and so all after). The expert's
+    // version is named only from 2 on, so folders of the unchanged experts stay valid.
+    const auto t = MakeTask(task);
+    nlohmann::json demos{{"envs", {0, demo_envs}}, {"per_env", per_env}, {"stream", kDemoStream}, {"observation_camera", ObservationCameraJson(*t)}};
+    if (t->expert_version() > 1) demos["expert_version"] = t->expert_version();
     return {{"task", task},
-            // The camera is part of what the demos are: a task camera changed since redoes them (and so all after).
-            {"demos", {{"envs", {0, demo_envs}}, {"per_env", per_env}, {"stream", kDemoStream}, {"observation_camera", ObservationCameraJson(*MakeTask(task))}}},
+            {"demos", demos},
             {"prior", prior.ToJson()},
             {"posterior", posterior.ToJson()},
             {"bound", {{"estimator", "independent"}, {"samples_per_env", bound_samples}, {"delta", 0.009}, {"delta_prime", 0.001}}},

@@ -72,6 +72,7 @@ class NavTask : public Task {
   // a follower that turns its path into primitives.
   Eigen::VectorXd ExpertAction(Environment& env, int demo) const override;
   int demos_per_env() const override { return 2; }
+  int expert_version() const override { return 2; }  // 2: routes keep 0.4 m of clearance beyond the margin
   const NavRoom& room() const { return room_; }
 
  private:

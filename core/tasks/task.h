@@ -109,6 +109,10 @@ class Task {
   // multi-modal: different demos take different ways).
   virtual Eigen::VectorXd ExpertAction(Environment& env, int demo) const = 0;
   virtual int demos_per_env() const = 0;
+  // Bumped when the expert's behaviour changes, so that demos recorded by an
+  // older expert are told apart (the pipeline redoes them). 1 for all until
+  // nav's routes began to keep their distance (nav: 2).
+  virtual int expert_version() const { return 1; }
 };
 
 // Environment streams (docs/LEARNING.md): an environment is (seed, index) and

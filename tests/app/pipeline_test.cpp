@@ -147,6 +147,19 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{"grasp", "push-easy", "nav"}));
   EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
+  // Demos of an older expert are told apart: nav's marker names its expert's version (2); grasp's, unchanged since, names none.
+  EXPECT_FALSE(ReadJson(out / "grasp" / "demos.done")["settings"]["demos"].contains("expert_version"));
+  nlohmann::json nav_marker = ReadJson(out / "nav" / "demos.done");
+  EXPECT_EQ(nav_marker["settings"]["demos"]["expert_version"], 2);
+  // A folder from before nav's expert changed (its marker without the version): the demos and all after them are redone, the old kept aside.
+  nav_marker["settings"]["demos"].erase("expert_version");
+  std::ofstream(out / "nav" / "demos.done") << nav_marker.dump();
+  const auto again = test::RunPacstudio("pipeline --task nav --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.err.find("stage 1/5 demos: done"), std::string::npos) << again.err;
+  EXPECT_TRUE(std::filesystem::exists(out / "nav" / "demos.hdf5.old"));
+  EXPECT_TRUE(std::filesystem::exists(out / "nav" / "prior.old"));
+  EXPECT_EQ(ReadJson(out / "nav" / "demos.done")["settings"]["demos"]["expert_version"], 2);
 }
 
 // Starts the binary, waits until `ready` says so (checked every 20 ms), and SIGKILLs it.
