@@ -3,7 +3,8 @@
 // tools (h5py, robomimic) read them:
 //   /data                 attrs: total (int), env_args (JSON string: task,
 //                         task_config, seed, envs, per_env, source, software,
-//                         observation_camera, which training and resuming check)
+//                         observation_camera, which training and resuming check;
+//                         expert_version for the scripted expert's demos, which resuming checks)
 //   /data/demo_<k>        attrs: num_samples, env (JSON: task, seed, index,
 //                         params), demo (expert mode or -1), success, info
 //     actions   float32 N x A        rewards  float32 N     dones uint8 N (1 last)

@@ -68,19 +68,23 @@ DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Rende
                std::to_string(episode.actions.size()) + " actions, " + (r.success ? "success" : "failure") +
                "); the file keeps the re-simulation");
   }
-  r.info["source"] = "teleoperation";
+  r.info["source"] = kTeleoperationSource;
   return r;
 }
 
 nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
-  return {{"task", p.task},
-          {"task_config", TaskOptionsJson(p.options)},
-          {"seed", p.seed},
-          {"envs", {p.env_begin, p.env_end}},
-          {"per_env", p.per_env},
-          {"source", p.source},
-          {"observation_camera", ObservationCameraJson(*MakeTask(p.task))},
-          {"software", "pacstudio 0.1.0"}};
+  const auto task = MakeTask(p.task);
+  nlohmann::json args{{"task", p.task},
+                      {"task_config", TaskOptionsJson(p.options)},
+                      {"seed", p.seed},
+                      {"envs", {p.env_begin, p.env_end}},
+                      {"per_env", p.per_env},
+                      {"source", p.source},
+                      {"observation_camera", ObservationCameraJson(*task)},
+                      {"software", "pacstudio 0.1.0"}};
+  // Demos the scripted expert made say which version of it (Task::expert_version).
+  if (p.source != kTeleoperationSource) args["expert_version"] = task->expert_version();
+  return args;
 }
 
 Dataset OpenForRecording(const RecordingPlan& p) {
@@ -97,6 +101,13 @@ Dataset OpenForRecording(const RecordingPlan& p) {
   if (task != p.task) throw UsageError("dataset " + p.file.string() + " holds task '" + task + "', not '" + p.task + "'");
   const std::string camera = ObservationCameraMismatch(*MakeTask(task), d.env_args().value("observation_camera", nlohmann::json()));
   if (!camera.empty()) throw UsageError("dataset " + p.file.string() + ": its demos were " + camera + ": record into a new file");
+  // The scripted expert's demos are not mixed across its versions (a file from before datasets named it: version 1).
+  if (p.source != kTeleoperationSource && d.env_args().value("source", std::string()) != kTeleoperationSource) {
+    const int had = d.env_args().value("expert_version", 1), now = MakeTask(task)->expert_version();
+    if (had != now)
+      throw UsageError("dataset " + p.file.string() + ": its demos were made by version " + std::to_string(had) + " of the " + task +
+                       " expert, this is version " + std::to_string(now) + ": record into a new file");
+  }
   return d;
 }
 

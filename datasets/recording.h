@@ -30,6 +30,10 @@ DemoRecord RecordExpertEpisode(const Task& task, Environment& env, int demo);
 // rendered by `renderer`, in the calling thread's GL context.
 DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Renderer& renderer);
 
+// The source of demos recorded by hand; any other source is the scripted
+// expert's, and its files name the expert's version (Task::expert_version).
+inline constexpr const char* kTeleoperationSource = "teleoperation";
+
 struct RecordingPlan {
   std::string task = "push-easy";
   TaskOptions options;
@@ -37,12 +41,12 @@ struct RecordingPlan {
   std::int64_t env_begin = 0, env_end = 10;  // environments [begin, end)
   int per_env = 2;
   bool keep_failed = false;  // failed episodes are written too (success = 0)
-  std::string source = "teleoperation";
+  std::string source = kTeleoperationSource;  // or "scripted expert", "benchmark": the expert's demos
   std::filesystem::path file;
   bool resume = false;       // the file may exist: add to it
 };
 
-// /data's env_args for a plan: task, task config, seeds, range, source, software version.
+// /data's env_args for a plan: task, task config, seeds, range, source, software version (and the expert's version).
 nlohmann::json RecordingEnvArgs(const RecordingPlan& plan);
 // Creates the plan's file, or opens it to add to when resuming (it must hold
 // the same task); throws UsageError naming the file otherwise.

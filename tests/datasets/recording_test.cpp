@@ -143,5 +143,34 @@ TEST(RecordingTest, DiscardResumeAndSkipKeepTheWorkflowsBookkeeping) {
   }
 }
 
+// The scripted expert's demos name its version, and a file of an older
+// version of the expert is not added to: nav's expert changed (version 2,
+// routes that keep their distance), so a nav file from before is refused on
+// resume with its name and both versions, and left as it was.
+TEST(RecordingTest, ExpertDemosNameTheExpertsVersionAndResumeRefusesAnOlderOnes) {
+  const auto dir = test::OutputDir("recording_expert_version");
+  const auto file = dir / "nav.hdf5", old_file = dir / "old_nav.hdf5";
+  auto r = test::RunPacstudio("--gfx egl collect --expert --task nav --envs 0:1 --per-env 1 --out '" + file.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  {
+    const Dataset real = Dataset::Open(file);
+    ASSERT_EQ(real.env_args().at("expert_version"), 2);
+    nlohmann::json args = real.env_args();
+    args.erase("expert_version");  // as the files of the first nav expert were
+    Dataset old = Dataset::Create(old_file, args);
+    old.Append(real.Read("demo_0"));
+  }
+  r = test::RunPacstudio("--gfx egl collect --expert --task nav --envs 0:2 --per-env 1 --resume --out '" + old_file.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("old_nav.hdf5: its demos were made by version 1 of the nav expert, this is version 2: record into a new file"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(Dataset::Open(old_file).demos().size(), 1u) << "the file is left as it was";
+  // The current version's file resumes.
+  r = test::RunPacstudio("--gfx egl collect --expert --task nav --envs 0:2 --per-env 1 --resume --out '" + file.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Dataset::Open(file).demos().size(), 2u);
+}
+
 }  // namespace
 }  // namespace pac
