@@ -110,8 +110,9 @@ class Task {
   virtual Eigen::VectorXd ExpertAction(Environment& env, int demo) const = 0;
   virtual int demos_per_env() const = 0;
   // Bumped when the expert's behaviour changes, so that demos recorded by an
-  // older expert are told apart (the pipeline redoes them). 1 for all until
-  // nav's routes began to keep their distance (nav: 2).
+  // older expert are told apart (datasets name it, collect --resume does not
+  // mix versions, the pipeline redoes them). 1 for all until nav's routes
+  // began to keep their distance (nav: 2).
   virtual int expert_version() const { return 1; }
 };
 
