@@ -233,10 +233,7 @@ int RunEvalVerb(const EvalVerbOptions& o) {
   nlohmann::json j{{"task", p.task}, {"posterior", o.posterior}, {"prior", p.prior}, {"n_envs", p.n_envs},
                    {"train_stream", kTrainStream}, {"test_stream", kTestStream}, {"test_envs", {range.begin, range.end}},
                    {"prior_success", prior_success}, {"posterior_success", posterior_success}, {"kl", p.kl},
-                   {"paired", {{"n", paired.n}, {"both", paired.both}, {"prior_only", paired.prior_only},
-                               {"posterior_only", paired.posterior_only}, {"neither", paired.neither},
-                               {"difference", paired.difference()}, {"difference_se", paired.difference_se()},
-                               {"mcnemar_p", paired.mcnemar_p()}}},
+                   {"paired", PairedToJson(paired)},
                    {"episodes", episodes}};
   // The guarantee, if 'bound --posterior' has finished (the independent estimator preferred, then the paper's).
   nlohmann::json bound;

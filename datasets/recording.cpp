@@ -99,11 +99,12 @@ Dataset OpenForRecording(const RecordingPlan& p) {
   }();
   const std::string task = d.env_args().value("task", std::string());
   if (task != p.task) throw UsageError("dataset " + p.file.string() + " holds task '" + task + "', not '" + p.task + "'");
-  const std::string camera = ObservationCameraMismatch(*MakeTask(task), d.env_args().value("observation_camera", nlohmann::json()));
+  const auto task_model = MakeTask(task);
+  const std::string camera = ObservationCameraMismatch(*task_model, d.env_args().value("observation_camera", nlohmann::json()));
   if (!camera.empty()) throw UsageError("dataset " + p.file.string() + ": its demos were " + camera + ": record into a new file");
   // The scripted expert's demos are not mixed across its versions (a file from before datasets named it: version 1).
   if (p.source != kTeleoperationSource && d.env_args().value("source", std::string()) != kTeleoperationSource) {
-    const int had = d.env_args().value("expert_version", 1), now = MakeTask(task)->expert_version();
+    const int had = d.env_args().value("expert_version", 1), now = task_model->expert_version();
     if (had != now)
       throw UsageError("dataset " + p.file.string() + ": its demos were made by version " + std::to_string(had) + " of the " + task +
                        " expert, this is version " + std::to_string(now) + ": record into a new file");

@@ -182,10 +182,8 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     // The paired comparison of eval (absent from results.json files written before it).
     std::optional<PairedComparison> paired;
     if (eval.contains("paired")) {
-      const auto& q = eval["paired"];
-      paired = PairedComparison{q.at("n").get<long long>(), q.at("both").get<long long>(), q.at("prior_only").get<long long>(),
-                                q.at("posterior_only").get<long long>(), q.at("neither").get<long long>()};
-      row["paired"] = q;
+      paired = PairedFromJson(eval["paired"]);
+      row["paired"] = eval["paired"];
     }
     md << "| " << name << " | " << post.n_envs << " | " << (guaranteed ? Fixed(*guaranteed) : std::string("-")) << " | " << Fixed(prior_success)
        << " | " << Fixed(posterior_success) << " |\n";

@@ -48,6 +48,22 @@ PairedComparison ComparePaired(const std::vector<bool>& prior_success, const std
   return r;
 }
 
+nlohmann::json PairedToJson(const PairedComparison& r) {
+  return {{"n", r.n},
+          {"both", r.both},
+          {"prior_only", r.prior_only},
+          {"posterior_only", r.posterior_only},
+          {"neither", r.neither},
+          {"difference", r.difference()},
+          {"difference_se", r.difference_se()},
+          {"mcnemar_p", r.mcnemar_p()}};
+}
+
+PairedComparison PairedFromJson(const nlohmann::json& j) {
+  return PairedComparison{j.at("n").get<long long>(), j.at("both").get<long long>(), j.at("prior_only").get<long long>(),
+                          j.at("posterior_only").get<long long>(), j.at("neither").get<long long>()};
+}
+
 std::string PairedSentence(const PairedComparison& r) {
   char b[320];
   std::snprintf(b, sizeof b,

@@ -6,6 +6,7 @@
 // rates with their separate noise. McNemar's exact test on the discordant
 // pairs says how likely a difference this large would be if fine-tuning
 // changed nothing.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,12 @@ struct PairedComparison {
 // Counts the four kinds of pair; throws std::invalid_argument (naming both
 // sizes) when the two lists are of different lengths.
 PairedComparison ComparePaired(const std::vector<bool>& prior_success, const std::vector<bool>& posterior_success);
+
+// results.json's "paired": the four counts and the derived difference,
+// standard error and p-value; and back (the counts; throws nlohmann's
+// exception where one is missing).
+nlohmann::json PairedToJson(const PairedComparison& r);
+PairedComparison PairedFromJson(const nlohmann::json& j);
 
 // One sentence for results.md and the report, e.g. "Paired on the same 500
 // test environments: the posterior succeeds where the prior fails in 20, the

@@ -50,6 +50,16 @@ TEST(PairedTest, CountsTheFourKindsOfPairAndTheDifference) {
   EXPECT_EQ(PairedSentence(r),
             "Paired on the same 500 test environments: the posterior succeeds where the prior fails in 20, the reverse in 14; "
             "difference +0.012 (standard error 0.012), McNemar's exact two-sided p = 0.39.");
+  // results.json's form and back.
+  const nlohmann::json j = PairedToJson(r);
+  EXPECT_EQ(j.at("posterior_only"), 20);
+  EXPECT_NEAR(j.at("mcnemar_p").get<double>(), r.mcnemar_p(), 0.0);
+  const PairedComparison back = PairedFromJson(j);
+  EXPECT_EQ(back.n, 500);
+  EXPECT_EQ(back.both, 420);
+  EXPECT_EQ(back.prior_only, 14);
+  EXPECT_EQ(back.posterior_only, 20);
+  EXPECT_EQ(back.neither, 46);
   EXPECT_THROW(ComparePaired({true, false}, {true}), std::invalid_argument);
 }
 
