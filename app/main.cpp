@@ -30,6 +30,7 @@ constexpr const char* kUsage =
     "  train-posterior --checkpoint PRIOR --n-envs N --out DIR   PAC-Bayes fine-tuning by NES\n"
     "  bound --kl K --emp-cost C --n-envs N --samples L   the PAC-Bayes guarantee (or --posterior DIR --samples M)\n"
     "  eval --posterior DIR --envs A:B   prior and posterior success on test environments, the results table\n"
+    "  hard-envs --posterior DIR --envs A:B   the test environments where the prior fails most, and the posterior there\n"
     "  pipeline --task T|all --preset smoke|paper --out DIR   all of it headless, resumable, with a report (index.html)\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
   gui->add_option("--replay", studio.replay_demo, "task mode: replay this demo of the dataset at once")->check(CLI::Range(0, 10000000));
   gui->add_option("--prior", studio.prior_folder, "task mode: a train-prior folder for the Prior section, latent explorer on");
   gui->add_option("--posterior", studio.posterior_folder, "task mode: a train-posterior folder for the Posterior section, Samples view on");
+  std::string find_hard;
+  gui->add_option("--find-hard", find_hard, "task mode, with --posterior: scan test environments A:B for the hardest (the Samples view's K) and open it");
   gui->add_option("--quit-after", studio.quit_after_s, "quit after this many seconds (tests; with --screenshot)")->check(CLI::Range(0.1, 1e6));
 
   pac::RenderVerbOptions render;
@@ -211,6 +214,16 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--threads", eval.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   eval_cmd->add_flag("--json", eval.json, "JSON");
 
+  pac::HardEnvsVerbOptions hard_envs;
+  auto* hard_envs_cmd = app.add_subcommand("hard-envs", "where the prior fails: K prior and K posterior policies in each test environment, hardest first");
+  hard_envs_cmd->add_option("--posterior", hard_envs.posterior, "a train-posterior folder")->required();
+  hard_envs_cmd->add_option("--task", hard_envs.task, "the posterior's task (checked)");
+  hard_envs_cmd->add_option("--envs", hard_envs.envs, "test environments A:B of stream 2")->capture_default_str();
+  hard_envs_cmd->add_option("--samples", hard_envs.samples, "K: policies of each (the Samples view's K)")->check(CLI::Range(1, 1000))->capture_default_str();
+  hard_envs_cmd->add_option("--top", hard_envs.top, "rows to print")->check(CLI::Range(1, 1000000))->capture_default_str();
+  hard_envs_cmd->add_option("--threads", hard_envs.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
+  hard_envs_cmd->add_flag("--json", hard_envs.json, "JSON: every environment's counts, hardest first");
+
   pac::PipelineVerbOptions pipeline;
   auto* pipeline_cmd = app.add_subcommand("pipeline", "the whole method headless: demos, prior, posterior, bound, evaluation, report (resumes --out)");
   pipeline_cmd->add_option("--task", pipeline.task, "grasp, push-easy, push-hard, nav, or all (grasp, push-easy, nav)")->capture_default_str();
@@ -285,6 +298,7 @@ int main(int argc, char** argv) {
       throw pac::UsageError("bound needs --kl, --emp-cost and --n-envs, or --posterior DIR");
     }
     if (*eval_cmd) return pac::RunEvalVerb(eval);
+    if (*hard_envs_cmd) return pac::RunHardEnvsVerb(hard_envs);
     if (*pipeline_cmd) return pac::RunPipelineVerb(pipeline);
     if (*train_posterior_cmd) return pac::RunTrainPosteriorVerb(train_posterior);
     if (*export_cmd) return pac::RunExportVerb(export_object);
@@ -296,6 +310,12 @@ int main(int argc, char** argv) {
       const pac::EnvRange r = pac::ParseEnvRange(record_envs);
       studio.record.env_begin = r.begin;
       studio.record.env_end = r.end;
+    }
+    if (!find_hard.empty()) {
+      if (studio.posterior_folder.empty()) throw pac::UsageError("--find-hard needs --posterior DIR");
+      const pac::EnvRange r = pac::ParseEnvRange(find_hard);
+      studio.find_hard_begin = r.begin;
+      studio.find_hard_end = r.end;
     }
     return pac::RunStudio(studio);
   } catch (const pac::UsageError& e) {

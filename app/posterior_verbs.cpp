@@ -271,4 +271,59 @@ int RunEvalVerb(const EvalVerbOptions& o) {
   return 0;
 }
 
+// hard-envs: the Samples view's K prior and K posterior policies in each
+// test environment, the environments hardest for the prior first, with the
+// command that opens one in the studio.
+int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
+  const TrainedPosterior p = LoadPosterior(o.posterior, o.task);
+  const EnvRange range = ParseEnvRange(o.envs);
+  const std::int64_t n = range.end - range.begin;
+  std::fprintf(stderr, "hard-envs: %s posterior %s, %d prior and %d posterior policies in each of test environments %lld..%lld of stream %llu\n",
+               p.task.c_str(), o.posterior.c_str(), o.samples, o.samples, static_cast<long long>(range.begin),
+               static_cast<long long>(range.end - 1), static_cast<unsigned long long>(kTestStream));
+  g_cancel = false;
+  const auto previous = std::signal(SIGINT, OnInterrupt);
+  std::vector<EnvComparison> envs;
+  try {
+    envs = CompareEnvironments(p, kTestStream, range.begin, range.end, o.samples, o.threads, ReadPriorTaskOptions(p.prior), &g_cancel,
+                               [](std::size_t done, std::size_t total) { std::fprintf(stderr, "\r  %zu / %zu rollouts   ", done, total); });
+  } catch (const PriorError& e) {
+    std::signal(SIGINT, previous);
+    throw UsageError(e.what());
+  }
+  std::signal(SIGINT, previous);
+  std::fprintf(stderr, "\n");
+  if (g_cancel) {
+    std::fprintf(stderr, "cancelled: nothing was written\n");
+    return 130;
+  }
+  long long prior_ok = 0, post_ok = 0;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const EnvComparison& e : envs) {
+    prior_ok += e.prior_successes;
+    post_ok += e.posterior_successes;
+    rows.push_back({{"env", e.env}, {"prior_successes", e.prior_successes}, {"posterior_successes", e.posterior_successes}});
+  }
+  const double total = static_cast<double>(n) * o.samples;
+  if (o.json) {
+    std::printf("%s\n", nlohmann::json{{"task", p.task}, {"posterior", o.posterior}, {"test_stream", kTestStream},
+                                       {"test_envs", {range.begin, range.end}}, {"samples", o.samples},
+                                       {"prior_success", static_cast<double>(prior_ok) / total},
+                                       {"posterior_success", static_cast<double>(post_ok) / total}, {"envs", rows}}.dump(2).c_str());
+    return 0;
+  }
+  std::printf("| environment | prior successes | posterior successes |\n| --- | --- | --- |\n");
+  for (std::size_t i = 0; i < envs.size() && i < static_cast<std::size_t>(o.top); ++i) {
+    std::printf("| %lld | %d / %d | %d / %d |\n", static_cast<long long>(envs[i].env), envs[i].prior_successes, o.samples,
+                envs[i].posterior_successes, o.samples);
+  }
+  std::printf("\nOver the %lld environments the prior's %d policies succeed in %.3f of their rollouts, the posterior's in %.3f.\n",
+              static_cast<long long>(n), o.samples, static_cast<double>(prior_ok) / total, static_cast<double>(post_ok) / total);
+  if (!envs.empty()) {
+    std::printf("To see environment %lld: pacstudio gui --task %s --seed %llu --env %lld --posterior '%s'\n", static_cast<long long>(envs[0].env),
+                p.task.c_str(), static_cast<unsigned long long>(kTestStream), static_cast<long long>(envs[0].env), o.posterior.c_str());
+  }
+  return 0;
+}
+
 }  // namespace pac

@@ -178,6 +178,16 @@ struct EvalVerbOptions {
 };
 int RunEvalVerb(const EvalVerbOptions& options);
 
+struct HardEnvsVerbOptions {
+  std::string posterior, task;
+  std::string envs = "0:50";  // test environments of stream 2
+  int samples = 10;           // K prior and K posterior policies per environment (the Samples view's)
+  int top = 10;               // rows printed (--json: every environment)
+  int threads = 0;
+  bool json = false;
+};
+int RunHardEnvsVerb(const HardEnvsVerbOptions& options);
+
 struct PipelineVerbOptions {
   std::string task = "grasp";     // a task, or all (grasp, push-easy, nav)
   std::string preset = "smoke";   // smoke (minutes) | paper (the paper's sizes; hours)

@@ -16,13 +16,20 @@
 
 namespace pac {
 
-PosteriorPanel::PosteriorPanel(const std::string& folder, TaskOptions options)
-    : folder_(folder), options_(std::move(options)), samples_on_(!folder.empty()) {}
+PosteriorPanel::PosteriorPanel(const std::string& folder, TaskOptions options, std::int64_t find_hard_begin, std::int64_t find_hard_end)
+    : folder_(folder), options_(std::move(options)), samples_on_(!folder.empty()) {
+  if (find_hard_begin < find_hard_end) {
+    scan_begin_ = static_cast<int>(find_hard_begin);
+    scan_end_ = static_cast<int>(find_hard_end);
+    scan_at_start_ = open_hardest_ = true;
+  }
+}
 
 PosteriorPanel::~PosteriorPanel() {
   cancel_ = true;
   quit_ = true;
-  for (std::jthread* t : {&samples_thread_, &train_thread_}) {
+  scan_cancel_ = true;
+  for (std::jthread* t : {&samples_thread_, &train_thread_, &scan_thread_}) {
     if (t->joinable()) t->join();
   }
 }
@@ -102,6 +109,121 @@ void PosteriorPanel::StartSamples(const TaskSnapshot& snap) {
     samples_status_ = status;
     sampling_ = false;
   });
+}
+
+void PosteriorPanel::StartScan() {
+  if (scanning_) return;
+  scanning_ = true;
+  scan_cancel_ = false;
+  scan_done_ = 0;
+  scan_total_ = 0;
+  if (scan_thread_.joinable()) scan_thread_.join();
+  const std::string out = out_;
+  const int k = k_, begin = scan_begin_, end = scan_end_;
+  const bool open_hardest = open_hardest_;
+  open_hardest_ = false;
+  scan_thread_ = std::jthread([this, out, k, begin, end, open_hardest] {
+    std::vector<EnvComparison> envs;
+    std::string status;
+    try {
+      const TrainedPosterior post = LoadTrainedPosterior(out, task_);
+      envs = CompareEnvironments(post, kTestStream, begin, end, k, 1, options_, &scan_cancel_, [this](std::size_t done, std::size_t total) {
+        scan_done_ = done;
+        scan_total_ = total;
+      });
+      if (envs.empty()) {
+        status = "cancelled";
+      } else {
+        int prior = 0, posterior = 0;
+        for (const auto& e : envs) {
+          prior += e.prior_successes;
+          posterior += e.posterior_successes;
+        }
+        char b[256];
+        std::snprintf(b, sizeof b, "test environments %d..%d: prior %d / %d succeed, posterior %d / %d; hardest %lld: prior %d / %d, posterior %d / %d",
+                      begin, end - 1, prior, k * (end - begin), posterior, k * (end - begin), static_cast<long long>(envs[0].env),
+                      envs[0].prior_successes, k, envs[0].posterior_successes, k);
+        status = b;
+        LogInfo(std::string("hard environments: ") + b);
+      }
+    } catch (const std::exception& e) {
+      status = e.what();
+      LogError(std::string("hard environments: ") + e.what());
+    }
+    std::lock_guard lock(mu_);
+    if (!envs.empty()) {
+      hard_ = std::move(envs);
+      hard_k_ = k;
+      if (open_hardest) env_request_ = hard_.front().env;
+    }
+    scan_status_ = status;
+    scanning_ = false;
+  });
+}
+
+std::optional<std::int64_t> PosteriorPanel::TakeEnvironmentRequest() {
+  std::lock_guard lock(mu_);
+  std::optional<std::int64_t> r;
+  std::swap(r, env_request_);
+  return r;
+}
+
+// Which test environments the prior fails in most (the same K policies as
+// the Samples view), and what the posterior does there; a row opens one.
+void PosteriorPanel::DrawFinder() {
+  ImGui::TextUnformatted("hard environments (test stream)");
+  const bool busy = scanning_;
+  if (busy) ImGui::BeginDisabled();
+  ImGui::TextUnformatted("from");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(70);
+  ImGui::InputInt("##scan_from", &scan_begin_, 0);
+  ImGui::SameLine();
+  ImGui::TextUnformatted("to");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(70);
+  ImGui::InputInt("##scan_to", &scan_end_, 0);
+  scan_begin_ = std::max(scan_begin_, 0);
+  scan_end_ = std::clamp(scan_end_, scan_begin_ + 1, scan_begin_ + 100000);
+  if (busy) ImGui::EndDisabled();
+  if (scan_at_start_) {
+    scan_at_start_ = false;
+    StartScan();
+  } else if (!busy) {
+    if (ImGui::Button("Find hard environments", ImVec2(-1, 0))) StartScan();
+  } else if (ImGui::Button("Cancel##scan", ImVec2(-1, 0))) {
+    scan_cancel_ = true;
+  }
+  if (scanning_) {
+    const std::size_t total = scan_total_, done = scan_done_;
+    char label[64];
+    std::snprintf(label, sizeof label, "%zu / %zu rollouts", done, total);
+    ImGui::ProgressBar(total > 0 ? static_cast<float>(done) / static_cast<float>(total) : 0.0f, ImVec2(-1, 0), label);
+  }
+  std::lock_guard lock(mu_);
+  if (!scan_status_.empty()) ImGui::TextWrapped("%s", scan_status_.c_str());
+  if (hard_.empty()) return;
+  const float rows = static_cast<float>(std::min<std::size_t>(hard_.size(), 8) + 1);
+  if (ImGui::BeginTable("hard_envs", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
+                        ImVec2(0, rows * ImGui::GetTextLineHeightWithSpacing()))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("env");
+    ImGui::TableSetupColumn("prior");
+    ImGui::TableSetupColumn("posterior");
+    ImGui::TableHeadersRow();
+    for (const EnvComparison& e : hard_) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      char id[32];
+      std::snprintf(id, sizeof id, "%lld", static_cast<long long>(e.env));
+      if (ImGui::Selectable(id, false, ImGuiSelectableFlags_SpanAllColumns)) env_request_ = e.env;
+      ImGui::TableNextColumn();
+      ImGui::Text("%d / %d", e.prior_successes, hard_k_);
+      ImGui::TableNextColumn();
+      ImGui::Text("%d / %d", e.posterior_successes, hard_k_);
+    }
+    ImGui::EndTable();
+  }
 }
 
 void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_folder) {
@@ -202,8 +324,11 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     ImGui::Checkbox("prior (thin)", &show_prior_);
     ImGui::SameLine();
     ImGui::Checkbox("posterior (thick)", &show_posterior_);
-    std::lock_guard lock(mu_);
-    ImGui::TextWrapped("%s%s", samples_status_.c_str(), sampling_ ? " (rolling out...)" : "");
+    {
+      std::lock_guard lock(mu_);
+      ImGui::TextWrapped("%s%s", samples_status_.c_str(), sampling_ ? " (rolling out...)" : "");
+    }
+    DrawFinder();
   }
 }
 

@@ -6,7 +6,9 @@
 // the bound estimate 1 - Maurer and the KL, the final guarantee once a
 // 'bound --posterior' has finished; and the Samples view: K policies from
 // the prior and K from the posterior rolled out in the environment on
-// screen, drawn green (success) or red (failure) in the viewport.
+// screen, drawn green (success) or red (failure) in the viewport; and the
+// hard-environment finder: those K and K policies in each of a range of test
+// environments, hardest for the prior first, a click opening one.
 #include <Eigen/Core>
 #include <atomic>
 #include <mutex>
@@ -27,7 +29,9 @@ class PosteriorPanel {
  public:
   // `folder`: a train-posterior folder to open with the Samples view on (empty: posterior_<task>).
   // `options`: the studio's task options (the rollouts build the same environments).
-  explicit PosteriorPanel(const std::string& folder = "", TaskOptions options = {});
+  // `find_hard_begin` < `find_hard_end`: scan those test environments at once and open the hardest.
+  explicit PosteriorPanel(const std::string& folder = "", TaskOptions options = {}, std::int64_t find_hard_begin = 0,
+                          std::int64_t find_hard_end = 0);
   ~PosteriorPanel();
   bool open_at_start() const { return !folder_.empty(); }
   // `prior_folder`: the Prior section's checkpoint folder.
@@ -36,10 +40,14 @@ class PosteriorPanel {
   std::vector<SampleDraw> Samples(const TaskSnapshot& snap);
   bool show_prior() const { return show_prior_; }
   bool show_posterior() const { return show_posterior_; }
+  // A test environment (of stream kTestStream) the user picked in the finder, once.
+  std::optional<std::int64_t> TakeEnvironmentRequest();
 
  private:
   void StartTraining(const std::string& prior);
   void StartSamples(const TaskSnapshot& snap);
+  void StartScan();
+  void DrawFinder();
 
   std::string folder_, task_, prior_folder_;
   TaskOptions options_;
@@ -67,6 +75,17 @@ class PosteriorPanel {
   std::string samples_status_;       // guarded by mu_
   std::uint64_t samples_scene_ = ~0ull;
   int samples_epoch_ = -1, samples_k_ = 0;
+
+  // Hard-environment finder.
+  int scan_begin_ = 0, scan_end_ = 50;
+  bool scan_at_start_ = false, open_hardest_ = false;
+  std::jthread scan_thread_;
+  std::atomic<bool> scanning_{false}, scan_cancel_{false};
+  std::atomic<std::size_t> scan_done_{0}, scan_total_{0};
+  std::vector<EnvComparison> hard_;  // guarded by mu_
+  int hard_k_ = 0;                   // guarded by mu_: the K they were counted with
+  std::string scan_status_;          // guarded by mu_
+  std::optional<std::int64_t> env_request_;  // guarded by mu_
 };
 
 }  // namespace pac

@@ -119,7 +119,7 @@ class Studio {
       recording_ = std::make_unique<RecordingPanel>(options.record);
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
       prior_ = std::make_unique<PriorPanel>(options.prior_folder, task_options_);
-      posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_);
+      posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_, options.find_hard_begin, options.find_hard_end);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
         demo_ = options.run_expert_demo;
@@ -397,6 +397,15 @@ class Studio {
       }
       if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, recording_->file());
       if (ImGui::CollapsingHeader("Posterior", posterior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) posterior_->Draw(*task_runner_, prior_->folder());
+      if (const auto env = posterior_->TakeEnvironmentRequest()) {  // a row of the hard-environment finder
+        seed_ = static_cast<int>(kTestStream);
+        env_index_ = static_cast<int>(*env);
+        TaskIntent in;
+        in.type = TaskIntent::Type::kSample;
+        in.seed = kTestStream;
+        in.index = *env;
+        task_runner_->Post(in);
+      }
       if (!ImGui::CollapsingHeader("Simulation")) {
         ImGui::End();
         return;

@@ -32,6 +32,7 @@ struct StudioOptions {
   int replay_demo = -1;           // >= 0: replay this demo of it at once
   std::string prior_folder;       // the Prior section's checkpoint folder, opened with the latent explorer on
   std::string posterior_folder;   // the Posterior section's folder, opened with the Samples view on
+  std::int64_t find_hard_begin = 0, find_hard_end = 0;  // begin < end: its finder scans these test environments at once and opens the hardest
 };
 
 // Runs until the window closes (or `frames` frames); returns the exit code.

@@ -1,5 +1,7 @@
 #include "core/learn/posterior.h"
 
+#include <algorithm>
+
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
 #include "core/pacbayes/bounds.h"
@@ -28,14 +30,18 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   return p;
 }
 
+std::vector<CostQuery> SampleQueries(const TrainedPosterior& p, std::int64_t index, int k) {
+  const Eigen::VectorXd sigma = (0.5 * p.log_var.array()).exp();
+  std::vector<CostQuery> q;
+  for (int i = 0; i < k; ++i) q.push_back({index, EpisodeLatent(HashString("samples-view"), i, static_cast<int>(p.mu.size()))});
+  for (int i = 0; i < k; ++i) q.push_back({index, p.mu + sigma.cwiseProduct(q[static_cast<std::size_t>(i)].z)});
+  return q;
+}
+
 SampleSet RollOutSamples(const TrainedPosterior& p, const EnvSpec& spec, int k, int threads, const TaskOptions& options,
                          const std::atomic<bool>* cancel) {
   RolloutPool pool(p.prior, spec.seed, threads, options);
-  const Eigen::VectorXd sigma = (0.5 * p.log_var.array()).exp();
-  std::vector<CostQuery> q;
-  for (int i = 0; i < k; ++i) q.push_back({spec.index, EpisodeLatent(HashString("samples-view"), i, pool.latent_dim())});
-  for (int i = 0; i < k; ++i) q.push_back({spec.index, p.mu + sigma.cwiseProduct(q[static_cast<std::size_t>(i)].z)});
-  const auto traces = pool.Run(q, cancel);
+  const auto traces = pool.Run(SampleQueries(p, spec.index, k), cancel);
   SampleSet set;
   if (cancel != nullptr && *cancel) return set;
   set.k = k;
@@ -49,6 +55,32 @@ SampleSet RollOutSamples(const TrainedPosterior& p, const EnvSpec& spec, int k, 
     set.draws.push_back(std::move(d));
   }
   return set;
+}
+
+std::vector<EnvComparison> CompareEnvironments(const TrainedPosterior& p, std::uint64_t stream, std::int64_t begin, std::int64_t end, int k,
+                                               int threads, const TaskOptions& options, const std::atomic<bool>* cancel,
+                                               const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<CostQuery> q;
+  for (std::int64_t e = begin; e < end; ++e) {
+    const auto mine = SampleQueries(p, e, k);
+    q.insert(q.end(), mine.begin(), mine.end());
+  }
+  RolloutPool pool(p.prior, stream, threads, options);
+  const auto traces = pool.Run(q, cancel, progress);
+  if (cancel != nullptr && *cancel) return {};
+  std::vector<EnvComparison> out;
+  for (std::int64_t e = begin; e < end; ++e) {
+    EnvComparison c{e, 0, 0};
+    const std::size_t first = static_cast<std::size_t>(e - begin) * 2 * static_cast<std::size_t>(k);
+    for (int i = 0; i < 2 * k; ++i) {
+      if (traces[first + static_cast<std::size_t>(i)].success) ++(i < k ? c.prior_successes : c.posterior_successes);
+    }
+    out.push_back(c);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const EnvComparison& a, const EnvComparison& b) {
+    return a.prior_successes != b.prior_successes ? a.prior_successes < b.prior_successes : a.posterior_successes > b.posterior_successes;
+  });
+  return out;
 }
 
 }  // namespace pac

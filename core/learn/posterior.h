@@ -6,11 +6,13 @@
 #include <Eigen/Core>
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/pacbayes/nes.h"
 #include "core/tasks/task.h"
 
 namespace pac {
@@ -41,9 +43,27 @@ struct SampleSet {
   int k = 0, prior_successes = 0, posterior_successes = 0;
 };
 
-// K prior policies z_k = eps_k and K posterior ones mu + sigma eps_k (the
-// same eps_k) in environment `spec`, on `threads` workers. Empty when cancelled.
+// The Samples view's policies in environment `index`: K prior ones
+// z_k = eps_k, then K posterior ones mu + sigma eps_k (the same eps_k). The
+// eps_k do not depend on the environment: policy k is the same in every one.
+std::vector<CostQuery> SampleQueries(const TrainedPosterior& posterior, std::int64_t index, int k);
+
+// Those 2 K policies in environment `spec`, on `threads` workers. Empty when cancelled.
 SampleSet RollOutSamples(const TrainedPosterior& posterior, const EnvSpec& spec, int k, int threads, const TaskOptions& options,
                          const std::atomic<bool>* cancel = nullptr);
+
+// How many of the Samples view's K prior and K posterior policies succeed in one environment.
+struct EnvComparison {
+  std::int64_t env = 0;
+  int prior_successes = 0, posterior_successes = 0;
+};
+
+// Those counts for environments begin..end-1 of `stream`, rolled out on one
+// pool of `threads` workers, hardest for the prior first (fewest prior
+// successes, then most posterior ones, then the index): where to look in the
+// Samples view. `progress(done, total)` counts rollouts. Empty when cancelled.
+std::vector<EnvComparison> CompareEnvironments(const TrainedPosterior& posterior, std::uint64_t stream, std::int64_t begin, std::int64_t end,
+                                               int k, int threads, const TaskOptions& options, const std::atomic<bool>* cancel = nullptr,
+                                               const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace pac

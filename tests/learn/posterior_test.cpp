@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/test_paths.h"
@@ -69,6 +70,40 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(table.find("| task | N | 1 - C_bound | prior success | posterior success |"), std::string::npos) << table;
   EXPECT_NE(table.find("| push-easy | 4 | "), std::string::npos) << table;
+  // hard-envs: the Samples view's K prior and K posterior policies in every
+  // test environment, hardest for the prior first; the table names the command that opens it.
+  r = RunPacstudio("hard-envs --posterior '" + whole.string() + "' --envs 0:4 --samples 3 --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto hard = nlohmann::json::parse(r.out);
+  const auto& envs = hard.at("envs");
+  ASSERT_EQ(envs.size(), 4u);
+  std::set<long long> seen;
+  int prior_sum = 0, posterior_sum = 0;
+  for (std::size_t i = 0; i < envs.size(); ++i) {
+    const int p = envs[i].at("prior_successes").get<int>(), q = envs[i].at("posterior_successes").get<int>();
+    EXPECT_GE(p, 0);
+    EXPECT_LE(p, 3);
+    EXPECT_GE(q, 0);
+    EXPECT_LE(q, 3);
+    prior_sum += p;
+    posterior_sum += q;
+    seen.insert(envs[i].at("env").get<long long>());
+    if (i == 0) continue;
+    const int p0 = envs[i - 1].at("prior_successes").get<int>(), q0 = envs[i - 1].at("posterior_successes").get<int>();
+    EXPECT_TRUE(p0 < p || (p0 == p && q0 >= q)) << "not hardest first: " << envs.dump();
+  }
+  EXPECT_EQ(seen, (std::set<long long>{0, 1, 2, 3}));
+  EXPECT_DOUBLE_EQ(hard.at("prior_success").get<double>(), prior_sum / 12.0);
+  EXPECT_DOUBLE_EQ(hard.at("posterior_success").get<double>(), posterior_sum / 12.0);
+  r = RunPacstudio("hard-envs --posterior '" + whole.string() + "' --envs 0:4 --samples 3 --top 1", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string e0 = std::to_string(envs[0].at("env").get<long long>());
+  EXPECT_NE(r.out.find("| " + e0 + " | " + std::to_string(envs[0].at("prior_successes").get<int>()) + " / 3 | " +
+                       std::to_string(envs[0].at("posterior_successes").get<int>()) + " / 3 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("| " + std::to_string(envs[1].at("env").get<long long>()) + " | "), std::string::npos) << "--top 1 printed more rows: " << r.out;
+  EXPECT_NE(r.out.find("pacstudio gui --task push-easy --seed 2 --env " + e0 + " --posterior"), std::string::npos) << r.out;
 }
 
 TEST(PosteriorTest, BadInputsAreNamed) {
@@ -94,6 +129,12 @@ TEST(PosteriorTest, BadInputsAreNamed) {
   r = RunPacstudio("eval --posterior '" + d.string() + "' --task nav --envs 0:2", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("is a push-easy posterior, not nav"), std::string::npos) << r.err;
+  r = RunPacstudio("hard-envs --posterior '" + d.string() + "' --task grasp --envs 0:2", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a push-easy posterior, not grasp"), std::string::npos) << r.err;
+  r = RunPacstudio("hard-envs --posterior '" + d.string() + "' --envs 3:1", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("3:1"), std::string::npos) << r.err;
   // The same folder with other settings is another run: refused, named.
   r = RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 3 --epochs 2 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);

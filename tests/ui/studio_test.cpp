@@ -261,5 +261,35 @@ TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   }
 }
 
+// The hard-environment finder: the Samples view's K prior and K posterior
+// policies in each of a range of test environments; it opens the hardest,
+// whose Samples view then counts the same successes.
+TEST(StudioTest, HardEnvironmentFinderOpensTheHardestWithTheSameCounts) {
+  const auto dir = test::OutputDir("studio_hard_envs");
+  std::string error;
+  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
+  ASSERT_EQ(test::RunPacstudio("train-posterior --checkpoint '" + (dir / "prior").string() + "' --n-envs 2 --epochs 1 --out '" + (dir / "post").string() + "'", "env -u DISPLAY").exit_code, 0);
+  const auto shot = (dir / "finder.png").string();
+  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --find-hard 1:4 --quit-after 60 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string line = "hard environments: test environments 1..3: prior ";
+  const auto found = r.err.find(line);
+  ASSERT_NE(found, std::string::npos) << r.err;
+  int prior_all = -1, n1 = 0, post_all = -1, n2 = 0, prior_ok = -1, k1 = 0, post_ok = -1, k2 = 0;
+  long long hardest = -1;
+  ASSERT_EQ(std::sscanf(r.err.c_str() + found + line.size(), "%d / %d succeed, posterior %d / %d; hardest %lld: prior %d / %d, posterior %d / %d",
+                        &prior_all, &n1, &post_all, &n2, &hardest, &prior_ok, &k1, &post_ok, &k2), 9) << r.err;
+  EXPECT_EQ(n1, 30);
+  EXPECT_EQ(n2, 30);
+  EXPECT_EQ(k1, 10);
+  EXPECT_GE(hardest, 1);
+  EXPECT_LE(hardest, 3);
+  EXPECT_LE(prior_ok * 3, prior_all) << "the hardest has more prior successes than the mean";
+  // The studio moved to it, and its Samples view agrees.
+  const std::string view = "samples view: environment " + std::to_string(hardest) + " of seed 2: prior " + std::to_string(prior_ok) +
+                           " / 10 succeed, posterior " + std::to_string(post_ok) + " / 10";
+  EXPECT_NE(r.err.find(view, found), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace pac
