@@ -118,15 +118,15 @@ void PosteriorPanel::StartScan() {
   scan_done_ = 0;
   scan_total_ = 0;
   if (scan_thread_.joinable()) scan_thread_.join();
-  const std::string out = out_;
+  const std::string out = out_, task = task_;
   const int k = k_, begin = scan_begin_, end = scan_end_;
   const bool open_hardest = open_hardest_;
   open_hardest_ = false;
-  scan_thread_ = std::jthread([this, out, k, begin, end, open_hardest] {
+  scan_thread_ = std::jthread([this, out, task, k, begin, end, open_hardest] {
     std::vector<EnvComparison> envs;
     std::string status;
     try {
-      const TrainedPosterior post = LoadTrainedPosterior(out, task_);
+      const TrainedPosterior post = LoadTrainedPosterior(out, task);
       envs = CompareEnvironments(post, kTestStream, begin, end, k, 1, options_, &scan_cancel_, [this](std::size_t done, std::size_t total) {
         scan_done_ = done;
         scan_total_ = total;
@@ -232,6 +232,11 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   if (task != task_) {
     std::snprintf(out_, sizeof out_, "%s", folder_.empty() || !task_.empty() ? ("posterior_" + task).c_str() : folder_.c_str());
     task_ = task;
+    scan_cancel_ = true;  // the finder's environments were another task's
+    std::lock_guard lock(mu_);
+    hard_.clear();
+    scan_status_.clear();
+    env_request_.reset();
   }
   const bool busy = training_;
   if (busy) ImGui::BeginDisabled();
