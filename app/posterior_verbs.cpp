@@ -294,7 +294,7 @@ int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
   std::signal(SIGINT, previous);
   std::fprintf(stderr, "\n");
   if (g_cancel) {
-    std::fprintf(stderr, "cancelled: nothing was written\n");
+    std::fprintf(stderr, "cancelled before the scan finished (a scan is not saved)\n");
     return 130;
   }
   long long prior_ok = 0, post_ok = 0;
