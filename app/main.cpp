@@ -307,13 +307,13 @@ int main(int argc, char** argv) {
     if (*teleop_cmd) return pac::RunTeleopVerb(teleop);
     studio.gfx = gfx;
     if (!record_envs.empty()) {
-      const pac::EnvRange r = pac::ParseEnvRange(record_envs);
+      const pac::EnvRange r = pac::ParseEnvRange(record_envs, "--record-envs");
       studio.record.env_begin = r.begin;
       studio.record.env_end = r.end;
     }
     if (!find_hard.empty()) {
       if (studio.posterior_folder.empty()) throw pac::UsageError("--find-hard needs --posterior DIR");
-      const pac::EnvRange r = pac::ParseEnvRange(find_hard);
+      const pac::EnvRange r = pac::ParseEnvRange(find_hard, "--find-hard");
       studio.find_hard_begin = r.begin;
       studio.find_hard_end = r.end;
     }

@@ -86,7 +86,7 @@ class EpisodeVideo {
 
 }  // namespace
 
-EnvRange ParseEnvRange(const std::string& text) {
+EnvRange ParseEnvRange(const std::string& text, const std::string& option) {
   const auto colon = text.find(':');
   EnvRange r;
   try {
@@ -98,10 +98,10 @@ EnvRange ParseEnvRange(const std::string& text) {
     r.end = std::stoll(rest, &used);
     if (used != rest.size()) throw std::invalid_argument("junk");
   } catch (const std::exception&) {
-    throw UsageError("--envs '" + text + "' is not a range A:B of environment indices");
+    throw UsageError(option + " '" + text + "' is not a range A:B of environment indices");
   }
   if (r.begin < 0 || r.end <= r.begin) {
-    throw UsageError("--envs '" + text + "' must have 0 <= A < B (environments A to B-1)");
+    throw UsageError(option + " '" + text + "' must have 0 <= A < B (environments A to B-1)");
   }
   return r;
 }

@@ -49,7 +49,7 @@ int RunInspectVerb(const InspectVerbOptions& options);
 struct EnvRange {
   std::int64_t begin = 0, end = 0;
 };
-EnvRange ParseEnvRange(const std::string& text);  // Throws UsageError naming the text.
+EnvRange ParseEnvRange(const std::string& text, const std::string& option = "--envs");  // Throws UsageError naming the option and the text.
 
 struct RolloutVerbOptions {
   std::string task = "grasp";

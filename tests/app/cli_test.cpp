@@ -232,6 +232,10 @@ TEST(CliTest, RolloutRejectsBadRangesTasksAndPolicies) {
   ExpectUsageError(RunPacstudio("rollout --task grasp --envs -2:4"), "--envs '-2:4'");
   ExpectUsageError(RunPacstudio("rollout --task juggle --envs 0:1"), "unknown task 'juggle'");
   ExpectUsageError(RunPacstudio("rollout --task grasp --policy psychic --envs 0:1"), "unknown policy 'psychic'");
+  // The studio's ranges are named by their own options.
+  ExpectUsageError(RunPacstudio("gui --task grasp --posterior /nowhere --find-hard 5:3"), "--find-hard '5:3'");
+  ExpectUsageError(RunPacstudio("gui --task grasp --find-hard 0:3"), "--find-hard needs --posterior");
+  ExpectUsageError(RunPacstudio("gui --task grasp --record-envs 4"), "--record-envs '4'");
 }
 
 TEST(CliTest, RenderWritesATasksObservation) {
