@@ -242,6 +242,7 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
   r.settings = settings;
   r.threads = o.threads;
   r.sample_envs = o.preset == "paper" ? 3 : 1;
+  r.scan_envs = o.preset == "paper" ? 50 : 8;
   r.samples = o.preset == "paper" ? 10 : 4;
   const nlohmann::json results = WriteReport(r);
   std::printf("%s", [&] {

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -209,15 +210,31 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     // The test environments as the prior's demonstrations had them (imported meshes, a room file).
     const TaskOptions options = ReadPriorTaskOptions(post.prior);
     const auto task = MakeTask(name, options);
-    for (int e = 0; e < o.sample_envs; ++e) {
+    // The samples figures show where fine-tuning has something to do: the
+    // test environments hardest for the prior among the first scan_envs
+    // (the same K policies as the figures, hence the same counts).
+    const int scan = std::max(o.scan_envs, o.sample_envs);
+    const std::vector<EnvComparison> ranked = CompareEnvironments(post, kTestStream, 0, scan, o.samples, o.threads, options);
+    nlohmann::json hard = nlohmann::json::array();
+    for (const EnvComparison& e : ranked) {
+      hard.push_back({{"env", e.env}, {"prior_successes", e.prior_successes}, {"posterior_successes", e.posterior_successes}});
+    }
+    row["hard_envs"] = {{"test_envs", {0, scan}}, {"samples", o.samples}, {"envs", hard}};
+    for (int i = 0; i < o.sample_envs; ++i) {
+      const std::int64_t e = ranked[static_cast<std::size_t>(i)].env;
       const EnvSpec spec = task->Sample(kTestStream, e);
       const SampleSet set = RollOutSamples(post, spec, o.samples, o.threads, options);
       const auto png = figures / (name + "_samples_env" + std::to_string(e) + ".png");
       SamplesFigure(canvas, png, post, spec, set);
+      const std::string rank = i == 0 ? "the hardest" : i == 1 ? "the second hardest" : i == 2 ? "the third hardest" : "number " + std::to_string(i + 1);
       figs.push_back({{"file", "figures/" + png.filename().string()},
                       {"caption", std::to_string(o.samples) + " prior policies (thin) and " + std::to_string(o.samples) +
-                                      " posterior policies (thick) in test environment " + std::to_string(e) + ": green succeeded, red failed."},
-                      {"prior_successes", set.prior_successes}, {"posterior_successes", set.posterior_successes}});
+                                      " posterior policies (thick) in test environment " + std::to_string(e) + ", " + rank +
+                                      " for the prior of test environments 0.." + std::to_string(scan - 1) + " (prior " +
+                                      std::to_string(set.prior_successes) + " / " + std::to_string(o.samples) + ", posterior " +
+                                      std::to_string(set.posterior_successes) + " / " + std::to_string(o.samples) +
+                                      "): green succeeded, red failed."},
+                      {"env", e}, {"prior_successes", set.prior_successes}, {"posterior_successes", set.posterior_successes}});
     }
     row["figures"] = figs;
     results["tasks"].push_back(row);

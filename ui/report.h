@@ -2,7 +2,7 @@
 // The pipeline's report: results.json, results.md (the paper's table),
 // PNG figures drawn offscreen with the studio's plotting and overlay code
 // (training curves of the prior, the bound over NES epochs, prior against
-// posterior samples in a few test environments), and an index.html that
+// posterior samples in the test environments hardest for the prior), and an index.html that
 // shows them together. It reads what the pipeline's stages wrote under
 // OUT/TASK/ (prior/, posterior/ with its bound and evaluation).
 #include <filesystem>
@@ -18,7 +18,8 @@ struct ReportOptions {
   std::filesystem::path out;            // the pipeline's folder
   std::vector<std::string> tasks;       // those with a folder OUT/TASK
   std::string preset;                   // named in the report
-  int sample_envs = 3;                  // test environments with a samples figure, per task
+  int sample_envs = 3;                  // test environments with a samples figure, per task:
+  int scan_envs = 50;                   // the hardest for the prior of test environments 0..scan_envs-1
   int samples = 10;                     // K prior and K posterior policies in each
   int threads = 0;                      // rollout workers for the samples (0: one per core)
   nlohmann::json settings;              // the preset's settings, for the report

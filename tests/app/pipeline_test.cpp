@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -137,6 +138,18 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
         // The 2K policies in green (success) or red (failure).
         EXPECT_GT(CountColour(img, 60, 220, 90, 12) + CountColour(img, 235, 60, 50, 12), 30);
         EXPECT_LE(f["prior_successes"].get<int>(), 4);
+        // The figure's environment is the hardest for the prior of the scanned
+        // ones, and the figure's own rollouts count what the scan counted.
+        const auto& hard = t["hard_envs"];
+        EXPECT_EQ(hard["test_envs"], (nlohmann::json{0, 8}));
+        ASSERT_EQ(hard["envs"].size(), 8u);
+        int fewest = 5;
+        for (const auto& h : hard["envs"]) fewest = std::min(fewest, h["prior_successes"].get<int>());
+        EXPECT_EQ(hard["envs"][0]["env"], f["env"]);
+        EXPECT_EQ(hard["envs"][0]["prior_successes"].get<int>(), fewest);
+        EXPECT_EQ(hard["envs"][0]["prior_successes"], f["prior_successes"]);
+        EXPECT_EQ(hard["envs"][0]["posterior_successes"], f["posterior_successes"]);
+        EXPECT_NE(file.find("_samples_env" + std::to_string(f["env"].get<long long>()) + ".png"), std::string::npos);
       } else {
         EXPECT_EQ(img.cols, 1240);
         EXPECT_EQ(img.rows, 400);
