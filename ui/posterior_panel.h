@@ -38,6 +38,7 @@ class PosteriorPanel {
   void Draw(const TaskRunner& runner, const std::string& prior_folder);
   // The Samples view's episodes for the environment on screen (empty when off).
   std::vector<SampleDraw> Samples(const TaskSnapshot& snap);
+  bool samples_on() const { return samples_on_; }
   bool show_prior() const { return show_prior_; }
   bool show_posterior() const { return show_posterior_; }
   // A test environment (of stream kTestStream) the user picked in the finder, once.

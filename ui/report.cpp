@@ -27,8 +27,6 @@
 namespace pac {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 nlohmann::json ReadJson(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("report: " + file.string() + " is missing (its pipeline stage has not finished)");
@@ -41,26 +39,16 @@ nlohmann::json ReadJson(const std::filesystem::path& file) {
   }
 }
 
-// The samples figure's view of an environment: close over the mug, above the
-// pushing workspace, or high over the nav room (Camera's OpenCV frame).
+// The samples figure's view of an environment (Camera's OpenCV frame).
 Camera SamplesCamera(const EnvSpec& spec, int width, int height) {
+  const SamplesViewpoint v = SamplesViewpointFor(spec);
   Camera c;
   c.width = width;
   c.height = height;
   c.near_m = 0.02;
   c.far_m = 30.0;
-  if (spec.task == "grasp") {
-    const auto& pose = spec.params.at("pose");
-    const Eigen::Vector3d mug(pose.at(0).get<double>(), pose.at(1).get<double>(), 0.05);
-    c.fov_y_rad = 40.0 * kPi / 180.0;
-    c.X_WC = LookAt(mug + Eigen::Vector3d(0.28, -0.22, 0.36), mug, Eigen::Vector3d::UnitZ());
-  } else if (spec.task == "nav") {
-    c.fov_y_rad = 50.0 * kPi / 180.0;
-    c.X_WC = LookAt(Eigen::Vector3d(-2.2, -2.2, 8.4), Eigen::Vector3d(-2.2, 0.3, 0.0), Eigen::Vector3d::UnitZ());
-  } else {
-    c.fov_y_rad = 45.0 * kPi / 180.0;
-    c.X_WC = LookAt(Eigen::Vector3d(0.64, -0.30, 0.80), Eigen::Vector3d(0.66, 0.0, 0.0), Eigen::Vector3d::UnitZ());
-  }
+  c.fov_y_rad = v.fov_y_rad;
+  c.X_WC = LookAt(v.eye, v.target, Eigen::Vector3d::UnitZ());
   return c;
 }
 

@@ -133,6 +133,7 @@ class Studio {
     orbit_.target.z() = 0.0;
     if (task_runner_ && task_snap_.has_map) RoomView();
     home_ = orbit_;
+    if (task_runner_ && !options.posterior_folder.empty()) FrameSamples();  // opened for its Samples view
     LogInfo("studio: scene '" + scene_.name + "' with " + std::to_string(scene_.bodies.size()) + " bodies; " +
             gl_description_);
   }
@@ -149,6 +150,10 @@ class Studio {
         // A new environment: new bodies to draw (a new mug).
         SetScene(*task_snap_.scene);
         scene_version_ = task_snap_.scene_version;
+        if (frame_samples_ && task_snap_.spec.index == env_index_) {
+          FrameSamples();
+          frame_samples_ = false;
+        }
       }
       recording_->Update(*task_runner_, task_snap_, static_cast<std::uint64_t>(seed_), OptionsFor(task_runner_->task().name()));
     }
@@ -166,6 +171,19 @@ class Studio {
 
  private:
   enum class ViewMode { kFree, kFollow, kTop };
+
+  // The Samples view's viewpoint of the environment on screen, the reports'
+  // figures' one: close over the mug, above the pushing workspace, over the room.
+  void FrameSamples() {
+    const SamplesViewpoint v = SamplesViewpointFor(task_snap_.spec);
+    const Eigen::Vector3d d = v.eye - v.target;
+    orbit_.target = v.target;
+    orbit_.distance_m = d.norm();
+    orbit_.yaw_rad = std::atan2(d.y(), d.x());
+    orbit_.pitch_rad = std::asin(d.z() / d.norm());
+    orbit_.fov_y_rad = v.fov_y_rad;
+    view_mode_ = ViewMode::kFree;
+  }
 
   // The whole room from above at an angle (nav).
   void RoomView() {
@@ -405,6 +423,7 @@ class Studio {
         in.seed = kTestStream;
         in.index = *env;
         task_runner_->Post(in);
+        frame_samples_ = true;  // once the new environment is on screen
       }
       if (!ImGui::CollapsingHeader("Simulation")) {
         ImGui::End();
@@ -569,6 +588,10 @@ class Studio {
     // Overlay: reset button, a hint, the keys.
     ImGui::SetCursorScreenPos(ImVec2(origin.x + 8, origin.y + 8));
     if (ImGui::Button("Reset view")) orbit_ = home_;
+    if (task_runner_ && posterior_->samples_on()) {
+      ImGui::SameLine();
+      if (ImGui::Button("Frame samples")) FrameSamples();
+    }
     draw->AddText(ImVec2(origin.x + 8, origin.y + static_cast<float>(h) - 20), IM_COL32(220, 220, 220, 200),
                   gizmo ? "drag a gizmo handle: move the gripper   left drag: orbit   right drag: pan   wheel: zoom   H: keys"
                         : "left drag: orbit   right drag: pan   wheel: zoom");
@@ -725,6 +748,7 @@ class Studio {
   std::uint64_t scene_version_ = 0;
   std::vector<std::string> tasks_;
   int seed_ = 0, env_index_ = 0, demo_ = 0;
+  bool frame_samples_ = false;  // frame the Samples view once the environment the finder opened is on screen
   SceneDesc scene_;
   std::vector<VisualBody> visual_bodies_;
   Camera task_camera_;

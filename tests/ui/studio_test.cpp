@@ -259,6 +259,10 @@ TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   if (prior_ok + posterior_ok < 20) {
     EXPECT_GT(red, 30) << "failures but no red path in " << shot;
   }
+  // Opened for its Samples view, the viewport is framed on the workspace
+  // (the reports' figures' viewpoint): the 20 paths cover some 950 pixels,
+  // about 200 from the default view.
+  EXPECT_GT(green + red, 450) << "the viewport is not framed on the samples in " << shot;
 }
 
 // The hard-environment finder: the Samples view's K prior and K posterior
