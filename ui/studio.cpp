@@ -185,6 +185,15 @@ class Studio {
     view_mode_ = ViewMode::kFree;
   }
 
+  // Samples environment (seed_, env_index_) of the task in the runner.
+  void OpenEnvironment() {
+    TaskIntent in;
+    in.type = TaskIntent::Type::kSample;
+    in.seed = static_cast<std::uint64_t>(seed_);
+    in.index = env_index_;
+    task_runner_->Post(in);
+  }
+
   // The whole room from above at an angle (nav).
   void RoomView() {
     orbit_.target = Eigen::Vector3d(-2.2, 0.25, 0.0);
@@ -346,20 +355,11 @@ class Studio {
     // An expert, a replay or a grasp holds the controls; a driven decision (0.2 s) does not.
     const bool busy = task_snap_.busy && (task_snap_.demo >= 0 || task_snap_.replay_step >= 0 || task_snap_.jog);
     if (busy) ImGui::BeginDisabled();
-    if (ImGui::Button("Sample", ImVec2(70, 0))) {
-      TaskIntent in;
-      in.type = TaskIntent::Type::kSample;
-      in.seed = static_cast<std::uint64_t>(seed_);
-      in.index = env_index_;
-      task_runner_->Post(in);
-    }
+    if (ImGui::Button("Sample", ImVec2(70, 0))) OpenEnvironment();
     ImGui::SameLine();
     if (ImGui::Button("Next", ImVec2(60, 0))) {
-      TaskIntent in;
-      in.type = TaskIntent::Type::kSample;
-      in.seed = static_cast<std::uint64_t>(seed_);
-      in.index = ++env_index_;
-      task_runner_->Post(in);
+      ++env_index_;
+      OpenEnvironment();
     }
     ImGui::SetNextItemWidth(110);
     ImGui::SliderInt("demo", &demo_, 0, std::max(0, task_snap_.demos_per_env - 1));
@@ -418,11 +418,7 @@ class Studio {
       if (const auto env = posterior_->TakeEnvironmentRequest()) {  // a row of the hard-environment finder
         seed_ = static_cast<int>(kTestStream);
         env_index_ = static_cast<int>(*env);
-        TaskIntent in;
-        in.type = TaskIntent::Type::kSample;
-        in.seed = kTestStream;
-        in.index = *env;
-        task_runner_->Post(in);
+        OpenEnvironment();
         frame_samples_ = true;  // once the new environment is on screen
       }
       if (!ImGui::CollapsingHeader("Simulation")) {

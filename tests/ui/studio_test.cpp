@@ -233,13 +233,18 @@ TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
   EXPECT_GT(path, 40) << "no " << (success ? "green" : "red") << " path in " << shot;
 }
 
+// DIR/prior, a push prior of a few demos, and DIR/post, one NES epoch of it on 2 environments.
+void SmallPushPosteriorIn(const std::filesystem::path& dir) {
+  std::string error;
+  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
+  ASSERT_EQ(test::RunPacstudio("train-posterior --checkpoint '" + (dir / "prior").string() + "' --n-envs 2 --epochs 1 --out '" + (dir / "post").string() + "'", "env -u DISPLAY").exit_code, 0);
+}
+
 // The Samples view: K prior and K posterior policies rolled out in the
 // environment on screen, their paths drawn green (success) or red (failure).
 TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   const auto dir = test::OutputDir("studio_posterior");
-  std::string error;
-  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
-  ASSERT_EQ(test::RunPacstudio("train-posterior --checkpoint '" + (dir / "prior").string() + "' --n-envs 2 --epochs 1 --out '" + (dir / "post").string() + "'", "env -u DISPLAY").exit_code, 0);
+  ASSERT_NO_FATAL_FAILURE(SmallPushPosteriorIn(dir));
   const auto shot = (dir / "samples.png").string();
   const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --quit-after 12 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -270,9 +275,7 @@ TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
 // whose Samples view then counts the same successes.
 TEST(StudioTest, HardEnvironmentFinderOpensTheHardestWithTheSameCounts) {
   const auto dir = test::OutputDir("studio_hard_envs");
-  std::string error;
-  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
-  ASSERT_EQ(test::RunPacstudio("train-posterior --checkpoint '" + (dir / "prior").string() + "' --n-envs 2 --epochs 1 --out '" + (dir / "post").string() + "'", "env -u DISPLAY").exit_code, 0);
+  ASSERT_NO_FATAL_FAILURE(SmallPushPosteriorIn(dir));
   const auto shot = (dir / "finder.png").string();
   const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --find-hard 1:4 --quit-after 60 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
