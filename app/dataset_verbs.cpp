@@ -9,6 +9,7 @@
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
 #include "core/util/error.h"
+#include "core/util/progress_line.h"
 #include "core/util/rng.h"
 #include "datasets/hdf5_dataset.h"
 #include "datasets/recording.h"
@@ -46,6 +47,7 @@ int RunCollectVerb(const CollectVerbOptions& o) {
   const long long todo = (range.end - range.begin) * o.per_env;
   long long done = 0, kept = static_cast<long long>(data.demos().size()), failed = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  ProgressLine line;
   for (std::int64_t i = range.begin; i < range.end; ++i) {
     for (int k = 0; k < o.per_env; ++k) {
       const int demo = k % task->demos_per_env();
@@ -60,13 +62,12 @@ int RunCollectVerb(const CollectVerbOptions& o) {
       failed += r.success ? 0 : 1;
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const int bar = static_cast<int>(30 * done / todo);
-      std::fprintf(stderr, "\rcollect %s [%.*s%.*s] %lld/%lld episodes, %lld demos in the file, %lld failed, %.1f s",
-                   o.task.c_str(), bar, "##############################", 30 - bar, "..............................", done,
-                   todo, kept, failed, s);
-      std::fflush(stderr);
+      line.Update(Sprintf("collect %s [%.*s%.*s] %lld/%lld episodes, %lld demos in the file, %lld failed, %.1f s", o.task.c_str(),
+                          bar, "##############################", 30 - bar, "..............................", done, todo, kept, failed, s),
+                  done == todo);
     }
   }
-  std::fprintf(stderr, "\n");
+  line.Finish();
   std::printf("%s: %zu demos, %d samples (%lld episodes failed%s)\n", o.out.c_str(), data.demos().size(),
               data.total_samples(), failed, o.keep_failed ? ", kept" : ", not kept");
   return 0;

@@ -18,6 +18,7 @@
 #include "core/pacbayes/paired.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/progress_line.h"
 #include "core/util/rng.h"
 
 namespace pac {
@@ -70,22 +71,25 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   g_cancel = false;
   std::atomic<bool> any_cancel{false};  // with MPI: set on every rank once any rank was interrupted
   const auto previous = std::signal(SIGINT, OnInterrupt);
+  ProgressLine line;
   const auto progress = [&](std::size_t done, std::size_t total) {
-    if (root) std::fprintf(stderr, "\r  epoch %d: %zu / %zu rollouts%s", trainer->epoch() + 1, done, total, mpi ? " (rank 0's share)" : "");
+    if (root) line.Update(Sprintf("  epoch %d: %zu / %zu rollouts%s", trainer->epoch() + 1, done, total, mpi ? " (rank 0's share)" : ""));
   };
   const auto cost = [&](const std::vector<CostQuery>& q, const std::atomic<bool>* cancel) {
     if (!mpi) return pool->Costs(q, cancel, progress);
     return mpi->Costs(q, [&](const std::vector<CostQuery>& mine) { return pool->Costs(mine, &g_cancel, progress); }, g_cancel, any_cancel);
   };
   while (!trainer->done()) {
-    if (!trainer->RunEpoch(cost, mpi ? &any_cancel : &g_cancel)) {
-      if (root) std::fprintf(stderr, "\ncancelled in epoch %d: run the same command again to resume after epoch %d\n", trainer->epoch() + 1,
+    const bool finished = trainer->RunEpoch(cost, mpi ? &any_cancel : &g_cancel);
+    if (root) line.Clear();
+    if (!finished) {
+      if (root) std::fprintf(stderr, "cancelled in epoch %d: run the same command again to resume after epoch %d\n", trainer->epoch() + 1,
                    trainer->epoch());
       std::signal(SIGINT, previous);
       return 130;
     }
     const NesEpochStats& e = trainer->history().back();
-    if (root) std::fprintf(stderr, "\repoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s\n", e.epoch,
+    if (root) std::fprintf(stderr, "epoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s\n", e.epoch,
                  trainer->epochs(), 1.0 - e.empirical_cost, e.kl, e.R, e.maurer, e.bound_estimate(),
                  trainer->best_epoch() == e.epoch ? "  (best)" : "", e.seconds);
   }
@@ -142,6 +146,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
   const auto previous = std::signal(SIGINT, OnInterrupt);
   const auto t0 = std::chrono::steady_clock::now();
   const long long start = state["rollouts_done"].get<long long>();
+  ProgressLine line;
   while (state["rollouts_done"].get<long long>() < plan.rollouts()) {
     const long long first = state["rollouts_done"].get<long long>(), last = std::min(plan.rollouts(), first + chunk);
     std::vector<CostQuery> queries;
@@ -150,13 +155,16 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
       if (!root) return;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = static_cast<double>(first - start + static_cast<long long>(done)) / std::max(1e-9, elapsed);
-      std::fprintf(stderr, "\r  %lld / %lld rollouts (%s estimator), %.1f per second, %.0f s left   ", first + static_cast<long long>(done),
-                   plan.rollouts(), EstimatorName(estimator), rate, static_cast<double>(plan.rollouts() - first - static_cast<long long>(done)) / std::max(1e-9, rate));
+      const long long now_done = first + static_cast<long long>(done);
+      line.Update(Sprintf("  %lld / %lld rollouts (%s estimator), %.1f per second, %.0f s left", now_done, plan.rollouts(),
+                          EstimatorName(estimator), rate, static_cast<double>(plan.rollouts() - now_done) / std::max(1e-9, rate)),
+                  now_done == plan.rollouts());
     };
     const auto costs = mpi ? mpi->Costs(queries, [&](const std::vector<CostQuery>& mine) { return pool->Costs(mine, &g_cancel, progress); }, g_cancel, any_cancel)
                            : pool->Costs(queries, &g_cancel, progress);
     if (mpi ? any_cancel.load() : g_cancel.load()) {
-      if (root) std::fprintf(stderr, "\ncancelled: %lld rollouts are saved in %s; run the same command to resume\n", first, file.c_str());
+      line.Clear();
+      if (root) std::fprintf(stderr, "cancelled: %lld rollouts are saved in %s; run the same command to resume\n", first, file.c_str());
       std::signal(SIGINT, previous);
       return 130;
     }
@@ -166,6 +174,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
     state["rollouts_done"] = last;
     if (root) WriteJsonAtomically(file, state);
   }
+  line.Finish();
   std::signal(SIGINT, previous);
   const double c_hat = state["cost_sum"].get<double>() / static_cast<double>(plan.rollouts());
   BoundReport r;
@@ -183,7 +192,6 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
   if (o.json) {
     std::printf("%s\n", state.dump(2).c_str());
   } else {
-    std::fprintf(stderr, "\n");
     std::printf("%s posterior, N = %lld, %s estimator (%lld rollouts, %lld samples): 1 - empirical cost %.4f, KL %.4f\n", p.task.c_str(),
                 p.n_envs, EstimatorName(estimator), plan.rollouts(), plan.bound_samples(), 1.0 - c_hat, p.kl);
     std::printf("  c_bar %.4f, c_bound %.4f: guaranteed success %.4f with probability %.3f\n", r.c_bar, r.c_bound,
@@ -206,13 +214,15 @@ int RunEvalVerb(const EvalVerbOptions& o) {
     prior_q.push_back({i, eps});
     post_q.push_back({i, p.mu + (0.5 * p.log_var.array()).exp().matrix().cwiseProduct(eps)});
   }
+  ProgressLine line;
   const auto run = [&](const std::vector<CostQuery>& q, const char* what) {
-    return pool->Run(q, nullptr, [&](std::size_t done, std::size_t total) {
-      std::fprintf(stderr, "\r  %s: %zu / %zu test environments   ", what, done, total);
+    auto traces = pool->Run(q, nullptr, [&](std::size_t done, std::size_t total) {
+      line.Update(Sprintf("  %s: %zu / %zu test environments", what, done, total), done == total);
     });
+    line.Finish();
+    return traces;
   };
   const auto prior_traces = run(prior_q, "prior"), post_traces = run(post_q, "posterior");
-  std::fprintf(stderr, "\n");
   // Every environment's outcome for both, so a user can find where they differ (and open it in the Samples view).
   std::vector<bool> prior_ok, post_ok;
   nlohmann::json episodes{{"env", nlohmann::json::array()},           {"prior_success", nlohmann::json::array()},
@@ -284,15 +294,17 @@ int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
   g_cancel = false;
   const auto previous = std::signal(SIGINT, OnInterrupt);
   std::vector<EnvComparison> envs;
+  ProgressLine line;
   try {
     envs = CompareEnvironments(p, kTestStream, range.begin, range.end, o.samples, o.threads, ReadPriorTaskOptions(p.prior), &g_cancel,
-                               [](std::size_t done, std::size_t total) { std::fprintf(stderr, "\r  %zu / %zu rollouts   ", done, total); });
+                               [&](std::size_t done, std::size_t total) { line.Update(Sprintf("  %zu / %zu rollouts", done, total), done == total); });
   } catch (const PriorError& e) {
+    line.Clear();
     std::signal(SIGINT, previous);
     throw UsageError(e.what());
   }
   std::signal(SIGINT, previous);
-  std::fprintf(stderr, "\n");
+  line.Finish();
   if (g_cancel) {
     std::fprintf(stderr, "cancelled before the scan finished (a scan is not saved)\n");
     return 130;

@@ -11,6 +11,7 @@
 #include "core/tasks/task.h"
 #include "core/sim/world.h"
 #include "core/util/error.h"
+#include "core/util/progress_line.h"
 #include "datasets/video_io.h"
 
 namespace pac {
@@ -144,6 +145,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = CpuSeconds();
   nlohmann::json episodes = nlohmann::json::array();
+  ProgressLine line;
   for (std::int64_t i = range.begin; i < range.end; ++i) {
     const EnvSpec spec = task->Sample(o.seed, i);
     auto env = task->Make(spec, &renderer);
@@ -164,9 +166,9 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     episode.update(env->Info());
     episodes.push_back(std::move(episode));
     if (!o.json) {
-      std::fprintf(stderr, "\r%s %s: %lld / %lld environments, %d successes", o.task.c_str(), o.policy.c_str(),
-                   static_cast<long long>(i - range.begin + 1), static_cast<long long>(range.end - range.begin),
-                   successes);
+      line.Update(Sprintf("%s %s: %lld / %lld environments, %d successes", o.task.c_str(), o.policy.c_str(),
+                          static_cast<long long>(i - range.begin + 1), static_cast<long long>(range.end - range.begin), successes),
+                  i + 1 == range.end);
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -189,7 +191,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::fprintf(stderr, "\n");
+    line.Finish();
     std::printf("%s, %s policy, environments %lld:%lld (seed %llu): success rate %.3f, mean cost %.3f\n",
                 o.task.c_str(), o.policy.c_str(), static_cast<long long>(range.begin),
                 static_cast<long long>(range.end), static_cast<unsigned long long>(o.seed), successes / n, cost_sum / n);

@@ -5,6 +5,7 @@ add_library(pacstudio_core
   util/assets.cpp
   util/rng.cpp
   util/atomic_file.cpp
+  util/progress_line.cpp
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
   pacbayes/estimator.cpp

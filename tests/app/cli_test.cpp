@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
@@ -162,6 +163,20 @@ TEST(CliTest, RolloutReportsTheExpertsSuccessAsJson) {
   // The same environments give the same results.
   const auto again = nlohmann::json::parse(RunPacstudio("rollout --task grasp --envs 10:14 --json", "env -u DISPLAY").out);
   EXPECT_EQ(again["per_episode"], j["per_episode"]);
+  // Into a file (a headless server's log) the progress comes as whole lines, not terminal redraws.
+  const auto logged = RunPacstudio("rollout --task grasp --envs 10:13", "env -u DISPLAY");
+  ASSERT_EQ(logged.exit_code, 0) << logged.err;
+  EXPECT_NE(logged.out.find("success rate"), std::string::npos) << logged.out;
+  EXPECT_EQ(logged.err.find('\r'), std::string::npos) << logged.err;
+  std::vector<std::string> progress;
+  std::istringstream lines(logged.err);
+  for (std::string l; std::getline(lines, l);) {
+    if (l.find(" environments, ") != std::string::npos) progress.push_back(l);
+  }
+  ASSERT_FALSE(progress.empty()) << logged.err;
+  EXPECT_LE(progress.size(), 3u) << logged.err;
+  EXPECT_EQ(progress.front().rfind("grasp expert: 1 / 3 environments, ", 0), 0u) << logged.err;
+  EXPECT_EQ(progress.back().rfind("grasp expert: 3 / 3 environments, ", 0), 0u) << logged.err;
 }
 
 TEST(CliTest, RolloutWritesAVideoOfItsEpisodes) {
