@@ -1,5 +1,6 @@
 #include "ui/curves.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace pac {
@@ -71,12 +72,17 @@ PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& h, std::optional
   p.y_max = 1.02;  // a curve at 1 stays visible
   PlotSeries train{"training 1 - C_hat", {}, {}, plot_colour::kBlue};
   PlotSeries bound{"estimate 1 - (C_hat + sqrt R)", {}, {}, plot_colour::kOrange};
+  bool vacuous = false;
   for (const auto& e : h) {
     train.x.push_back(e.epoch);
     train.y.push_back(1.0 - e.empirical_cost);
     bound.x.push_back(e.epoch);
-    bound.y.push_back(e.bound_estimate());
+    // Below 0 the estimate guarantees nothing (small N, large KL); drawn on
+    // the axis and said so, rather than clipped away with its legend left.
+    vacuous = vacuous || e.bound_estimate() < 0.0;
+    bound.y.push_back(std::max(0.0, e.bound_estimate()));
   }
+  if (vacuous) bound.label += ", at 0 where vacuous";
   train.markers = bound.markers = h.size() < 30;
   p.series = {train, bound};
   const int epochs = h.empty() ? 1 : h.back().epoch;
