@@ -243,7 +243,9 @@ void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotT
     ++entries;
   }
   if (entries == 0) return;
-  // The corner of the axes that hides the fewest points of the curves (and midpoints of their segments).
+  // The corner of the axes that hides the least of the curves: their points, and points along their
+  // segments every eighth (a box in a corner is small: a segment can cross it between two midpoints),
+  // with a margin for the markers' radius.
   const float bw = legend_w + sample + 4.0f * pad, bh = static_cast<float>(entries) * (fs + 2.0f) + pad;
   ImVec2 lmin, lmax;
   int least = -1;
@@ -254,12 +256,14 @@ void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotT
       const std::size_t n = std::min(series.x.size(), series.y.size());
       for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(series.y[i])) continue;
-        for (const double f : {0.0, 0.5}) {
-          if (f > 0.0 && (i + 1 >= n || !std::isfinite(series.y[i + 1]))) continue;
-          const double xv = f > 0.0 ? 0.5 * (series.x[i] + series.x[i + 1]) : series.x[i];
-          const double yv = f > 0.0 ? 0.5 * (series.y[i] + series.y[i + 1]) : series.y[i];
+        const bool segment = i + 1 < n && std::isfinite(series.y[i + 1]);
+        for (int k = 0; k < (segment ? 8 : 1); ++k) {
+          const double f = k / 8.0;
+          const double xv = segment ? series.x[i] + f * (series.x[i + 1] - series.x[i]) : series.x[i];
+          const double yv = segment ? series.y[i] + f * (series.y[i + 1] - series.y[i]) : series.y[i];
           const ImVec2 p = a.At(xv, yv);
-          hidden += p.x >= corner.x && p.x <= corner.x + bw && p.y >= corner.y && p.y <= corner.y + bh ? 1 : 0;
+          const float m = series.thickness + 2.0f;
+          hidden += p.x >= corner.x - m && p.x <= corner.x + bw + m && p.y >= corner.y - m && p.y <= corner.y + bh + m ? 1 : 0;
         }
       }
     }
