@@ -1,6 +1,7 @@
 // train-posterior: PAC-Bayes fine-tuning of a prior by NES (core/pacbayes/nes.h)
 // with its rollouts on the training stream through a RolloutPool; a line per
 // epoch, Ctrl+C cancels, the same command resumes.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -89,9 +90,15 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
       return 130;
     }
     const NesEpochStats& e = trainer->history().back();
-    if (root) std::fprintf(stderr, "epoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s\n", e.epoch,
+    // Time left from the mean of the last few epochs (a resumed run's included).
+    const auto& h = trainer->history();
+    double recent = 0.0;
+    const std::size_t k = std::min<std::size_t>(5, h.size());
+    for (std::size_t i = h.size() - k; i < h.size(); ++i) recent += h[i].seconds / static_cast<double>(k);
+    const std::string left = trainer->done() ? "" : ", " + FormatDuration(recent * (trainer->epochs() - trainer->epoch())) + " left";
+    if (root) std::fprintf(stderr, "epoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s%s\n", e.epoch,
                  trainer->epochs(), 1.0 - e.empirical_cost, e.kl, e.R, e.maurer, e.bound_estimate(),
-                 trainer->best_epoch() == e.epoch ? "  (best)" : "", e.seconds);
+                 trainer->best_epoch() == e.epoch ? "  (best)" : "", e.seconds, left.c_str());
   }
   std::signal(SIGINT, previous);
   const NesEpochStats& best = trainer->history()[static_cast<std::size_t>(trainer->best_epoch() - 1)];

@@ -49,6 +49,13 @@ void ProgressLine::Clear() {
   width_ = 0;
 }
 
+std::string FormatDuration(double seconds) {
+  if (!(seconds >= 0.0)) return "unknown";
+  if (seconds < 90.0) return Sprintf("%.0f s", seconds);
+  if (seconds < 90.0 * 60.0) return Sprintf("%.0f min", seconds / 60.0);
+  return Sprintf("%.1f h", seconds / 3600.0);
+}
+
 std::string Sprintf(const char* format, ...) {
   va_list args;
   va_start(args, format);

@@ -47,6 +47,9 @@ class ProgressLine {
   std::chrono::steady_clock::time_point last_write_{};
 };
 
+// A time left for a person: "40 s", "12 min", "3.4 h".
+std::string FormatDuration(double seconds);
+
 // printf into a std::string, for the progress text.
 std::string Sprintf(const char* format, ...) __attribute__((format(printf, 1, 2)));
 

@@ -66,6 +66,14 @@ TEST(ProgressLineTest, ATerminalRedrawsInPlaceAndBlanksALongerLine) {
   EXPECT_EQ(Count(s, '\n'), 1u);
 }
 
+TEST(ProgressLineTest, DurationsReadAsAPersonSaysThem) {
+  EXPECT_EQ(FormatDuration(40.2), "40 s");
+  EXPECT_EQ(FormatDuration(89.0), "89 s");
+  EXPECT_EQ(FormatDuration(12 * 60.0 + 10), "12 min");
+  EXPECT_EQ(FormatDuration(3.44 * 3600.0), "3.4 h");
+  EXPECT_EQ(FormatDuration(-1.0), "unknown");
+}
+
 TEST(ProgressLineTest, SprintfFormatsLongText) {
   const std::string long_word(5000, 'a');
   EXPECT_EQ(Sprintf("%s %d", long_word.c_str(), 7), long_word + " 7");
