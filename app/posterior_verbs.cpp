@@ -223,8 +223,11 @@ int RunEvalVerb(const EvalVerbOptions& o) {
   }
   ProgressLine line;
   const auto run = [&](const std::vector<CostQuery>& q, const char* what) {
+    const auto t0 = std::chrono::steady_clock::now();
     auto traces = pool->Run(q, nullptr, [&](std::size_t done, std::size_t total) {
-      line.Update(Sprintf("  %s: %zu / %zu test environments", what, done, total), done == total);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::string left = done > 0 && done < total ? ", " + FormatDuration(s / static_cast<double>(done) * static_cast<double>(total - done)) + " left" : "";
+      line.Update(Sprintf("  %s: %zu / %zu test environments%s", what, done, total, left.c_str()), done == total);
     });
     line.Finish();
     return traces;
