@@ -231,6 +231,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"smoke", "paper"}));
   pipeline_cmd->add_option("--out", pipeline.out, "the run's folder (created; an existing one is resumed)")->required();
   pipeline_cmd->add_option("--threads", pipeline.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
+  pipeline_cmd->add_flag("--mpi", pipeline.mpi, "under mpirun: the posterior and bound stages split their rollouts over the ranks; the other stages and the report run on rank 0 (--out on a filesystem every rank sees)");
 
   pac::SamplePriorVerbOptions sample_prior;
   auto* sample_prior_cmd = app.add_subcommand("sample-prior", "decode K latents from N(0, I) for one environment (grasp: the rim angles and their spread)");

@@ -2,23 +2,28 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace pac {
 
 MpiJob::MpiJob() {
   int initialised = 0;
   MPI_Initialized(&initialised);
-  if (!initialised && MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("--mpi: MPI_Init failed");
+  if (!initialised) {
+    if (MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("--mpi: MPI_Init failed");
+    owner_ = true;
+  }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   uncaught_ = std::uncaught_exceptions();
 }
 
 MpiJob::~MpiJob() {
-  if (std::uncaught_exceptions() > uncaught_) return;
+  if (!owner_ || std::uncaught_exceptions() > uncaught_) return;
   int finalised = 0;
   MPI_Finalized(&finalised);
   if (!finalised) MPI_Finalize();
@@ -47,6 +52,16 @@ std::vector<double> MpiJob::Costs(const std::vector<CostQuery>& queries,
                  MPI_COMM_WORLD);
   if (any != 0) cancelled = true;
   return all;
+}
+
+int MpiJob::ShareFromRoot(int value) const {
+  MPI_Request request;
+  MPI_Ibcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done != 0) return value;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 void AbortMpiJob(int code) {

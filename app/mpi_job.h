@@ -1,6 +1,7 @@
 #pragma once
-// Scale-out over MPI (OpenMPI) for the rollouts: train-posterior --mpi and
-// bound --posterior --mpi. Every rank runs the same program on the same
+// Scale-out over MPI (OpenMPI) for the rollouts: train-posterior --mpi,
+// bound --posterior --mpi, and pipeline --mpi, which runs those two stages on
+// every rank and the others on rank 0. Every rank runs the same program on the same
 // files; a batch of rollouts is split into contiguous blocks, one per rank
 // (each rank's RolloutPool uses its --threads), and the costs are gathered
 // in order on every rank, so each rank computes the same gradient and
@@ -16,9 +17,11 @@ namespace pac {
 
 class MpiJob {
  public:
-  MpiJob();   // MPI_Init (a singleton job without mpirun)
-  // MPI_Finalize; not while an error unwinds, as the other ranks may be
-  // waiting for this one in a collective: main reports it and AbortMpiJob ends them.
+  MpiJob();   // MPI_Init (a singleton job without mpirun), unless a job is already open
+  // MPI_Finalize by the job that began MPI (a verb's job inside the
+  // pipeline's leaves it open); not while an error unwinds, as the other ranks
+  // may be waiting for this one in a collective: main reports it and
+  // AbortMpiJob ends them.
   ~MpiJob();
   MpiJob(const MpiJob&) = delete;
   MpiJob& operator=(const MpiJob&) = delete;
@@ -35,9 +38,15 @@ class MpiJob {
                             const std::function<std::vector<double>(const std::vector<CostQuery>&)>& local,
                             const std::atomic<bool>& local_cancel, std::atomic<bool>& cancelled) const;
 
+  // Rank 0's `value` on every rank. The others wait without spinning a core
+  // (a test every 20 ms): in the pipeline they wait through rank 0's serial
+  // stages, possibly on rank 0's own node.
+  int ShareFromRoot(int value) const;
+
  private:
   int rank_ = 0, size_ = 1;
   int uncaught_ = 0;  // std::uncaught_exceptions() when the job began
+  bool owner_ = false;  // this job called MPI_Init
 };
 
 // Ends every rank of the MPI job this process is in, with exit code `code`

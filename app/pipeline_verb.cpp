@@ -3,13 +3,17 @@
 // Each stage that finished leaves OUT/TASK/STAGE.done next to its output and
 // is skipped next time; a stage cut short resumes where it stopped (the
 // verbs' own resume); a stage that runs again makes the later stages'
-// outputs stale, and they are moved aside to NAME.old and redone.
+// outputs stale, and they are moved aside to NAME.old and redone. With --mpi
+// under mpirun, rank 0 runs all of this and has the other ranks join it for
+// the stages that split rollouts (posterior, bound).
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <functional>
 
+#include "app/mpi_job.h"
 #include "app/verbs.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -81,61 +85,22 @@ TaskPlan Plan(const std::string& task, const std::string& preset) {
 
 using Clock = std::chrono::steady_clock;
 
+// What rank 0 tells the other ranks: join stage `stage` of task `task`, or
+// (0 or below) stop with exit code -code.
+int JoinCode(std::size_t task, std::size_t stage) { return 1 + static_cast<int>(task * 8 + stage); }
+
 class TaskPipeline {
  public:
-  TaskPipeline(const std::filesystem::path& out, TaskPlan plan, int threads) : dir_(out / plan.task), plan_(std::move(plan)), threads_(threads) {
+  // `mpi`: the job whose ranks join the stages that split rollouts (null: one process).
+  TaskPipeline(const std::filesystem::path& out, TaskPlan plan, int threads, const MpiJob* mpi = nullptr, std::size_t task_index = 0)
+      : dir_(out / plan.task), plan_(std::move(plan)), threads_(threads), mpi_(mpi), task_index_(task_index) {
     std::filesystem::create_directories(dir_);
   }
 
-  // 0 when every stage is done, else the failing stage's exit code (130: cancelled).
+  // On rank 0 (or alone): 0 when every stage is done, else the failing
+  // stage's exit code (130: cancelled).
   int Run() {
-    const std::filesystem::path demos = dir_ / "demos.hdf5", prior = dir_ / "prior", posterior = dir_ / "posterior";
-    const std::string bound_file = "bound-independent-" + std::to_string(plan_.bound_samples) + ".json";
-    const std::vector<Stage> stages{
-        {"demos", demos, [&] {
-           CollectVerbOptions c;
-           c.task = plan_.task;
-           c.expert = true;
-           c.envs = "0:" + std::to_string(plan_.demo_envs);
-           c.per_env = plan_.per_env;
-           c.seed = kDemoStream;
-           c.out = demos.string();
-           c.resume = std::filesystem::exists(demos);
-           return RunCollectVerb(c);
-         }},
-        {"prior", prior / "prior.json", [&] {
-           TrainPriorVerbOptions t;
-           t.task = plan_.task;
-           t.dataset = demos.string();
-           t.out = prior.string();
-           t.config = plan_.prior;
-           return RunTrainPriorVerb(t);
-         }},
-        {"posterior", posterior / "posterior.json", [&] {
-           TrainPosteriorVerbOptions t;
-           t.task = plan_.task;
-           t.checkpoint = prior.string();
-           t.out = posterior.string();
-           t.config = plan_.posterior;
-           t.threads = threads_;
-           return RunTrainPosteriorVerb(t);
-         }},
-        {"bound", posterior / bound_file, [&] {
-           BoundVerbOptions b;
-           b.posterior = posterior.string();
-           b.samples = plan_.bound_samples;
-           b.threads = threads_;
-           return RunPosteriorBoundVerb(b);
-         }},
-        {"eval", posterior / "results.json", [&] {
-           EvalVerbOptions e;
-           e.posterior = posterior.string();
-           e.task = plan_.task;
-           e.envs = "0:" + std::to_string(plan_.test_envs);
-           e.threads = threads_;
-           return RunEvalVerb(e);
-         }},
-    };
+    const std::vector<Stage> stages = Stages();
     bool redo_rest = false;
     for (std::size_t i = 0; i < stages.size(); ++i) {
       const Stage& s = stages[i];
@@ -152,7 +117,10 @@ class TaskPipeline {
         redo_rest = true;
       }
       if (redo_rest) MoveAsideFrom(stages, i);
-      std::fprintf(stderr, "pipeline %s: stage %zu/%zu %s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str());
+      const bool joined = mpi_ != nullptr && s.every_rank;
+      std::fprintf(stderr, "pipeline %s: stage %zu/%zu %s%s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(),
+                   joined ? (" on " + std::to_string(mpi_->size()) + " MPI ranks").c_str() : "");
+      if (joined) mpi_->ShareFromRoot(JoinCode(task_index_, i));  // after the move aside: the ranks read what rank 0 left
       const auto t0 = Clock::now();
       const int rc = s.run();
       if (rc != 0) return rc;
@@ -163,12 +131,72 @@ class TaskPipeline {
     return 0;
   }
 
+  // On another rank: its part of stage `i`, which rank 0 runs at the same time.
+  int Join(std::size_t i) const {
+    const std::vector<Stage> stages = Stages();
+    if (i >= stages.size() || !stages[i].every_rank) throw std::logic_error("pipeline: rank 0 asked to join stage " + std::to_string(i));
+    return stages[i].run();
+  }
+
  private:
   struct Stage {
     std::string name;
     std::filesystem::path output;
     std::function<int()> run;
+    bool every_rank = false;  // with MPI: every rank runs it (its rollouts split over them)
   };
+
+  std::vector<Stage> Stages() const {
+    const std::filesystem::path demos = dir_ / "demos.hdf5", prior = dir_ / "prior", posterior = dir_ / "posterior";
+    const std::string bound_file = "bound-independent-" + std::to_string(plan_.bound_samples) + ".json";
+    return {
+        {"demos", demos, [=, this] {
+           CollectVerbOptions c;
+           c.task = plan_.task;
+           c.expert = true;
+           c.envs = "0:" + std::to_string(plan_.demo_envs);
+           c.per_env = plan_.per_env;
+           c.seed = kDemoStream;
+           c.out = demos.string();
+           c.resume = std::filesystem::exists(demos);
+           return RunCollectVerb(c);
+         }},
+        {"prior", prior / "prior.json", [=, this] {
+           TrainPriorVerbOptions t;
+           t.task = plan_.task;
+           t.dataset = demos.string();
+           t.out = prior.string();
+           t.config = plan_.prior;
+           return RunTrainPriorVerb(t);
+         }},
+        {"posterior", posterior / "posterior.json", [=, this] {
+           TrainPosteriorVerbOptions t;
+           t.task = plan_.task;
+           t.checkpoint = prior.string();
+           t.out = posterior.string();
+           t.config = plan_.posterior;
+           t.threads = threads_;
+           t.mpi = mpi_ != nullptr;
+           return RunTrainPosteriorVerb(t);
+         }, true},
+        {"bound", posterior / bound_file, [=, this] {
+           BoundVerbOptions b;
+           b.posterior = posterior.string();
+           b.samples = plan_.bound_samples;
+           b.threads = threads_;
+           b.mpi = mpi_ != nullptr;
+           return RunPosteriorBoundVerb(b);
+         }, true},
+        {"eval", posterior / "results.json", [=, this] {
+           EvalVerbOptions e;
+           e.posterior = posterior.string();
+           e.task = plan_.task;
+           e.envs = "0:" + std::to_string(plan_.test_envs);
+           e.threads = threads_;
+           return RunEvalVerb(e);
+         }},
+    };
+  }
 
   // The settings stage i's output depends on: its own and the earlier stages'.
   nlohmann::json StageKey(const std::vector<Stage>& stages, std::size_t i) const {
@@ -206,6 +234,8 @@ class TaskPipeline {
   std::filesystem::path dir_;
   TaskPlan plan_;
   int threads_ = 0;
+  const MpiJob* mpi_ = nullptr;
+  std::size_t task_index_ = 0;
 };
 
 }  // namespace
@@ -221,19 +251,42 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     tasks = {o.task};
   }
   const std::filesystem::path out(o.out);
+  const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
+  if (mpi && !mpi->root()) {
+    // Rank 0 decides what runs; this rank joins the stages it is asked to,
+    // and leaves Ctrl+C between them to rank 0 (mpirun sends it to every rank).
+    const auto previous = std::signal(SIGINT, SIG_IGN);
+    for (;;) {
+      const int code = mpi->ShareFromRoot(0);
+      if (code <= 0) {
+        std::signal(SIGINT, previous);
+        return -code;
+      }
+      const std::size_t task = static_cast<std::size_t>(code - 1) / 8, stage = static_cast<std::size_t>(code - 1) % 8;
+      if (task >= tasks.size()) throw std::logic_error("pipeline: rank 0 named task " + std::to_string(task));
+      TaskPipeline(out, Plan(tasks[task], o.preset), o.threads, mpi.get(), task).Join(stage);
+    }
+  }
   std::filesystem::create_directories(out);
   nlohmann::json settings = nlohmann::json::object();
   const auto t0 = Clock::now();
-  for (const auto& task : tasks) {
+  // The other ranks, told to stop with this exit code (what rank 0 returns).
+  const auto finish = [&](int rc) {
+    if (mpi) mpi->ShareFromRoot(-rc);
+    return rc;
+  };
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const std::string& task = tasks[k];
     const TaskPlan plan = Plan(task, o.preset);
     settings[task] = plan.ToJson();
-    const int rc = TaskPipeline(out, plan, o.threads).Run();
+    const int rc = TaskPipeline(out, plan, o.threads, mpi.get(), k).Run();
     if (rc == 130) {
       std::fprintf(stderr, "pipeline: cancelled in %s; run the same command again to resume\n", task.c_str());
-      return rc;
+      return finish(rc);
     }
-    if (rc != 0) return rc;
+    if (rc != 0) return finish(rc);
   }
+  finish(0);  // the report is rank 0's alone
   std::fprintf(stderr, "pipeline: report\n");
   ReportOptions r;
   r.out = out;

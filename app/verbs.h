@@ -193,6 +193,7 @@ struct PipelineVerbOptions {
   std::string preset = "smoke";   // smoke (minutes) | paper (the paper's sizes; hours)
   std::string out;
   int threads = 0;                // rollout workers (0: one per core)
+  bool mpi = false;               // under mpirun: the posterior and bound stages on every rank, the rest on rank 0
 };
 // Demos, prior, posterior, bound, evaluation per task, each stage resumed or
 // skipped when done; then OUT/results.json, results.md, figures/, index.html.

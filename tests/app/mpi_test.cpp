@@ -54,6 +54,46 @@ TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
   }
 }
 
+// `mpirun -np 2 pacstudio pipeline --mpi`, as on a cluster: rank 0 runs the
+// serial stages and the report, both ranks the posterior and the bound; the
+// numbers equal a single process's, rank 1 prints nothing, and a second run
+// finds every stage done and stops both ranks.
+TEST(MpiTest, TwoRankPipelineGivesTheSingleProcessResults) {
+  const auto dir = test::OutputDir("mpi_pipeline");
+  const std::string args = "--gfx egl pipeline --task grasp --preset smoke --threads 1 --out ";
+  auto r = test::RunPacstudio(args + "'" + (dir / "single").string() + "'", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::RunPacstudio(args + "'" + (dir / "ranks").string() + "' --mpi", Mpirun("timeout 600 "));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("stage 3/5 posterior on 2 MPI ranks"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stage 4/5 bound on 2 MPI ranks"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("on each of 2 MPI ranks"), std::string::npos) << r.err;  // train-posterior split its epochs
+  for (const char* once : {"pipeline grasp: stage 1/5 demos\n", "pipeline: report\n"}) {
+    const auto first = r.err.find(once);
+    EXPECT_NE(first, std::string::npos) << once << r.err;
+    EXPECT_EQ(r.err.find(once, first + 1), std::string::npos) << "printed by both ranks: " << once;
+  }
+  const auto a = ReadJson(dir / "single" / "grasp" / "posterior" / "posterior.json");
+  const auto b = ReadJson(dir / "ranks" / "grasp" / "posterior" / "posterior.json");
+  for (const char* key : {"mu", "log_var"}) {
+    const auto x = a[key].get<std::vector<double>>(), y = b[key].get<std::vector<double>>();
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], y[i], 1e-6) << key << " " << i;
+  }
+  const auto ra = ReadJson(dir / "single" / "results.json"), rb = ReadJson(dir / "ranks" / "results.json");
+  ASSERT_EQ(ra["tasks"].size(), 1u);
+  ASSERT_EQ(rb["tasks"].size(), 1u);
+  const auto ta = ra["tasks"][0], tb = rb["tasks"][0];
+  for (const char* key : {"guaranteed_success", "prior_success", "posterior_success"}) {
+    ASSERT_TRUE(ta.contains(key) && tb.contains(key)) << key << "\n" << ta.dump(1);
+    EXPECT_NEAR(ta[key].get<double>(), tb[key].get<double>(), 1e-6) << key;
+  }
+  // Everything is done: rank 0 skips every stage and still releases rank 1 (timeout would say 124).
+  r = test::RunPacstudio(args + "'" + (dir / "ranks").string() + "' --mpi", Mpirun("timeout 300 "));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("stage 4/5 bound: done"), std::string::npos) << r.err;
+}
+
 // An error on one rank alone ends the whole job, named, instead of leaving the
 // other ranks waiting for it in the next gather: here rank 0, the one that
 // writes, cannot create --out after the first epoch.
