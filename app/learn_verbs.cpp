@@ -8,6 +8,7 @@
 #include "core/learn/prior.h"
 #include "core/render/renderer.h"
 #include "core/util/error.h"
+#include "core/util/progress_line.h"
 #include "core/util/rng.h"
 
 #include <algorithm>
@@ -44,8 +45,8 @@ int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
     }
     const EpochStats& e = trainer->history().back();
     const double left = e.seconds * (trainer->epochs() - trainer->epoch());
-    std::fprintf(stderr, "epoch %3d/%d  reconstruction %.4f  kl %.3f  valid %.4f  %.0f samples/s  %.0f s left\n", e.epoch,
-                 trainer->epochs(), e.reconstruction, e.kl, e.valid_reconstruction, e.samples_per_second, left);
+    std::fprintf(stderr, "epoch %3d/%d  reconstruction %.4f  kl %.3f  valid %.4f  %.0f samples/s  %s left\n", e.epoch,
+                 trainer->epochs(), e.reconstruction, e.kl, e.valid_reconstruction, e.samples_per_second, FormatDuration(left).c_str());
   }
   std::signal(SIGINT, previous);
   const EpochStats last = trainer->history().empty() ? EpochStats{} : trainer->history().back();

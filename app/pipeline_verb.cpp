@@ -85,9 +85,12 @@ TaskPlan Plan(const std::string& task, const std::string& preset) {
 
 using Clock = std::chrono::steady_clock;
 
-// What rank 0 tells the other ranks: join stage `stage` of task `task`, or
-// (0 or below) stop with exit code -code.
-int JoinCode(std::size_t task, std::size_t stage) { return 1 + static_cast<int>(task * 8 + stage); }
+// What rank 0 tells the other ranks: join stage `stage` of task `task` (a
+// code above 0), or stop with exit code -code (0 or below).
+constexpr std::size_t kStagesPerCode = 8;
+int JoinCode(std::size_t task, std::size_t stage) { return 1 + static_cast<int>(task * kStagesPerCode + stage); }
+std::size_t CodeTask(int code) { return static_cast<std::size_t>(code - 1) / kStagesPerCode; }
+std::size_t CodeStage(int code) { return static_cast<std::size_t>(code - 1) % kStagesPerCode; }
 
 class TaskPipeline {
  public:
@@ -253,8 +256,10 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
   const std::filesystem::path out(o.out);
   const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
   if (mpi && !mpi->root()) {
-    // Rank 0 decides what runs; this rank joins the stages it is asked to,
-    // and leaves Ctrl+C between them to rank 0 (mpirun sends it to every rank).
+    // Rank 0 decides what runs; this rank joins the stages it is asked to.
+    // A SIGINT sent to every rank (pkill -INT, a scheduler) is rank 0's to
+    // act on between stages; within one, the verbs stop every rank together
+    // (so this rank's exit code is rank 0's, which it sends at the end).
     const auto previous = std::signal(SIGINT, SIG_IGN);
     for (;;) {
       const int code = mpi->ShareFromRoot(0);
@@ -262,9 +267,9 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
         std::signal(SIGINT, previous);
         return -code;
       }
-      const std::size_t task = static_cast<std::size_t>(code - 1) / 8, stage = static_cast<std::size_t>(code - 1) % 8;
+      const std::size_t task = CodeTask(code);
       if (task >= tasks.size()) throw std::logic_error("pipeline: rank 0 named task " + std::to_string(task));
-      TaskPipeline(out, Plan(tasks[task], o.preset), o.threads, mpi.get(), task).Join(stage);
+      TaskPipeline(out, Plan(tasks[task], o.preset), o.threads, mpi.get(), task).Join(CodeStage(code));
     }
   }
   std::filesystem::create_directories(out);

@@ -163,8 +163,9 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = static_cast<double>(first - start + static_cast<long long>(done)) / std::max(1e-9, elapsed);
       const long long now_done = first + static_cast<long long>(done);
-      line.Update(Sprintf("  %lld / %lld rollouts (%s estimator), %.1f per second, %.0f s left", now_done, plan.rollouts(),
-                          EstimatorName(estimator), rate, static_cast<double>(plan.rollouts() - now_done) / std::max(1e-9, rate)),
+      line.Update(Sprintf("  %lld / %lld rollouts (%s estimator), %.1f per second, %s left", now_done, plan.rollouts(),
+                          EstimatorName(estimator), rate,
+                          FormatDuration(rate > 0.0 ? static_cast<double>(plan.rollouts() - now_done) / rate : -1.0).c_str()),
                   now_done == plan.rollouts());
     };
     const auto costs = mpi ? mpi->Costs(queries, [&](const std::vector<CostQuery>& mine) { return pool->Costs(mine, &g_cancel, progress); }, g_cancel, any_cancel)
@@ -225,8 +226,9 @@ int RunEvalVerb(const EvalVerbOptions& o) {
   const auto run = [&](const std::vector<CostQuery>& q, const char* what) {
     const auto t0 = std::chrono::steady_clock::now();
     auto traces = pool->Run(q, nullptr, [&](std::size_t done, std::size_t total) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::string left = done > 0 && done < total ? ", " + FormatDuration(s / static_cast<double>(done) * static_cast<double>(total - done)) + " left" : "";
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::string left =
+          done > 0 && done < total ? ", " + FormatDuration(elapsed / static_cast<double>(done) * static_cast<double>(total - done)) + " left" : "";
       line.Update(Sprintf("  %s: %zu / %zu test environments%s", what, done, total, left.c_str()), done == total);
     });
     line.Finish();
