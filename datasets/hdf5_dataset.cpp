@@ -8,6 +8,8 @@
 #include <functional>
 #include <mutex>
 
+#include "core/util/atomic_file.h"
+
 namespace pac {
 namespace {
 
@@ -238,15 +240,20 @@ Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json&
   QuietHdf5();
   if (std::filesystem::exists(file)) Fail(file, "exists already (resume it, or remove it first)");
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  {
-    H f(H5Fcreate(file.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!f.ok()) Fail(file, "cannot be created");
-    H data(H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    WriteIntAttr(data, "total", 0, file);
-    WriteStringAttr(data, "env_args", env_args.dump(), file);
-    Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file, "cannot flush");
-  }
-  FsyncFile(file);
+  // Made whole under FILE.tmp, then renamed: a process killed while creating
+  // it leaves no FILE that is not HDF5 (a resumed collection would refuse it),
+  // only a FILE.tmp that the next Create overwrites.
+  WriteFileAtomically(file, [&](const std::filesystem::path& tmp) {
+    {
+      H f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+      if (!f.ok()) Fail(file, "cannot be created");
+      H data(H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      WriteIntAttr(data, "total", 0, file);
+      WriteStringAttr(data, "env_args", env_args.dump(), file);
+      Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file, "cannot flush");
+    }
+    FsyncFile(tmp);
+  });
   Dataset d;
   d.file_ = file;
   d.env_args_ = env_args;

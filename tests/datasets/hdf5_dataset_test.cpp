@@ -109,6 +109,22 @@ TEST(DatasetTest, ResumingAddsOnlyWhatIsMissingAndAnExistingFileIsNotOverwritten
   for (int k = 0; k < 4; ++k) EXPECT_EQ(d.demos()[static_cast<std::size_t>(k)].env.index, k);
 }
 
+// A process killed while creating a dataset leaves only FILE.tmp, half an HDF5
+// file at most; FILE itself appears whole or not at all (a CI run's pipeline,
+// killed the moment FILE appeared, found "is not an HDF5 file" on resuming).
+// The next collection starts over that leftover and removes it.
+TEST(DatasetTest, ACreationCutShortLeavesNoFileAndTheNextCollectionStartsClean) {
+  const auto dir = test::OutputDir("dataset_cut_short");
+  const auto file = dir / "demos.hdf5", tmp = dir / "demos.hdf5.tmp";
+  std::ofstream(tmp) << "\x89HDF\r\n";  // the first bytes of a file that was never finished
+  ASSERT_FALSE(std::filesystem::exists(file));
+  const auto r = test::RunPacstudio("collect --expert --task push-easy --envs 0:1 --out " + file.string(), "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Dataset::Open(file).demos().size(), 1u);
+  EXPECT_FALSE(std::filesystem::exists(tmp)) << "the leftover was made into the file";
+  EXPECT_TRUE(ValidateDataset(file).empty());
+}
+
 TEST(DatasetTest, AKilledCollectLeavesAValidFileWithEveryCompletedDemo) {
   const auto dir = test::OutputDir("datasets_kill");
   const auto file = dir / "killed.hdf5";
