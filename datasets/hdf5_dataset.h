@@ -19,6 +19,8 @@
 // killed process loses the episode in flight; the file on disk is only ever
 // being changed during the few milliseconds of that write (HDF5 keeps no
 // journal, so a kill inside exactly that window could still damage it).
+// A new file is made whole under FILE.tmp and renamed, so a kill while
+// creating it leaves no FILE at all, only a FILE.tmp the next Create overwrites.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -62,7 +64,8 @@ struct DemoSummary {
 
 class Dataset {
  public:
-  // Creates a new file (throws DatasetError if it exists) with env_args.
+  // Creates a new file (throws DatasetError if it exists) with env_args,
+  // atomically (through FILE.tmp).
   static Dataset Create(const std::filesystem::path& file, const nlohmann::json& env_args);
   // Opens an existing file, checking it (Validate); throws DatasetError.
   static Dataset Open(const std::filesystem::path& file);
