@@ -6,9 +6,10 @@
 
 #include <algorithm>
 #include <functional>
+#include <cerrno>
+#include <cstring>
 #include <mutex>
-
-#include "core/util/atomic_file.h"
+#include <string>
 
 namespace pac {
 namespace {
@@ -240,20 +241,27 @@ Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json&
   QuietHdf5();
   if (std::filesystem::exists(file)) Fail(file, "exists already (resume it, or remove it first)");
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  // Made whole under FILE.tmp, then renamed: a process killed while creating
-  // it leaves no FILE that is not HDF5 (a resumed collection would refuse it),
-  // only a FILE.tmp that the next Create overwrites.
-  WriteFileAtomically(file, [&](const std::filesystem::path& tmp) {
-    {
-      H f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-      if (!f.ok()) Fail(file, "cannot be created");
-      H data(H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-      WriteIntAttr(data, "total", 0, file);
-      WriteStringAttr(data, "env_args", env_args.dump(), file);
-      Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file, "cannot flush");
-    }
-    FsyncFile(tmp);
-  });
+  // Made whole under FILE.tmp, then linked as FILE: a process killed while
+  // creating it leaves no FILE that is not HDF5 (a resumed collection would
+  // refuse it), only a FILE.tmp that the next Create overwrites. link(), not
+  // rename(), so that FILE made meanwhile by another process is not replaced
+  // (what H5F_ACC_EXCL guaranteed when the file was created in place).
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    H f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!f.ok()) Fail(file, "cannot be created");
+    H data(H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    WriteIntAttr(data, "total", 0, file);
+    WriteStringAttr(data, "env_args", env_args.dump(), file);
+    Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file, "cannot flush");
+  }
+  FsyncFile(tmp);
+  if (::link(tmp.c_str(), file.c_str()) != 0) {
+    const int error = errno;
+    std::filesystem::remove(tmp);
+    Fail(file, error == EEXIST ? "exists already (resume it, or remove it first)" : "cannot be created: " + std::string(std::strerror(error)));
+  }
+  std::filesystem::remove(tmp);
   Dataset d;
   d.file_ = file;
   d.env_args_ = env_args;

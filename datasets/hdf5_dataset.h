@@ -19,7 +19,7 @@
 // killed process loses the episode in flight; the file on disk is only ever
 // being changed during the few milliseconds of that write (HDF5 keeps no
 // journal, so a kill inside exactly that window could still damage it).
-// A new file is made whole under FILE.tmp and renamed, so a kill while
+// A new file is made whole under FILE.tmp and linked as FILE, so a kill while
 // creating it leaves no FILE at all, only a FILE.tmp the next Create overwrites.
 #include <cstdint>
 #include <filesystem>

@@ -150,7 +150,7 @@ class Studio {
         // A new environment: new bodies to draw (a new mug).
         SetScene(*task_snap_.scene);
         scene_version_ = task_snap_.scene_version;
-        if (frame_samples_ && task_snap_.spec.index == env_index_) {
+        if (frame_samples_ && task_snap_.spec.seed == static_cast<std::uint64_t>(seed_) && task_snap_.spec.index == env_index_) {
           FrameSamples();
           frame_samples_ = false;
         }
