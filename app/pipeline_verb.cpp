@@ -3,7 +3,9 @@
 // Each stage that finished leaves OUT/TASK/STAGE.done next to its output and
 // is skipped next time; a stage cut short resumes where it stopped (the
 // verbs' own resume); a stage that runs again makes the later stages'
-// outputs stale, and they are moved aside to NAME.old and redone. With --mpi
+// outputs stale, and they are moved aside to NAME.old and redone. The report
+// is rewritten as each task finishes, so a run of hours shows the tasks done
+// so far (and what is still to come) long before its end. With --mpi
 // under mpirun, rank 0 runs all of this and has the other ranks join it for
 // the stages that split rollouts (posterior, bound).
 #include <algorithm>
@@ -120,6 +122,7 @@ class TaskPipeline {
         redo_rest = true;
       }
       if (redo_rest) MoveAsideFrom(stages, i);
+      ran_ = true;
       const bool joined = mpi_ != nullptr && s.every_rank;
       std::fprintf(stderr, "pipeline %s: stage %zu/%zu %s%s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(),
                    joined ? (" on " + std::to_string(mpi_->size()) + " MPI ranks").c_str() : "");
@@ -133,6 +136,9 @@ class TaskPipeline {
     }
     return 0;
   }
+
+  // Whether Run() ran a stage rather than finding every one done.
+  bool ran() const { return ran_; }
 
   // On another rank: its part of stage `i`, which rank 0 runs at the same time.
   int Join(std::size_t i) const {
@@ -239,6 +245,7 @@ class TaskPipeline {
   int threads_ = 0;
   const MpiJob* mpi_ = nullptr;
   std::size_t task_index_ = 0;
+  bool ran_ = false;
 };
 
 }  // namespace
@@ -274,35 +281,54 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
   }
   std::filesystem::create_directories(out);
   nlohmann::json settings = nlohmann::json::object();
+  for (const std::string& task : tasks) settings[task] = Plan(task, o.preset).ToJson();
   const auto t0 = Clock::now();
+  // The report of the first `done` tasks, the rest named as still to come.
+  const auto report = [&](std::size_t done) {
+    ReportOptions r;
+    r.out = out;
+    r.tasks.assign(tasks.begin(), tasks.begin() + static_cast<std::ptrdiff_t>(done));
+    r.pending.assign(tasks.begin() + static_cast<std::ptrdiff_t>(done), tasks.end());
+    r.preset = o.preset;
+    r.settings = settings;
+    r.threads = o.threads;
+    r.sample_envs = o.preset == "paper" ? 3 : 1;
+    r.scan_envs = o.preset == "paper" ? 50 : 8;
+    r.samples = o.preset == "paper" ? 10 : 4;
+    return WriteReport(r);
+  };
+  const auto joined = [](const std::vector<std::string>& names, std::size_t from, std::size_t to) {
+    std::string s;
+    for (std::size_t k = from; k < to; ++k) s += (s.empty() ? "" : ", ") + names[k];
+    return s;
+  };
   // The other ranks, told to stop with this exit code (what rank 0 returns).
   const auto finish = [&](int rc) {
     if (mpi) mpi->ShareFromRoot(-rc);
     return rc;
   };
+  std::size_t reported = 0;  // the tasks in the report this run wrote
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const std::string& task = tasks[k];
-    const TaskPlan plan = Plan(task, o.preset);
-    settings[task] = plan.ToJson();
-    const int rc = TaskPipeline(out, plan, o.threads, mpi.get(), k).Run();
-    if (rc == 130) {
-      std::fprintf(stderr, "pipeline: cancelled in %s; run the same command again to resume\n", task.c_str());
+    TaskPipeline pipeline(out, Plan(task, o.preset), o.threads, mpi.get(), k);
+    const int rc = pipeline.Run();
+    if (rc != 0) {
+      if (rc == 130) std::fprintf(stderr, "pipeline: cancelled in %s; run the same command again to resume\n", task.c_str());
+      if (reported > 0) std::fprintf(stderr, "pipeline: %s has the report of %s\n", (out / "index.html").c_str(), joined(tasks, 0, reported).c_str());
       return finish(rc);
     }
-    if (rc != 0) return finish(rc);
+    // A task just finished and others are to come: the report now, rather
+    // than hours later (a resumed run whose task was done has it already).
+    if (k + 1 < tasks.size() && pipeline.ran()) {
+      std::fprintf(stderr, "pipeline: report of %s (%s still to come)\n", joined(tasks, 0, k + 1).c_str(), joined(tasks, k + 1, tasks.size()).c_str());
+      report(k + 1);
+      reported = k + 1;
+      std::fprintf(stderr, "pipeline: report: %s\n", (out / "index.html").c_str());
+    }
   }
   finish(0);  // the report is rank 0's alone
   std::fprintf(stderr, "pipeline: report\n");
-  ReportOptions r;
-  r.out = out;
-  r.tasks = tasks;
-  r.preset = o.preset;
-  r.settings = settings;
-  r.threads = o.threads;
-  r.sample_envs = o.preset == "paper" ? 3 : 1;
-  r.scan_envs = o.preset == "paper" ? 50 : 8;
-  r.samples = o.preset == "paper" ? 10 : 4;
-  const nlohmann::json results = WriteReport(r);
+  report(tasks.size());
   std::printf("%s", [&] {
     std::ifstream in(out / "results.md");
     return std::string(std::istreambuf_iterator<char>(in), {});

@@ -122,6 +122,14 @@ std::string Fixed(double v, int decimals = 3) {
   return b;
 }
 
+// "Not finished yet: a, b. ..." for a report written while the run goes on; empty when none.
+std::string PendingSentence(const std::vector<std::string>& pending) {
+  if (pending.empty()) return {};
+  std::string s = "Not finished yet: ";
+  for (std::size_t k = 0; k < pending.size(); ++k) s += (k == 0 ? "" : ", ") + pending[k];
+  return s + ". The pipeline rewrites this report as each task finishes.";
+}
+
 std::string HtmlEscape(const std::string& s) {
   std::string o;
   for (const char c : s) {
@@ -138,7 +146,8 @@ std::string HtmlEscape(const std::string& s) {
 nlohmann::json WriteReport(const ReportOptions& o) {
   FigureCanvas canvas;
   const auto figures = o.out / "figures";
-  nlohmann::json results{{"format", "pacstudio-results-1"}, {"preset", o.preset}, {"settings", o.settings}, {"tasks", nlohmann::json::array()}};
+  nlohmann::json results{{"format", "pacstudio-results-1"}, {"preset", o.preset}, {"settings", o.settings}, {"tasks", nlohmann::json::array()},
+                         {"pending", o.pending}};
   std::ostringstream md, html_tasks;
   md << "| task | N | 1 - C_bound | prior success | posterior success |\n| --- | --- | --- | --- | --- |\n";
   std::ostringstream notes;
@@ -237,6 +246,8 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     html_tasks << "</section>\n";
     LogInfo("report: " + name + " done");
   }
+  const std::string pending = PendingSentence(o.pending);
+  if (!pending.empty()) md << "\n" << pending << "\n";
   md << "\n" << notes.str();
   WriteJsonAtomically(o.out / "results.json", results);
   WriteTextAtomically(o.out / "results.md", "# pacstudio results (" + o.preset + " preset)\n\n" + md.str());
@@ -257,7 +268,7 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555;max-width:720px}</style></head><body>\n"
       "<h1>Generalization guarantees for imitation learning: results</h1>\n<p>Preset <b>" + HtmlEscape(o.preset) +
       "</b>. The guarantee 1 - C<sub>bound</sub> holds with probability at least 0.99 (delta + delta' = 0.01) over the draw of the training environments; "
-      "success rates are fractions of environments.</p>\n" + table.str() + "<pre>" + HtmlEscape(notes.str()) + "</pre>\n" + html_tasks.str() +
+      "success rates are fractions of environments.</p>\n" + table.str() + (pending.empty() ? std::string() : "<p><b>" + HtmlEscape(pending) + "</b></p>\n") + "<pre>" + HtmlEscape(notes.str()) + "</pre>\n" + html_tasks.str() +
       "<p>Files: <a href=\"results.json\">results.json</a>, <a href=\"results.md\">results.md</a>.</p>\n</body></html>\n";
   WriteTextAtomically(o.out / "index.html", html);
   return results;

@@ -17,6 +17,7 @@ namespace pac {
 struct ReportOptions {
   std::filesystem::path out;            // the pipeline's folder
   std::vector<std::string> tasks;       // those with a folder OUT/TASK
+  std::vector<std::string> pending;     // the run's tasks not finished yet: named, not reported
   std::string preset;                   // named in the report
   int sample_envs = 3;                  // test environments with a samples figure, per task:
   int scan_envs = 50;                   // the hardest for the prior of test environments 0..scan_envs-1

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -50,14 +51,42 @@ constexpr double kPosteriorTolerance = 0.15;
 
 TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   const auto out = test::OutputDir("pipeline_all");
+  // The report as it first appears: written when grasp finishes, while
+  // push-easy and nav still run (index.html comes last of its three files,
+  // and the next report is a whole task later).
+  std::atomic<bool> stop{false};
+  std::string first_html, first_json;
+  std::thread watcher([&] {
+    for (; !stop; std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
+      if (!std::filesystem::exists(out / "index.html")) continue;
+      first_html = Slurp(out / "index.html");
+      first_json = Slurp(out / "results.json");
+      return;
+    }
+  });
   const auto r = test::RunPacstudio("pipeline --task all --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  stop = true;
+  watcher.join();
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  {
+    SCOPED_TRACE("the report written after grasp");
+    EXPECT_NE(r.err.find("pipeline: report of grasp (push-easy, nav still to come)"), std::string::npos) << r.err;
+    ASSERT_FALSE(first_json.empty());
+    const auto first = nlohmann::json::parse(first_json);
+    ASSERT_EQ(first["tasks"].size(), 1u);
+    EXPECT_EQ(first["tasks"][0]["task"], "grasp");
+    EXPECT_EQ(first["pending"], (nlohmann::json{"push-easy", "nav"}));
+    EXPECT_NE(first_html.find("Not finished yet: push-easy, nav."), std::string::npos) << first_html;
+    EXPECT_NE(first_html.find("src=\"figures/grasp_posterior.png\""), std::string::npos);
+  }
   const nlohmann::json results = ReadJson(out / "results.json");
   EXPECT_EQ(results["format"], "pacstudio-results-1");
   EXPECT_EQ(results["preset"], "smoke");
   ASSERT_EQ(results["tasks"].size(), 3u);
   const std::string md = Slurp(out / "results.md"), html = Slurp(out / "index.html");
   EXPECT_NE(md.find("| task | N | 1 - C_bound | prior success | posterior success |"), std::string::npos) << md;
+  EXPECT_EQ(results["pending"], nlohmann::json::array());
+  EXPECT_EQ(html.find("Not finished yet"), std::string::npos);
   std::vector<std::string> names;
   for (const auto& t : results["tasks"]) {
     const std::string task = t["task"].get<std::string>();
