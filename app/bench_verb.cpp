@@ -358,6 +358,7 @@ nlohmann::json BenchSuite(const BenchVerbOptions& o) {
         j["nes_epoch_push_easy"].push_back(BenchNesEpoch(prior.string(), n));
       }
     }
+    if (o.pipeline.empty()) std::filesystem::remove_all(prior.parent_path());  // the scratch prior, measured
   }
   j["priors"] = source;
   j["peak_memory_mb"] = PeakMemoryMb();

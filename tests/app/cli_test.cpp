@@ -1,8 +1,10 @@
 // The command line as a user meets it: the real binary, real files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
@@ -33,6 +35,39 @@ TEST(CliTest, UnknownVerbSceneOrOptionIsAUsageError) {
   ExpectUsageError(RunPacstudio("render --steps -4 --out /tmp/x"), "--steps");
   ExpectUsageError(RunPacstudio("--gfx vulkan render --out /tmp/x"), "--gfx");
   ExpectUsageError(RunPacstudio("bench sideways"), "unknown benchmark 'sideways'");
+}
+
+// The benchmark suite at its smallest, as a user runs it: every figure the
+// suite promises is in its JSON, and the scratch demos and priors it trained
+// to measure with are gone afterwards (it used to leave 16 MB per run).
+TEST(CliTest, BenchSuitePrintsEveryFigureAndLeavesNoScratchFiles) {
+  const auto tmp = test::OutputDir("bench_tmp");
+  const auto r = RunPacstudio("--gfx egl bench --seconds 0.05 --rollouts 2 --nes-envs 2,3", "env -u DISPLAY TMPDIR='" + tmp.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["render"]["depth_fps_150x150"].get<double>(), 0.0);
+  EXPECT_GT(j["render"]["depth_fps_640x480"].get<double>(), 0.0);
+  EXPECT_GT(j["physics"]["steps_per_second"].get<double>(), 0.0);
+  EXPECT_GT(j["peak_memory_mb"].get<double>(), 0.0);
+  for (const char* task : {"grasp", "push-easy", "nav"}) {
+    SCOPED_TRACE(task);
+    EXPECT_GT(j["expert_rollout"][task]["median_core_seconds"].get<double>(), 0.0);
+    const auto& p = j["policy_rollouts"][task];
+    EXPECT_GT(p["core_seconds_per_rollout"].get<double>(), 0.0);
+    EXPECT_GT(p["rollouts_per_second_threads_1"].get<double>(), 0.0);
+    const std::string every_core = "rollouts_per_second_threads_" + std::to_string(std::max(1u, std::thread::hardware_concurrency()));
+    ASSERT_TRUE(p.contains(every_core)) << p.dump();
+    EXPECT_GT(p[every_core].get<double>(), 0.0);
+    EXPECT_GT(j["decoder"][task]["decoder_ms_one_observation"].get<double>(), 0.0);
+    EXPECT_GT(j["decoder"][task]["decoder_ms_per_observation_in_batch"].get<double>(), 0.0);
+    EXPECT_EQ(j["priors"][task], "scratch: 2 epochs on 4 expert demos");
+  }
+  ASSERT_EQ(j["nes_epoch_push_easy"].size(), 2u);
+  EXPECT_EQ(j["nes_epoch_push_easy"][0]["rollouts"], 4);
+  EXPECT_EQ(j["nes_epoch_push_easy"][1]["rollouts"], 6);
+  std::string left;
+  for (const auto& e : std::filesystem::directory_iterator(tmp)) left += e.path().filename().string() + " ";
+  EXPECT_TRUE(left.empty()) << "left in TMPDIR: " << left;
 }
 
 // The bound calculator: the figures of the hand-computed case in bounds_test, and named domain errors.
