@@ -12,6 +12,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <functional>
 
@@ -319,11 +320,18 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     }
     // A task just finished and others are to come: the report now, rather
     // than hours later (a resumed run whose task was done has it already).
+    // One that fails costs the tasks still to come nothing: it is said, and
+    // the final report tries again (and fails the run if it fails too).
     if (k + 1 < tasks.size() && pipeline.ran()) {
       std::fprintf(stderr, "pipeline: report of %s (%s still to come)\n", joined(tasks, 0, k + 1).c_str(), joined(tasks, k + 1, tasks.size()).c_str());
-      report(k + 1);
-      reported = k + 1;
-      std::fprintf(stderr, "pipeline: report: %s\n", (out / "index.html").c_str());
+      try {
+        report(k + 1);
+        reported = k + 1;
+        std::fprintf(stderr, "pipeline: report: %s\n", (out / "index.html").c_str());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "pipeline: warning: the report of %s failed (%s); going on with %s\n", joined(tasks, 0, k + 1).c_str(), e.what(),
+                     tasks[k + 1].c_str());
+      }
     }
   }
   finish(0);  // the report is rank 0's alone
