@@ -84,7 +84,11 @@ void FigureCanvas::Save(const std::filesystem::path& png, int width, int height,
   RgbImage image;
   impl_->target.ReadRgb(image);
   if (png.has_parent_path()) EnsureWritableDir(png.parent_path());
-  WritePng(png, image);
+  // Whole or not at all (NAME.tmp.png, renamed): the pipeline rewrites its
+  // report while a run goes on, and a reader or a kill may come mid-write.
+  const auto tmp = png.parent_path() / (png.stem().string() + ".tmp" + png.extension().string());
+  WritePng(tmp, image);
+  std::filesystem::rename(tmp, png);
   ImGui::SetCurrentContext(previous);
 }
 
