@@ -6,10 +6,12 @@ add_library(pacstudio_core
   util/rng.cpp
   util/atomic_file.cpp
   util/progress_line.cpp
+  util/version.cpp
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
   pacbayes/estimator.cpp
   pacbayes/paired.cpp
+  pacbayes/certificate.cpp
   tasks/task.cpp
   tasks/mug.cpp
   tasks/tabletop_setup.cpp
@@ -33,6 +35,8 @@ add_library(pacstudio_core
 add_library(pacstudio::core ALIAS pacstudio_core)
 target_include_directories(pacstudio_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pacstudio_core PRIVATE PACSTUDIO_ASSET_DIR="${PACSTUDIO_ASSET_DIR}")
+# The version, from project() alone: only version.cpp sees it (a new version rebuilds one file).
+set_source_files_properties(util/version.cpp PROPERTIES COMPILE_DEFINITIONS PACSTUDIO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pacstudio_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::BULLET PkgConfig::EPOXY PkgConfig::EGL PkgConfig::URDFDOM assimp::assimp ${HACD_LIBRARY})

@@ -1,5 +1,6 @@
 #include "core/pacbayes/bounds.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -50,7 +51,8 @@ double KlInverse(double p, double c) {
   // kl(p || q) rises from 0 at q = p to infinity at q = 1: the largest q with
   // kl(p || q) <= c is the root. Bisection keeps lo feasible and hi not, and
   // halves until they are neighbouring doubles (at most about 1075 steps; in
-  // practice some 60): exact to the representable precision.
+  // practice some 60). The root lies in [lo, hi]: hi is the end that does
+  // not understate an upper bound.
   double lo = p, hi = 1.0;
   while (true) {
     const double mid = lo + 0.5 * (hi - lo);
@@ -61,14 +63,23 @@ double KlInverse(double p, double c) {
       hi = mid;
     }
   }
-  return lo;
+  return hi;
 }
 
 double GaussianKlToStandard(const Eigen::VectorXd& mu, const Eigen::VectorXd& log_var) {
   if (mu.size() != log_var.size()) {
     throw BoundError("mu has " + std::to_string(mu.size()) + " dimensions, log sigma^2 " + std::to_string(log_var.size()));
   }
-  return 0.5 * (log_var.array().exp() + mu.array().square() - 1.0 - log_var.array()).sum();
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < mu.size(); ++i) {
+    const double lv = log_var[i];
+    if (!std::isfinite(lv) || !std::isfinite(mu[i])) throw BoundError("mu or log sigma^2 of dimension " + std::to_string(i) + " is not finite");
+    // sigma^2 - 1 - ln sigma^2 = e^lv - 1 - lv >= 0: near 0 its series (the
+    // subtraction would lose every digit there and can come out below 0).
+    const double t = std::abs(lv) < 1e-4 ? lv * lv * (0.5 + lv * (1.0 / 6.0 + lv / 24.0)) : std::expm1(lv) - lv;
+    sum += mu[i] * mu[i] + std::max(0.0, t);
+  }
+  return 0.5 * sum;
 }
 
 double PacR(double kl, long long n_envs, double delta) {
@@ -101,6 +112,7 @@ double FinalBound(double c_bar, double kl, long long n_envs, double delta) {
 }
 
 BoundReport ComputeBounds(double kl, double empirical_cost, long long n_envs, long long samples, double delta, double delta_prime) {
+  CheckUnit(empirical_cost, "the empirical cost");
   CheckDelta(delta, "delta");
   CheckDelta(delta_prime, "delta'");
   if (!(delta + delta_prime < 1.0)) throw BoundError("delta + delta' must be below 1 (the bound holds with probability 1 - delta - delta')");
@@ -110,6 +122,58 @@ BoundReport ComputeBounds(double kl, double empirical_cost, long long n_envs, lo
   r.c_bar = SampleConvergenceBound(empirical_cost, samples, delta_prime);
   r.c_bound = FinalBound(r.c_bar, kl, n_envs, delta);
   return r;
+}
+
+Guarantees ComputeGuarantees(double kl, double emp_failure, double emp_cost, bool costs_binary, long long n_envs, long long samples,
+                             double delta, double delta_prime) {
+  CheckDelta(delta, "delta");
+  CheckDelta(delta_prime, "delta'");
+  CheckUnit(emp_failure, "the empirical failure rate");
+  CheckUnit(emp_cost, "the empirical cost");
+  if (costs_binary && emp_failure != emp_cost) {
+    throw BoundError("a task whose cost is 0 or 1 has failure rate " + Num(emp_failure) + " but mean cost " + Num(emp_cost) +
+                     ": they must be equal");
+  }
+  Guarantees g;
+  g.costs_binary = costs_binary;
+  g.delta = delta;
+  g.delta_prime = delta_prime;
+  g.kl = kl;
+  g.n_envs = n_envs;
+  g.samples = samples;
+  g.emp_failure = emp_failure;
+  g.emp_cost = emp_cost;
+  // One statement takes all of delta and delta'; two take half each (the union bound).
+  const double share = costs_binary ? 1.0 : 0.5;
+  g.delta_each = share * delta;
+  g.delta_prime_each = share * delta_prime;
+  g.failure = ComputeBounds(kl, emp_failure, n_envs, samples, g.delta_each, g.delta_prime_each);
+  g.cost = costs_binary ? g.failure : ComputeBounds(kl, emp_cost, n_envs, samples, g.delta_each, g.delta_prime_each);
+  return g;
+}
+
+nlohmann::json Guarantees::ToJson() const {
+  const auto bound = [](const BoundReport& r) { return nlohmann::json{{"R", r.R}, {"maurer", r.maurer}, {"c_bar", r.c_bar}, {"c_bound", r.c_bound}}; };
+  return {{"costs_binary", costs_binary},
+          {"kl", kl},
+          {"n_envs", n_envs},
+          {"bound_samples", samples},
+          {"delta", delta},
+          {"delta_prime", delta_prime},
+          {"split",
+           {{"statements", costs_binary ? 1 : 2},
+            {"delta_each", delta_each},
+            {"delta_prime_each", delta_prime_each},
+            {"rule", costs_binary ? "the cost is the failure indicator: one statement, made with all of delta and delta'"
+                                  : "two statements (failure, cost), each made with half of delta and half of delta'; by the union bound both hold with probability at least 1 - delta - delta'"}}},
+          {"emp_failure", emp_failure},
+          {"emp_cost", emp_cost},
+          {"failure", bound(failure)},
+          {"cost", bound(cost)},
+          {"guaranteed_success", guaranteed_success()},
+          {"cost_bound", cost_bound()},
+          {"probability_each", probability_each()},
+          {"probability_both", probability_both()}};
 }
 
 }  // namespace pac

@@ -1,5 +1,5 @@
 #pragma once
-// The sample convergence step (SPEC.md): which rollouts estimate the
+// The sample convergence step (docs/PACBAYES.md): which rollouts estimate the
 // posterior's empirical cost C_S(P) on the N training environments, and how
 // many samples the Chernoff bound may count.
 // - independent (the default): a fresh z ~ P for every rollout, m per

@@ -1,6 +1,6 @@
 #pragma once
-// PAC-Bayes fine-tuning by natural evolution strategies (SPEC.md, "NES
-// fine-tuning"; the paper's appendix A1). The posterior P = N(mu, diag
+// PAC-Bayes fine-tuning by natural evolution strategies (the paper's
+// appendix A1; docs/PACBAYES.md). The posterior P = N(mu, diag
 // sigma^2) over the latent starts at the prior N(0, I); each epoch draws, for
 // every training environment, eps ~ N(0, I) and rolls out z = mu + sigma eps
 // and its antithetic mu - sigma eps; the natural gradient of the Maurer bound
@@ -26,7 +26,7 @@ struct NesError : std::runtime_error {
 struct NesConfig {
   long long n_envs = 500;        // N training environments, indices 0..N-1 of the training stream
   int epochs = 50;
-  double lr_mu = 0.1;            // Adam (SPEC.md)
+  double lr_mu = 0.1;            // Adam (the paper's)
   double lr_log_var = 0.01;
   double delta = 0.009;          // R's confidence parameter (the paper's)
   bool fitness_shaping = false;  // rank-based utilities instead of centred costs

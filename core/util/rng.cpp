@@ -1,8 +1,9 @@
 #include "core/util/rng.h"
 
-#include <fstream>
-
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
 
 namespace pac {
 namespace {
@@ -71,6 +72,42 @@ std::uint64_t HashFile(const std::filesystem::path& file) {
     for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
   }
   return h;
+}
+
+Fnv1a& Fnv1a::Add(const void* data, std::size_t bytes) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) h_ = (h_ ^ p[i]) * 1099511628211ull;
+  return *this;
+}
+
+Fnv1a& Fnv1a::Add(const std::string& s) { return Add(s.data(), s.size() + 1); }
+
+Fnv1a& Fnv1a::AddDouble(double v) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  unsigned char le[8];
+  for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>(bits >> (8 * i));
+  return Add(le, sizeof le);
+}
+
+Fnv1a& Fnv1a::AddFile(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return Add(std::string("<unreadable>"));
+  std::uint64_t length = 0;
+  std::uint64_t h = h_;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
+    length += static_cast<std::uint64_t>(in.gcount());
+  }
+  h_ = h;
+  return Add(&length, sizeof length);
+}
+
+std::string HashHex(std::uint64_t h) {
+  char b[32];
+  std::snprintf(b, sizeof b, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return b;
 }
 
 }  // namespace pac

@@ -38,7 +38,8 @@ TEST(BoundsTest, KlInverseEdges) {
   // A large c: as close to 1 as doubles go, never past it.
   EXPECT_LE(KlInverse(0.5, 1e6), 1.0);
   EXPECT_GT(KlInverse(0.5, 1e6), 1.0 - 1e-12);
-  EXPECT_EQ(KlInverse(0.0, 800.0), 1.0 - 0x1p-53);  // 1 - e^-800 rounds to the double below 1
+  // 1 - e^-800 lies between the double below 1 and 1: the conservative end, 1.
+  EXPECT_EQ(KlInverse(0.0, 800.0), 1.0);
   // The root is the root: kl(p || kl^-1(p || c)) = c.
   for (const double p : {1e-9, 0.01, 0.2, 0.5, 0.93}) {
     for (const double c : {1e-9, 1e-4, 0.05, 1.0}) {
@@ -47,6 +48,79 @@ TEST(BoundsTest, KlInverseEdges) {
       EXPECT_GE(q, p);
     }
   }
+}
+
+TEST(BoundsTest, KlInverseReturnsTheConservativeEndOfItsBracket) {
+  // The root lies between two neighbouring doubles; an upper bound must be
+  // the upper one: kl(p || q) > c at the answer (unless it is 1), and the
+  // double just below it is feasible. The lower end would understate C_bound.
+  int below = 0;
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = 0; j <= 40; ++j) {
+      const double p = i / 40.0 * 0.99, c = 1e-6 * std::pow(1e6, j / 40.0);
+      const double q = KlInverse(p, c);
+      if (q == 1.0) continue;
+      if (!(BernoulliKl(p, q) > c)) ++below;
+      EXPECT_LE(BernoulliKl(p, std::nextafter(q, 0.0)), c) << p << " " << c;
+    }
+  }
+  EXPECT_EQ(below, 0);
+}
+
+TEST(BoundsTest, GaussianKlIsNeverNegativeNextToThePrior) {
+  // e^lv - 1 - lv by subtraction is -5e-18 at lv = 1e-17 (and -2.8e-17 at 5e-16):
+  // a posterior a rounding error from the prior must not get a KL below 0.
+  for (const double lv : {1e-17, 3e-17, 1e-16, 5e-16, -1e-16, 1e-12, -1e-9, 1e-6, -3e-5, 1e-4}) {
+    const Eigen::VectorXd v = Eigen::VectorXd::Constant(10, lv);
+    const double kl = GaussianKlToStandard(Eigen::VectorXd::Zero(10), v);
+    EXPECT_GE(kl, 0.0) << lv;
+    // 0.5 sum(lv^2 / 2 + lv^3 / 6 + lv^4 / 24 + ...) to within rounding.
+    const double series = 10 * 0.5 * (lv * lv / 2.0 + lv * lv * lv / 6.0 + lv * lv * lv * lv / 24.0);
+    EXPECT_NEAR(kl, series, 1e-11 * series) << lv;
+  }
+  // Away from 0 the formula itself.
+  Eigen::VectorXd lv(2);
+  lv << 0.3, -2.0;
+  EXPECT_NEAR(GaussianKlToStandard(Eigen::VectorXd::Zero(2), lv), 0.5 * ((std::exp(0.3) - 1 - 0.3) + (std::exp(-2.0) - 1 + 2.0)), 1e-15);
+}
+
+TEST(BoundsTest, SuccessIsBoundedFromFailuresNotFromCosts) {
+  // Every box 1 cm short of the target: cost 0.05 each, success 0. The cost's
+  // bound alone would read as a guaranteed success of about 0.887; the failure
+  // indicator's bound guarantees nothing.
+  const Guarantees g = ComputeGuarantees(0.2, 1.0, 0.05, false, 500, 10000, 0.009, 0.001);
+  EXPECT_EQ(g.guaranteed_success(), 0.0);
+  EXPECT_GT(1.0 - g.cost_bound(), 0.88);
+  EXPECT_LT(g.cost_bound(), 0.12);
+  // Two statements: each with half of each delta, both together with 1 - delta - delta'.
+  EXPECT_FALSE(g.costs_binary);
+  EXPECT_DOUBLE_EQ(g.delta_each, 0.0045);
+  EXPECT_DOUBLE_EQ(g.delta_prime_each, 0.0005);
+  EXPECT_DOUBLE_EQ(g.probability_each(), 1.0 - 0.0045 - 0.0005);
+  EXPECT_DOUBLE_EQ(g.probability_both(), 0.99);
+  EXPECT_NEAR((1.0 - g.probability_each()) + (1.0 - g.probability_each()), 1.0 - g.probability_both(), 1e-15) << "the union bound";
+  const BoundReport half = ComputeBounds(0.2, 0.05, 500, 10000, 0.0045, 0.0005);
+  EXPECT_EQ(g.cost.c_bound, half.c_bound);
+  EXPECT_EQ(g.cost.c_bar, half.c_bar);
+  // Halving the deltas loosens each bound a little: a cost bound made with all of them is lower.
+  EXPECT_LT(ComputeBounds(0.2, 0.05, 500, 10000, 0.009, 0.001).c_bound, g.cost.c_bound);
+  // Near misses among successes: failure rate 0.1, mean cost 0.06. The success guarantee comes from the 0.1.
+  const Guarantees m = ComputeGuarantees(1.0, 0.1, 0.06, false, 500, 10000, 0.009, 0.001);
+  EXPECT_EQ(m.failure.c_bound, ComputeBounds(1.0, 0.1, 500, 10000, 0.0045, 0.0005).c_bound);
+  EXPECT_LT(m.guaranteed_success(), 1.0 - m.cost_bound());
+  // A 0/1 cost: one statement with all of both deltas, the two bounds the same.
+  const Guarantees b = ComputeGuarantees(1.0, 0.1, 0.1, true, 500, 10000, 0.009, 0.001);
+  EXPECT_TRUE(b.costs_binary);
+  EXPECT_EQ(b.failure.c_bound, ComputeBounds(1.0, 0.1, 500, 10000, 0.009, 0.001).c_bound);
+  EXPECT_EQ(b.failure.c_bound, b.cost.c_bound);
+  EXPECT_DOUBLE_EQ(b.probability_each(), 0.99);
+  EXPECT_DOUBLE_EQ(b.probability_both(), 0.99);
+  // ...and a 0/1 cost whose failure rate is not its mean cost is an error, not a number.
+  EXPECT_THROW(ComputeGuarantees(1.0, 0.1, 0.09, true, 500, 10000, 0.009, 0.001), BoundError);
+  // The JSON says which it was.
+  EXPECT_EQ(g.ToJson()["split"]["statements"], 2);
+  EXPECT_EQ(b.ToJson()["split"]["statements"], 1);
+  EXPECT_EQ(g.ToJson()["guaranteed_success"].get<double>(), 0.0);
 }
 
 TEST(BoundsTest, KlInverseIsMonotoneInBothArguments) {
@@ -80,7 +154,7 @@ TEST(BoundsTest, GaussianKlAndTheBoundsMatchHandComputedValues) {
   EXPECT_NEAR(r.maurer, 0.15413547266669668952, 1e-12);
   EXPECT_NEAR(r.c_bar, 0.08038454798536318549, 1e-10);
   EXPECT_NEAR(r.c_bound, 0.13398606193442393179, 1e-10);
-  EXPECT_NEAR(r.guaranteed_success(), 1.0 - 0.13398606193442393179, 1e-10);
+  EXPECT_GE(r.c_bound, 0.13398606193442393179 - 1e-16);  // never below the exact root
   EXPECT_NEAR(PacR(5.3, 1000, 0.009), r.R, 1e-15);
   EXPECT_LT(r.c_bar, r.c_bound);  // the final bound is looser than its input
 }
