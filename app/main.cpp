@@ -30,6 +30,8 @@ constexpr const char* kUsage =
     "  train-posterior --checkpoint PRIOR --n-envs N --out DIR   PAC-Bayes fine-tuning by NES\n"
     "  bound --kl K --emp-cost C --n-envs N --samples L   the PAC-Bayes guarantee (or --posterior DIR --samples M)\n"
     "  eval --posterior DIR --envs A:B   prior and posterior success on test environments, the results table\n"
+    "  verify DIR   check a posterior's certificate against the files and recompute its bounds\n"
+    "  export --posterior DIR --out OUT   the certified policy as TorchScript, for Python or C++ without pacstudio\n"
     "  hard-envs --posterior DIR --envs A:B   the test environments where the prior fails most, and the posterior there\n"
     "  pipeline --task T|all --preset smoke|paper --out DIR   all of it headless, resumable, with a report (index.html)\n"
     "run 'pacstudio VERB --help' for a verb's options";
@@ -46,6 +48,8 @@ void AddTaskOptions(CLI::App* cmd, pac::TaskOptions& t) {
   cmd->add_option("--objects", t.objects_dir, "grasp: mesh files to grasp instead of procedural mugs; nav: furniture meshes");
   cmd->add_option("--object-scale", t.object_scale, "scale for those meshes (0.001 for millimetres)");
   cmd->add_option("--task-config", t.config_file, "nav: a room JSON instead of assets/tasks/nav_room.json");
+  cmd->add_flag("--object-split", t.object_split,
+                "with --objects: deal the meshes to three disjoint parts, for the demonstrations' stream 0, training 1 (and validation 3) and test 2");
 }
 
 int main(int argc, char** argv) {
@@ -120,7 +124,7 @@ int main(int argc, char** argv) {
   rollout_cmd->add_option("--task", rollout.task, "grasp, push-easy, push-hard, nav")->capture_default_str();
   rollout_cmd->add_option("--policy", rollout.policy, "expert | prior (the cVAE decoder, one z ~ N(0, I) per episode)")->capture_default_str();
   rollout_cmd->add_option("--envs", rollout.envs, "environment indices A:B (A included, B not)")->capture_default_str();
-  auto* rollout_seed = rollout_cmd->add_option("--seed", rollout.seed, "environment stream (default 0; --policy prior: 2, the test stream)");
+  auto* rollout_seed = rollout_cmd->add_option("--seed", rollout.seed, "environment stream (default 0; --policy prior: 3, the validation stream, where settings are chosen)");
   rollout_cmd->add_option("--checkpoint", rollout.checkpoint, "--policy prior: the folder train-prior wrote");
   rollout_cmd->add_flag("--json", rollout.json, "print one JSON object");
   AddTaskOptions(rollout_cmd, rollout.task_options);
@@ -196,15 +200,26 @@ int main(int argc, char** argv) {
   bound_cmd->add_option("--samples", bound.samples, "the independent samples C_hat is the mean of (the paper: L policies); with --posterior: rollouts per training environment (independent) or policies L (paper)")->required();
   auto* posterior_opt = bound_cmd->add_option("--posterior", bound.posterior, "a train-posterior folder: estimate its empirical cost by rollouts (resumable) and bound it");
   bound_cmd->add_option("--estimator", bound.estimator, "--posterior: independent (a fresh z per rollout) or paper (L policies in all N environments)")->capture_default_str();
-  bound_cmd->add_option("--seed", bound.seed, "--posterior: the estimate's latents")->capture_default_str();
+  bound_cmd->add_option("--seed", bound.seed, "--posterior: the estimate's latents (default: derived from the posterior's hash); another seed is another attempt, kept in the certificate");
+  auto* failure_opt = bound_cmd->add_option("--emp-failure", bound.emp_failure, "the calculator: the failure rate of the same samples (both bounds, delta and delta' split between them)");
   bound_cmd->add_option("--threads", bound.threads, "--posterior: rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   bound_cmd->add_flag("--mpi", bound.mpi, "--posterior under mpirun: split the rollouts over the ranks");
-  for (auto* opt : {kl_opt, cost_opt, n_opt}) {
+  for (auto* opt : {kl_opt, cost_opt, n_opt, failure_opt}) {
     opt->excludes(posterior_opt);
   }
   bound_cmd->add_option("--delta", bound.delta, "the PAC-Bayes confidence parameter")->capture_default_str();
   bound_cmd->add_option("--delta-prime", bound.delta_prime, "the sample convergence confidence parameter")->capture_default_str();
   bound_cmd->add_flag("--json", bound.json, "JSON");
+
+  pac::PolicyExportVerbOptions policy_export;
+  auto* policy_export_cmd = app.add_subcommand("export", "a certified posterior as TorchScript (policy.pt), its posterior, certificate and an example");
+  policy_export_cmd->add_option("--posterior", policy_export.posterior, "a posterior's folder with a certificate that verifies")->required();
+  policy_export_cmd->add_option("--out", policy_export.out, "the folder to write (created)")->required();
+
+  pac::VerifyVerbOptions verify;
+  auto* verify_cmd = app.add_subcommand("verify", "a posterior's certificate: its hashes against the files, its bounds from its counts (exit 0 or 1)");
+  verify_cmd->add_option("DIR", verify.posterior, "a posterior's folder (with certificate.json)")->required();
+  verify_cmd->add_flag("--json", verify.json, "JSON");
 
   pac::EvalVerbOptions eval;
   auto* eval_cmd = app.add_subcommand("eval", "the prior and a posterior on held-out test environments; the results table");
@@ -288,7 +303,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return pac::RunBenchVerb(bench);
     if (*inspect_cmd) return pac::RunInspectVerb(inspect);
     if (*rollout_cmd) {
-      if (rollout.policy == "prior" && rollout_seed->count() == 0) rollout.seed = pac::kTestStream;
+      if (rollout.policy == "prior" && rollout_seed->count() == 0) rollout.seed = pac::kValidStream;
       return pac::RunRolloutVerb(rollout);
     }
     if (*train_prior_cmd) return pac::RunTrainPriorVerb(train_prior);
@@ -299,6 +314,8 @@ int main(int argc, char** argv) {
       throw pac::UsageError("bound needs --kl, --emp-cost and --n-envs, or --posterior DIR");
     }
     if (*eval_cmd) return pac::RunEvalVerb(eval);
+    if (*verify_cmd) return pac::RunVerifyVerb(verify);
+    if (*policy_export_cmd) return pac::RunPolicyExportVerb(policy_export);
     if (*hard_envs_cmd) return pac::RunHardEnvsVerb(hard_envs);
     if (*pipeline_cmd) return pac::RunPipelineVerb(pipeline);
     if (*train_posterior_cmd) return pac::RunTrainPosteriorVerb(train_posterior);

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -31,24 +32,25 @@ MpiJob::~MpiJob() {
 
 std::vector<double> MpiJob::Costs(const std::vector<CostQuery>& queries,
                                   const std::function<std::vector<double>(const std::vector<CostQuery>&)>& local,
-                                  const std::atomic<bool>& local_cancel, std::atomic<bool>& cancelled) const {
+                                  const std::atomic<bool>& local_cancel, std::atomic<bool>& cancelled, int width) const {
   const auto n = static_cast<long long>(queries.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
   for (int r = 0; r < size_; ++r) {
     const long long first = n * r / size_, last = n * (r + 1) / size_;
-    displs[static_cast<std::size_t>(r)] = static_cast<int>(first);
-    counts[static_cast<std::size_t>(r)] = static_cast<int>(last - first);
+    displs[static_cast<std::size_t>(r)] = static_cast<int>(first * width);
+    counts[static_cast<std::size_t>(r)] = static_cast<int>((last - first) * width);
   }
-  const auto first = static_cast<std::size_t>(displs[static_cast<std::size_t>(rank_)]);
-  const auto mine_n = static_cast<std::size_t>(counts[static_cast<std::size_t>(rank_)]);
+  const auto first = static_cast<std::size_t>(displs[static_cast<std::size_t>(rank_)] / width);
+  const auto mine_n = static_cast<std::size_t>(counts[static_cast<std::size_t>(rank_)] / width);
   const std::vector<CostQuery> mine(queries.begin() + static_cast<std::ptrdiff_t>(first),
                                     queries.begin() + static_cast<std::ptrdiff_t>(first + mine_n));
   std::vector<double> local_costs = mine.empty() ? std::vector<double>{} : local(mine);
-  local_costs.resize(mine_n, 0.0);  // a cancelled block's missing costs; unused, as every rank stops
+  // A cancelled block's missing costs: NaN, which no bound counts (every rank stops anyway).
+  local_costs.resize(mine_n * static_cast<std::size_t>(width), std::numeric_limits<double>::quiet_NaN());
   int stop = local_cancel.load() ? 1 : 0, any = 0;
   MPI_Allreduce(&stop, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  std::vector<double> all(static_cast<std::size_t>(n));
-  MPI_Allgatherv(local_costs.data(), static_cast<int>(mine_n), MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+  std::vector<double> all(static_cast<std::size_t>(n * width));
+  MPI_Allgatherv(local_costs.data(), counts[static_cast<std::size_t>(rank_)], MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
                  MPI_COMM_WORLD);
   if (any != 0) cancelled = true;
   return all;

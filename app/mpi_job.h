@@ -30,13 +30,15 @@ class MpiJob {
   int size() const { return size_; }
   bool root() const { return rank_ == 0; }
 
-  // The costs of all `queries`: this rank computes its block with `local`
-  // (told whether its own cancel flag is up), and the blocks are gathered in
-  // order on every rank. `cancelled` is set on every rank if any rank's
-  // `local_cancel` was set (every rank then stops at the same point).
+  // The costs of all `queries` (`width` numbers per query, e.g. the bound's
+  // cost and failure): this rank computes its block with `local`, and the
+  // blocks are gathered in order on every rank. `cancelled` is set on every
+  // rank if any rank's `local_cancel` was set (every rank then stops at the
+  // same point). A block a cancelled rank did not finish reads as NaN, never
+  // as a number a bound could count.
   std::vector<double> Costs(const std::vector<CostQuery>& queries,
                             const std::function<std::vector<double>(const std::vector<CostQuery>&)>& local,
-                            const std::atomic<bool>& local_cancel, std::atomic<bool>& cancelled) const;
+                            const std::atomic<bool>& local_cancel, std::atomic<bool>& cancelled, int width = 1) const;
 
   // Rank 0's `value` on every rank. The others wait without spinning a core
   // (a test every 20 ms): in the pipeline they wait through rank 0's serial

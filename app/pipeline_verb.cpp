@@ -51,7 +51,9 @@ struct TaskPlan {
   }
 };
 
-// The paper's sizes (SPEC.md), and our best prior settings per task (docs/LEARNING.md); or a few minutes' worth.
+// The paper's sizes (docs/PACBAYES.md), and our prior settings per task
+// (docs/LEARNING.md); or a few minutes' worth. The test sizes are fixed here,
+// before any result is seen, and the report prints them.
 TaskPlan Plan(const std::string& task, const std::string& preset) {
   TaskPlan p;
   p.task = task;
@@ -62,7 +64,7 @@ TaskPlan Plan(const std::string& task, const std::string& preset) {
     p.prior.epochs = paper ? 350 : 30;
     p.prior.kl_anneal_epochs = paper ? 60 : 10;
     p.bound_samples = paper ? 20 : 4;  // N m = 10000: the paper's L for grasping
-    p.test_envs = paper ? 500 : 48;
+    p.test_envs = paper ? 500 : 48;    // the paper's 500
   } else if (task == "nav") {
     p.demo_envs = paper ? 100 : 8;
     p.per_env = 2;
@@ -71,7 +73,7 @@ TaskPlan Plan(const std::string& task, const std::string& preset) {
     p.prior.kl_anneal_epochs = paper ? 5 : 2;
     p.prior.final_lr_fraction = 0.1;
     p.bound_samples = paper ? 50 : 4;  // N m = 25000: the paper's L for navigation
-    p.test_envs = paper ? 500 : 48;
+    p.test_envs = paper ? 2000 : 48;   // fixed before any result is seen: the paper's 2000
   } else {  // push-easy, push-hard
     p.demo_envs = paper ? 150 : 8;
     p.per_env = 2;
@@ -79,7 +81,7 @@ TaskPlan Plan(const std::string& task, const std::string& preset) {
     p.prior.batch_size = 16;
     p.prior.kl_anneal_epochs = paper ? 10 : 2;
     p.bound_samples = paper ? 50 : 4;  // N m = 25000: the paper's L for pushing
-    p.test_envs = paper ? 2000 : 48;
+    p.test_envs = paper ? 2000 : 48;   // the paper's 2000
   }
   p.posterior.n_envs = paper ? 500 : 32;
   p.posterior.epochs = paper ? 50 : 5;
@@ -158,7 +160,6 @@ class TaskPipeline {
 
   std::vector<Stage> Stages() const {
     const std::filesystem::path demos = dir_ / "demos.hdf5", prior = dir_ / "prior", posterior = dir_ / "posterior";
-    const std::string bound_file = "bound-independent-" + std::to_string(plan_.bound_samples) + ".json";
     return {
         {"demos", demos, [=, this] {
            CollectVerbOptions c;
@@ -189,7 +190,7 @@ class TaskPipeline {
            t.mpi = mpi_ != nullptr;
            return RunTrainPosteriorVerb(t);
          }, true},
-        {"bound", posterior / bound_file, [=, this] {
+        {"bound", posterior / "certificate.json", [=, this] {
            BoundVerbOptions b;
            b.posterior = posterior.string();
            b.samples = plan_.bound_samples;

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
@@ -14,6 +15,7 @@
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
 #include "core/pacbayes/bounds.h"
+#include "core/pacbayes/certificate.h"
 #include "core/pacbayes/estimator.h"
 #include "core/pacbayes/nes.h"
 #include "core/pacbayes/paired.h"
@@ -21,6 +23,7 @@
 #include "core/util/error.h"
 #include "core/util/progress_line.h"
 #include "core/util/rng.h"
+#include "core/util/version.h"
 
 namespace pac {
 namespace {
@@ -51,6 +54,7 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   const bool root = !mpi || mpi->root();
   std::unique_ptr<RolloutPool> pool;
   try {
+    RequireDemosOffGuaranteeStreams(o.checkpoint);
     pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads);
   } catch (const PriorError& e) {
     throw UsageError(e.what());
@@ -115,37 +119,127 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   return 0;
 }
 
-// bound --posterior: the posterior's empirical cost on its N training
-// environments by the chosen estimator, in chunks written to
-// DIR/bound-ESTIMATOR-M.json as they finish (a stopped job resumes after the
-// last chunk), then the sample convergence and final bounds.
+// bound --posterior: the posterior's rollouts on its N training
+// environments by the chosen estimator, counting for each its cost and
+// whether it failed, in chunks written to DIR/bound-ESTIMATOR-M-seed-S.json
+// as they finish (a stopped job resumes after the last chunk); then both
+// bounds, added as an attempt to DIR/certificate.json.
 int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
   const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
   const bool root = !mpi || mpi->root();
   const TrainedPosterior p = LoadPosterior(o.posterior, "");
+  auto pool = MakePool(p.prior, kTrainStream, o.threads);
+  const bool binary = MakeTask(p.task, pool->task_options())->cost_is_failure();
   Estimator estimator;
   try {
     estimator = ParseEstimator(o.estimator);
     if (o.samples <= 0) throw BoundError("--samples " + std::to_string(o.samples) + " must be at least 1");
-    ComputeBounds(p.kl, 0.0, p.n_envs, 1, o.delta, o.delta_prime);  // the deltas' domain, before hours of rollouts
+    ComputeGuarantees(p.kl, 0.0, 0.0, binary, p.n_envs, 1, o.delta, o.delta_prime);  // the deltas' domain, before hours of rollouts
+    if (!(o.delta + o.delta_prime < 1.0)) throw BoundError("delta + delta' must be below 1 (the bound holds with probability 1 - delta - delta')");
   } catch (const BoundError& e) {
     throw UsageError(std::string("bound: ") + e.what());
   }
-  const EstimatorPlan plan{estimator, p.n_envs, o.samples, o.seed};
-  const auto file = std::filesystem::path(o.posterior) / ("bound-" + std::string(EstimatorName(estimator)) + "-" + std::to_string(o.samples) + ".json");
-  nlohmann::json state{{"estimator", EstimatorName(estimator)}, {"samples", o.samples}, {"n_envs", p.n_envs}, {"seed", o.seed},
-                       {"rollouts", plan.rollouts()}, {"rollouts_done", 0}, {"cost_sum", 0.0}, {"train_stream", kTrainStream},
-                       {"posterior_best_epoch", p.file.at("best_epoch")}};
+  const std::uint64_t seed = o.seed ? *o.seed : DefaultBoundSeed(p.hash);
+  const EstimatorPlan plan{estimator, p.n_envs, o.samples, seed};
+  const std::filesystem::path dir(o.posterior);
+  const auto cert_file = dir / "certificate.json";
+  // The certificate so far: its attempts on this posterior, or, if the
+  // posterior changed since, a new one that keeps the old as superseded.
+  Certificate cert;
+  if (std::filesystem::exists(cert_file)) {
+    try {
+      std::ifstream in(cert_file);
+      nlohmann::json j;
+      in >> j;
+      cert = Certificate::FromJson(j);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("bound: " + cert_file.string() + " does not parse (" + e.what() +
+                               "); it is left as it is: move it away to start a new certificate");
+    }
+    if (cert.posterior_hash != p.hash) {
+      nlohmann::json old = cert.ToJson();
+      nlohmann::json superseded = old["superseded"];
+      old.erase("superseded");
+      superseded.push_back(old);
+      cert = Certificate{};
+      cert.superseded = superseded;
+    }
+  }
+  if (cert.posterior_hash.empty()) {
+    cert.task = p.task;
+    cert.task_options = TaskOptionsJson(pool->task_options());
+    cert.task_options_hash = HashHex(TaskOptionsHash(pool->task_options()));
+    cert.prior_path = p.prior;
+    cert.prior_hash = HashHex(HashFile(std::filesystem::path(p.prior) / "prior.pt"));
+    cert.posterior_path = std::filesystem::absolute(dir).lexically_normal().string();
+    cert.posterior_epoch = p.epoch;
+    cert.posterior_hash = p.hash;
+    cert.n_envs = p.n_envs;
+    cert.train_stream = kTrainStream;
+    cert.kl = p.kl;
+    cert.costs_binary = binary;
+    cert.software_version = SoftwareVersion();
+    cert.created = UtcNow();
+  }
+  const auto same_attempt = [&](const BoundAttempt& a) {
+    return a.estimator == EstimatorName(estimator) && a.samples == o.samples && a.seed == seed && a.guarantees.delta == o.delta &&
+           a.guarantees.delta_prime == o.delta_prime;
+  };
+  const auto report = [&](const BoundAttempt& a, std::size_t index) {
+    if (!root) return 0;
+    const Guarantees& g = a.guarantees;
+    if (o.json) {
+      nlohmann::json j = a.ToJson();
+      j["certificate"] = cert_file.string();
+      j["attempt"] = index + 1;
+      j["statement"] = cert.ToJson()["statement"];
+      std::printf("%s\n", j.dump(2).c_str());
+      return 0;
+    }
+    std::printf("%s posterior (epoch %d, %s), N = %lld, %s estimator (%lld rollouts, %lld samples, seed %llu): failure rate %.4f, mean cost %.4f, KL %.4f\n",
+                p.task.c_str(), p.epoch, p.hash.c_str(), p.n_envs, a.estimator.c_str(), a.rollouts, g.samples,
+                static_cast<unsigned long long>(a.seed), g.emp_failure, g.emp_cost, p.kl);
+    if (g.costs_binary) {
+      std::printf("  guaranteed success %.4f (1 - C_bound, C_bar %.4f), with probability %.4f; the cost is the failure indicator, so the cost bound is %.4f\n",
+                  g.guaranteed_success(), g.failure.c_bar, g.probability_both(), g.cost_bound());
+    } else {
+      std::printf("  guaranteed success %.4f (1 - C_bound of the failure indicator, C_bar %.4f), with probability %.4f\n", g.guaranteed_success(),
+                  g.failure.c_bar, g.probability_each());
+      std::printf("  expected cost at most %.4f (C_bound of the cost, C_bar %.4f), with probability %.4f\n", g.cost_bound(), g.cost.c_bar,
+                  g.probability_each());
+      std::printf("  both hold with probability %.4f (each made with delta %g and delta' %g: the union bound)\n", g.probability_both(), g.delta_each,
+                  g.delta_prime_each);
+    }
+    if (cert.attempts.size() > 1) {
+      std::printf("  the certificate states the most conservative of its %zu attempts: guaranteed success %.4f, cost bound %.4f, probability %.4f\n",
+                  cert.attempts.size(), cert.guaranteed_success(), cert.cost_bound(), cert.probability_both());
+    }
+    std::printf("  certificate: %s (attempt %zu of %zu)\n", cert_file.c_str(), index + 1, cert.attempts.size());
+    return 0;
+  };
+  for (std::size_t i = 0; i < cert.attempts.size(); ++i) {
+    if (same_attempt(cert.attempts[i])) {
+      if (root) std::fprintf(stderr, "bound: %s already holds this attempt (finished %s)\n", cert_file.c_str(), cert.attempts[i].finished.c_str());
+      return report(cert.attempts[i], i);
+    }
+  }
+  const auto file = dir / ("bound-" + std::string(EstimatorName(estimator)) + "-" + std::to_string(o.samples) + "-seed-" + std::to_string(seed) + ".json");
+  nlohmann::json state{{"format", "pacstudio-bound-progress-1"}, {"estimator", EstimatorName(estimator)}, {"samples", o.samples},
+                       {"n_envs", p.n_envs}, {"seed", seed}, {"rollouts", plan.rollouts()}, {"rollouts_done", 0}, {"cost_sum", 0.0},
+                       {"failures", 0}, {"train_stream", kTrainStream}, {"posterior_hash", p.hash}, {"posterior_epoch", p.epoch}};
   if (std::filesystem::exists(file)) {
     nlohmann::json saved;
-    std::ifstream(file) >> saved;
-    if (saved.value("posterior_best_epoch", -1) == state["posterior_best_epoch"] && saved.value("seed", ~0ull) == o.seed) {
+    try {
+      std::ifstream(file) >> saved;
+    } catch (const std::exception&) {
+      saved = nlohmann::json::object();  // a progress file is only a cache of rollouts: start again
+    }
+    if (saved.value("posterior_hash", std::string()) == p.hash && saved.value("seed", ~0ull) == seed && saved.value("rollouts", -1LL) == plan.rollouts()) {
       state = saved;
       if (root) std::fprintf(stderr, "bound: resuming %s after %lld of %lld rollouts\n", file.c_str(), state["rollouts_done"].get<long long>(),
                    plan.rollouts());
     }
   }
-  auto pool = MakePool(p.prior, kTrainStream, o.threads);
   // A chunk gives every worker of every rank some 16 rollouts between saves.
   const long long chunk = std::max<long long>(64, 16LL * pool->threads() * (mpi ? mpi->size() : 1));
   g_cancel = false;
@@ -168,50 +262,113 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
                           FormatDuration(rate > 0.0 ? static_cast<double>(plan.rollouts() - now_done) / rate : -1.0).c_str()),
                   now_done == plan.rollouts());
     };
-    const auto costs = mpi ? mpi->Costs(queries, [&](const std::vector<CostQuery>& mine) { return pool->Costs(mine, &g_cancel, progress); }, g_cancel, any_cancel)
-                           : pool->Costs(queries, &g_cancel, progress);
+    // Each rollout's cost and failure indicator; one that did not finish is NaN, never a number.
+    const auto local = [&](const std::vector<CostQuery>& mine) {
+      std::vector<double> v;
+      for (const EpisodeTrace& t : pool->Run(mine, &g_cancel, progress)) {
+        v.push_back(t.finished ? t.cost : std::numeric_limits<double>::quiet_NaN());
+        v.push_back(t.finished ? (t.success ? 0.0 : 1.0) : std::numeric_limits<double>::quiet_NaN());
+      }
+      return v;
+    };
+    const auto values = mpi ? mpi->Costs(queries, local, g_cancel, any_cancel, 2) : local(queries);
     if (mpi ? any_cancel.load() : g_cancel.load()) {
       line.Clear();
       if (root) std::fprintf(stderr, "cancelled: %lld rollouts are saved in %s; run the same command to resume\n", first, file.c_str());
       std::signal(SIGINT, previous);
       return 130;
     }
-    double sum = 0.0;
-    for (const double c : costs) sum += c;
-    state["cost_sum"] = state["cost_sum"].get<double>() + sum;
+    RolloutCounts counts;
+    try {
+      for (std::size_t i = 0; i < queries.size(); ++i) counts.Add(first + static_cast<long long>(i), values[2 * i], values[2 * i + 1], binary);
+    } catch (const BoundError& e) {
+      std::signal(SIGINT, previous);
+      throw std::runtime_error(std::string("bound: ") + e.what());
+    }
+    state["cost_sum"] = state["cost_sum"].get<double>() + counts.cost_sum;
+    state["failures"] = state["failures"].get<long long>() + counts.failures;
     state["rollouts_done"] = last;
     if (root) WriteJsonAtomically(file, state);
   }
   line.Finish();
   std::signal(SIGINT, previous);
-  const double c_hat = state["cost_sum"].get<double>() / static_cast<double>(plan.rollouts());
-  BoundReport r;
+  BoundAttempt a;
+  a.estimator = EstimatorName(estimator);
+  a.samples = o.samples;
+  a.seed = seed;
+  a.rollouts = plan.rollouts();
+  a.failures = state["failures"].get<long long>();
+  a.cost_sum = state["cost_sum"].get<double>();
+  a.finished = UtcNow();
   try {
-    r = ComputeBounds(p.kl, c_hat, p.n_envs, plan.bound_samples(), o.delta, o.delta_prime);
+    const double n = static_cast<double>(a.rollouts);
+    a.guarantees = ComputeGuarantees(p.kl, static_cast<double>(a.failures) / n, a.cost_sum / n, binary, p.n_envs, plan.bound_samples(), o.delta,
+                                     o.delta_prime);
   } catch (const BoundError& e) {
     throw UsageError(std::string("bound: ") + e.what());
   }
-  state["result"] = {{"kl", p.kl},           {"emp_cost", c_hat},           {"bound_samples", plan.bound_samples()},
-                     {"delta", o.delta},     {"delta_prime", o.delta_prime}, {"R", r.R},
-                     {"maurer", r.maurer},   {"c_bar", r.c_bar},            {"c_bound", r.c_bound},
-                     {"guaranteed_success", r.guaranteed_success()}};
-  if (!root) return 0;
-  WriteJsonAtomically(file, state);
-  if (o.json) {
-    std::printf("%s\n", state.dump(2).c_str());
-  } else {
-    std::printf("%s posterior, N = %lld, %s estimator (%lld rollouts, %lld samples): 1 - empirical cost %.4f, KL %.4f\n", p.task.c_str(),
-                p.n_envs, EstimatorName(estimator), plan.rollouts(), plan.bound_samples(), 1.0 - c_hat, p.kl);
-    std::printf("  c_bar %.4f, c_bound %.4f: guaranteed success %.4f with probability %.3f\n", r.c_bar, r.c_bound,
-                r.guaranteed_success(), 1.0 - o.delta - o.delta_prime);
+  cert.attempts.push_back(a);
+  if (root) {
+    WriteJsonAtomically(cert_file, cert.ToJson());
+    state["certificate"] = cert_file.string();
+    WriteJsonAtomically(file, state);
   }
-  return 0;
+  return report(a, cert.attempts.size() - 1);
+}
+
+namespace {
+
+// The guarantee a verb may show for the posterior in `dir`: the
+// certificate's statement if it certifies the posterior on disk, else why
+// not (and no number).
+nlohmann::json GuaranteeJson(const std::filesystem::path& dir) {
+  const CertificateCheck check = CheckCertificate(dir);
+  if (!check.ok) return {{"verified", false}, {"problems", check.problems}};
+  const Certificate& c = *check.certificate;
+  const BoundAttempt& a = c.attempts[static_cast<std::size_t>(c.stated())];
+  return {{"verified", true},
+          {"certificate", (dir / "certificate.json").string()},
+          {"guaranteed_success", c.guaranteed_success()},
+          {"cost_bound", c.cost_bound()},
+          {"probability_both", c.probability_both()},
+          {"costs_binary", c.costs_binary},
+          {"attempts", c.attempts.size()},
+          {"estimator", a.estimator},
+          {"bound_samples", a.guarantees.samples},
+          {"delta", a.guarantees.delta},
+          {"delta_prime", a.guarantees.delta_prime},
+          {"emp_failure", a.guarantees.emp_failure},
+          {"emp_cost", a.guarantees.emp_cost}};
+}
+
+}  // namespace
+
+int RunVerifyVerb(const VerifyVerbOptions& o) {
+  const CertificateCheck check = CheckCertificate(o.posterior);
+  if (o.json) {
+    nlohmann::json j{{"posterior", o.posterior}, {"verified", check.ok}, {"problems", check.problems}};
+    if (check.certificate) j["certificate"] = check.certificate->ToJson();
+    std::printf("%s\n", j.dump(2).c_str());
+  } else if (check.ok) {
+    const Certificate& c = *check.certificate;
+    std::printf("%s/certificate.json verifies: the %s posterior of epoch %d (%s), its prior (%s) and its task options (%s) are the files on disk, and "
+                "the bounds of its %zu attempt%s recompute from their counts.\n",
+                o.posterior.c_str(), c.task.c_str(), c.posterior_epoch, c.posterior_hash.c_str(), c.prior_hash.c_str(), c.task_options_hash.c_str(),
+                c.attempts.size(), c.attempts.size() == 1 ? "" : "s");
+    std::printf("guaranteed success %.4f, expected cost at most %.4f, both with probability %.4f (N = %lld training environments of stream %llu)\n",
+                c.guaranteed_success(), c.cost_bound(), c.probability_both(), c.n_envs, static_cast<unsigned long long>(c.train_stream));
+  } else {
+    std::fprintf(stderr, "pacstudio: verify: %s does not verify:\n", o.posterior.c_str());
+    for (const auto& p : check.problems) std::fprintf(stderr, "  - %s\n", p.c_str());
+  }
+  return check.ok ? 0 : 1;
 }
 
 // eval: the prior and the posterior on held-out environments of the test
 // stream, paired (environment i's eps is the same for both: the prior's z is
 // eps, the posterior's mu + sigma eps); writes DIR/results.json and the
-// paper's table as DIR/results.md, with the bound if one was computed.
+// paper's table as DIR/results.md, with the guarantee of a certificate that
+// verifies against the files (else the reason, and no guarantee).
 int RunEvalVerb(const EvalVerbOptions& o) {
   const TrainedPosterior p = LoadPosterior(o.posterior, o.task);
   const EnvRange range = ParseEnvRange(o.envs);
@@ -237,12 +394,15 @@ int RunEvalVerb(const EvalVerbOptions& o) {
   const auto prior_traces = run(prior_q, "prior"), post_traces = run(post_q, "posterior");
   // Every environment's outcome for both, so a user can find where they differ (and open it in the Samples view).
   std::vector<bool> prior_ok, post_ok;
+  double prior_cost = 0.0, post_cost = 0.0;
   nlohmann::json episodes{{"env", nlohmann::json::array()},           {"prior_success", nlohmann::json::array()},
                           {"posterior_success", nlohmann::json::array()}, {"prior_cost", nlohmann::json::array()},
                           {"posterior_cost", nlohmann::json::array()}};
   for (std::size_t k = 0; k < prior_traces.size(); ++k) {
     prior_ok.push_back(prior_traces[k].success);
     post_ok.push_back(post_traces[k].success);
+    prior_cost += prior_traces[k].cost;
+    post_cost += post_traces[k].cost;
     episodes["env"].push_back(prior_q[k].env);
     episodes["prior_success"].push_back(prior_traces[k].success);
     episodes["posterior_success"].push_back(post_traces[k].success);
@@ -250,45 +410,53 @@ int RunEvalVerb(const EvalVerbOptions& o) {
     episodes["posterior_cost"].push_back(post_traces[k].cost);
   }
   const PairedComparison paired = ComparePaired(prior_ok, post_ok);
-  const double prior_success = static_cast<double>(paired.both + paired.prior_only) / static_cast<double>(paired.n);
-  const double posterior_success = static_cast<double>(paired.both + paired.posterior_only) / static_cast<double>(paired.n);
+  const double n = static_cast<double>(paired.n);
+  const double prior_success = static_cast<double>(paired.both + paired.prior_only) / n;
+  const double posterior_success = static_cast<double>(paired.both + paired.posterior_only) / n;
+  prior_cost /= n;
+  post_cost /= n;
+  const nlohmann::json guarantee = GuaranteeJson(o.posterior);
+  const bool verified = guarantee.at("verified").get<bool>();
   nlohmann::json j{{"task", p.task}, {"posterior", o.posterior}, {"prior", p.prior}, {"n_envs", p.n_envs},
+                   {"posterior_epoch", p.epoch}, {"posterior_hash", p.hash},
                    {"train_stream", kTrainStream}, {"test_stream", kTestStream}, {"test_envs", {range.begin, range.end}},
-                   {"prior_success", prior_success}, {"posterior_success", posterior_success}, {"kl", p.kl},
+                   {"test_size", range.end - range.begin},
+                   {"prior_success", prior_success}, {"posterior_success", posterior_success},
+                   {"prior_mean_cost", prior_cost}, {"posterior_mean_cost", post_cost}, {"kl", p.kl},
+                   {"guarantee", guarantee},
                    {"paired", PairedToJson(paired)},
                    {"episodes", episodes}};
-  // The guarantee, if 'bound --posterior' has finished (the independent estimator preferred, then the paper's).
-  nlohmann::json bound;
-  for (const auto& e : std::filesystem::directory_iterator(o.posterior)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("bound-", 0) != 0 || e.path().extension() != ".json") continue;
-    nlohmann::json b;
-    std::ifstream(e.path()) >> b;
-    if (!b.contains("result") || b.value("posterior_best_epoch", -1) != p.file.at("best_epoch").get<int>()) continue;
-    if (bound.is_null() || (b["estimator"] == "independent" && bound["estimator"] != "independent")) bound = b;
-  }
-  std::string guaranteed = "(run 'bound --posterior')";
-  if (!bound.is_null()) {
-    j["bound"] = bound;
-    char g[64];
-    std::snprintf(g, sizeof g, "%.3f", bound["result"]["guaranteed_success"].get<double>());
-    guaranteed = g;
-  }
+  if (verified) j["guarantee_holds_on_test"] = guarantee.at("guaranteed_success").get<double>() <= posterior_success;
   WriteJsonAtomically(std::filesystem::path(o.posterior) / "results.json", j);
-  char row[256];
-  std::snprintf(row, sizeof row, "| %s | %lld | %s | %.3f | %.3f |\n", p.task.c_str(), p.n_envs, guaranteed.c_str(), prior_success,
-                posterior_success);
-  const std::string table = std::string("| task | N | 1 - C_bound | prior success | posterior success |\n| --- | --- | --- | --- | --- |\n") + row +
-                            "\nTest environments " + std::to_string(range.begin) + ".." + std::to_string(range.end - 1) + " of stream " +
-                            std::to_string(kTestStream) + "; training environments 0.." + std::to_string(p.n_envs - 1) + " of stream " +
-                            std::to_string(kTrainStream) + (bound.is_null() ? "" : "; bound by the " + bound["estimator"].get<std::string>() +
-                            " estimator (" + std::to_string(bound["result"]["bound_samples"].get<long long>()) + " samples)") + ".\n";
+  const auto fixed = [](double v) { return Sprintf("%.3f", v); };
+  const std::string g = verified ? fixed(guarantee["guaranteed_success"].get<double>()) : "-";
+  const std::string cb = verified ? fixed(guarantee["cost_bound"].get<double>()) : "-";
+  const std::string table =
+      "| task | N | guaranteed success (1 - C_bound of failures) | cost bound (C_bound of costs) | prior success | posterior success | prior mean cost | "
+      "posterior mean cost | test environments |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n" +
+      Sprintf("| %s | %lld | %s | %s | %.3f | %.3f | %.3f | %.3f | %lld |\n", p.task.c_str(), p.n_envs, g.c_str(), cb.c_str(), prior_success,
+              posterior_success, prior_cost, post_cost, static_cast<long long>(range.end - range.begin)) +
+      "\nTest environments " + std::to_string(range.begin) + ".." + std::to_string(range.end - 1) + " of stream " + std::to_string(kTestStream) +
+      "; training environments 0.." + std::to_string(p.n_envs - 1) + " of stream " + std::to_string(kTrainStream) + "; the posterior of epoch " +
+      std::to_string(p.epoch) + " (" + p.hash + ")" +
+      (verified ? Sprintf("; the certificate's bounds (%s estimator, %lld samples) hold together with probability %.3f", guarantee["estimator"].get<std::string>().c_str(),
+                          guarantee["bound_samples"].get<long long>(), guarantee["probability_both"].get<double>())
+                : "") +
+      ".\n";
+  std::string note;
+  if (!verified) {
+    note = "No guarantee is shown: ";
+    for (const auto& q : guarantee["problems"]) note += q.get<std::string>() + "; ";
+    note.resize(note.size() - 2);
+    note += ".\n";
+  }
   const std::string paired_line = PairedSentence(paired) + "\n";
-  std::ofstream(std::filesystem::path(o.posterior) / "results.md") << table << "\n" << paired_line;
+  WriteTextAtomically(std::filesystem::path(o.posterior) / "results.md", table + "\n" + paired_line + (note.empty() ? "" : "\n" + note));
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("%s\n%s", table.c_str(), paired_line.c_str());
+    if (!note.empty()) std::fprintf(stderr, "eval: %s", note.c_str());
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/verbs.h"
+#include "core/learn/posterior.h"
 #include "core/learn/prior.h"
 
 #include <optional>
@@ -124,8 +125,13 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     for (const auto& s : prior->metadata()["dataset"].value("env_seeds", std::vector<std::uint64_t>{})) {
       if (s == o.seed) {
         throw UsageError("--seed " + std::to_string(o.seed) + " is the stream the prior's demonstrations came from; evaluate on another (" +
-                         std::to_string(kTestStream) + ", the test stream, by default)");
+                         std::to_string(kValidStream) + ", the validation stream, by default)");
       }
+    }
+    try {
+      RequireDemosOffGuaranteeStreams(o.checkpoint);
+    } catch (const PriorError& e) {
+      throw UsageError(e.what());
     }
   }
   // A prior runs where its demonstrations were recorded (their imported

@@ -155,6 +155,9 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& options);
 struct BoundVerbOptions {
   double kl = 0.0;            // KL(P || P0)
   double emp_cost = 0.0;      // C_hat, the mean of `samples` independent costs
+  // The calculator with --emp-failure: the failure rate of the same samples;
+  // then both bounds with delta and delta' split between them (Guarantees).
+  std::optional<double> emp_failure;
   long long n_envs = 0;       // N
   long long samples = 0;      // L
   double delta = 0.009, delta_prime = 0.001;
@@ -163,12 +166,28 @@ struct BoundVerbOptions {
   // cost estimated by rollouts (samples: m per environment, or L policies).
   std::string posterior;
   std::string estimator = "independent";
-  std::uint64_t seed = 0;
+  std::optional<std::uint64_t> seed;  // default: DefaultBoundSeed of the posterior's hash
   int threads = 0;
   bool mpi = false;  // --posterior: split each chunk's rollouts over the ranks of an mpirun job
 };
 int RunBoundVerb(const BoundVerbOptions& options);
+// Rolls the posterior out on its training environments (resumable) and adds
+// the attempt to DIR/certificate.json.
 int RunPosteriorBoundVerb(const BoundVerbOptions& options);
+
+// verify DIR: the certificate's hashes against the files, its bounds from
+// its counts; exit 0 if it certifies the posterior on disk, else 1 with the reason.
+// export --posterior DIR --out OUT: the certified posterior as TorchScript and JSON (app/export_policy_verb.cpp).
+struct PolicyExportVerbOptions {
+  std::string posterior, out;
+};
+int RunPolicyExportVerb(const PolicyExportVerbOptions& options);
+
+struct VerifyVerbOptions {
+  std::string posterior;
+  bool json = false;
+};
+int RunVerifyVerb(const VerifyVerbOptions& options);
 
 struct EvalVerbOptions {
   std::string posterior, task;

@@ -88,6 +88,12 @@ nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
 }
 
 Dataset OpenForRecording(const RecordingPlan& p) {
+  if (p.seed == kTrainStream || p.seed == kTestStream) {
+    throw UsageError("recording demonstrations on the " + StreamName(p.seed) + " stream (stream " + std::to_string(p.seed) + ") into " +
+                     p.file.string() + " is refused: a prior trained on them could not be fine-tuned, bounded or tested there; record on stream " +
+                     std::to_string(kDemoStream) + " (the demonstrations') or another stream that is neither " + std::to_string(kTrainStream) +
+                     " nor " + std::to_string(kTestStream));
+  }
   if (!std::filesystem::exists(p.file)) return Dataset::Create(p.file, RecordingEnvArgs(p));
   if (!p.resume) throw UsageError("dataset " + p.file.string() + " exists: pass --resume to add to it, or remove it");
   Dataset d = [&] {

@@ -49,7 +49,8 @@ struct RecordingPlan {
 // /data's env_args for a plan: task, task config, seeds, range, source, software version (and the expert's version).
 nlohmann::json RecordingEnvArgs(const RecordingPlan& plan);
 // Creates the plan's file, or opens it to add to when resuming (it must hold
-// the same task); throws UsageError naming the file otherwise.
+// the same task); throws UsageError naming the file otherwise, and for a plan
+// on the training or the test stream (demonstrations there are refused).
 Dataset OpenForRecording(const RecordingPlan& plan);
 
 // The recording workflow's bookkeeping: which environment is next (each gets

@@ -11,7 +11,7 @@ PACKAGES=(
   libbullet-dev libbullet-extras-dev libeigen3-dev liburdfdom-dev libassimp-dev
   libopencv-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev libimgui-dev libstb-dev libfreetype-dev
-  libcli11-dev nlohmann-json3-dev libgtest-dev libhdf5-dev python3-h5py libspnav-dev libx11-dev libtorch-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev libhdf5-dev python3-h5py python3-torch libspnav-dev libx11-dev libtorch-dev
   libopenmpi-dev openmpi-bin fonts-dejavu-core
   xvfb xauth
 )

@@ -66,11 +66,13 @@ PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& h, std::optional
   PlotSpec p;
   p.title = "PAC-Bayes fine-tuning";
   p.x_label = "NES epoch";
-  p.y_label = "success rate";
+  p.y_label = "1 - cost, success rate";
   p.integer_x = true;
   p.y_min = 0.0;
   p.y_max = 1.02;  // a curve at 1 stays visible
-  PlotSeries train{"training 1 - C_hat", {}, {}, plot_colour::kBlue};
+  // The training curves are of the cost NES minimises (push: continuous, a
+  // near miss costs less than 1); the guarantee is of success itself.
+  PlotSeries train{"training 1 - C_hat (mean cost)", {}, {}, plot_colour::kBlue};
   PlotSeries bound{"estimate 1 - (C_hat + sqrt R)", {}, {}, plot_colour::kOrange};
   bool vacuous = false;
   for (const auto& e : h) {
@@ -86,9 +88,9 @@ PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& h, std::optional
   train.markers = bound.markers = h.size() < 30;
   p.series = {train, bound};
   const int epochs = h.empty() ? 1 : h.back().epoch;
-  if (guaranteed) p.series.push_back(Level("guarantee 1 - C_bound", *guaranteed, epochs, plot_colour::kGreen));
-  if (posterior_test) p.series.push_back(Level("posterior, test envs", *posterior_test, epochs, plot_colour::kPurple));
-  if (prior_test) p.series.push_back(Level("prior, test envs", *prior_test, epochs, plot_colour::kRed));
+  if (guaranteed) p.series.push_back(Level("guaranteed success (certificate)", *guaranteed, epochs, plot_colour::kGreen));
+  if (posterior_test) p.series.push_back(Level("posterior success, test envs", *posterior_test, epochs, plot_colour::kPurple));
+  if (prior_test) p.series.push_back(Level("prior success, test envs", *prior_test, epochs, plot_colour::kRed));
   return p;
 }
 

@@ -14,8 +14,9 @@ namespace pac {
 PlotSpec PriorLossPlot(const std::vector<EpochStats>& history, const std::string& task);
 // The cVAE's KL term over epochs.
 PlotSpec PriorKlPlot(const std::vector<EpochStats>& history);
-// Over NES epochs: the training success 1 - C_hat, the bound estimate
-// 1 - (C_hat + sqrt(R)) and, once computed, the final guaranteed success 1 - C_bound.
+// Over NES epochs: the training 1 - C_hat (of the cost NES minimises), the
+// bound estimate 1 - (C_hat + sqrt(R)) and, from a certificate that
+// verifies, the guaranteed success 1 - C_bound of the failure indicator.
 PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& history, std::optional<double> guaranteed_success,
                               std::optional<double> prior_test_success = {}, std::optional<double> posterior_test_success = {});
 // KL(P || P0) over NES epochs.

@@ -12,6 +12,7 @@
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
 #include "core/util/log.h"
+#include "core/util/progress_line.h"
 #include "core/util/rng.h"
 
 namespace pac {
@@ -290,30 +291,35 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     ImGui::ProgressBar((static_cast<float>(epoch) + in_epoch) / static_cast<float>(target), ImVec2(-1, 0), label);
   }
   if (!status.empty()) ImGui::TextWrapped("%s", status.c_str());
-  // The guarantee of a finished 'bound --posterior' on this folder's best epoch.
-  if (static_cast<std::uint64_t>(epoch) != guarantee_epoch_) {
+  // The guarantee of the folder's certificate, shown only while it certifies
+  // the posterior on disk (checked again whenever either file changes).
+  const bool cert_changed = certificate_watch_.Changed(std::filesystem::path(out_) / "certificate.json");
+  if (static_cast<std::uint64_t>(epoch) != guarantee_epoch_ || cert_changed) {
     guarantee_epoch_ = static_cast<std::uint64_t>(epoch);
     guarantee_.clear();
+    guarantee_problem_.clear();
     guaranteed_success_.reset();
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator(out_, ec)) {
-      const std::string name = e.path().filename().string();
-      if (name.rfind("bound-", 0) != 0 || e.path().extension() != ".json") continue;
-      try {
-        nlohmann::json b;
-        std::ifstream(e.path()) >> b;
-        if (!b.contains("result")) continue;
-        char line[160];
-        std::snprintf(line, sizeof line, "guaranteed success %.3f (%s estimator, %lld samples)", b["result"]["guaranteed_success"].get<double>(),
-                      b["estimator"].get<std::string>().c_str(), b["result"]["bound_samples"].get<long long>());
-        guarantee_ = line;
-        guaranteed_success_ = b["result"]["guaranteed_success"].get<double>();
-      } catch (const std::exception&) {
+    if (std::filesystem::exists(std::filesystem::path(out_) / "posterior.json")) {
+      const CertificateCheck check = CheckCertificate(out_);
+      if (check.ok) {
+        const Certificate& c = *check.certificate;
+        const BoundAttempt& a = c.attempts[static_cast<std::size_t>(c.stated())];
+        guarantee_ = c.costs_binary
+                         ? Sprintf("guaranteed success %.3f, probability %.3f (epoch %d; %s estimator, %lld samples)", c.guaranteed_success(),
+                                   c.probability_both(), c.posterior_epoch, a.estimator.c_str(), a.guarantees.samples)
+                         : Sprintf("guaranteed success %.3f, expected cost at most %.3f, both with probability %.3f (epoch %d; %s estimator, %lld samples)",
+                                   c.guaranteed_success(), c.cost_bound(), c.probability_both(), c.posterior_epoch, a.estimator.c_str(),
+                                   a.guarantees.samples);
+        guaranteed_success_ = c.guaranteed_success();
+        LogInfo("posterior: certificate verifies: " + guarantee_);
+      } else if (check.certificate) {
+        guarantee_problem_ = "no guarantee shown: " + check.Summary();
+        LogWarning("posterior: " + guarantee_problem_);
       }
     }
   }
   if (!h.empty()) {
-    ImGui::Text("training success %.3f  1 - Maurer %.3f  KL %.3f nats", 1.0 - h.back().empirical_cost, h.back().bound_estimate(), h.back().kl);
+    ImGui::Text("training 1 - cost %.3f  1 - Maurer %.3f  KL %.3f nats", 1.0 - h.back().empirical_cost, h.back().bound_estimate(), h.back().kl);
     PlotSpec success = PosteriorSuccessPlot(h, guaranteed_success_), kl = PosteriorKlPlot(h);
     success.title.clear();
     kl.title.clear();
@@ -321,6 +327,7 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     PlotWidget("##post_kl", kl, 110.0f);
   }
   if (!guarantee_.empty()) ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.5f, 1.0f), "%s", guarantee_.c_str());
+  if (!guarantee_problem_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%s", guarantee_problem_.c_str());
   // Samples view.
   ImGui::Checkbox("samples: prior vs posterior", &samples_on_);
   if (samples_on_) {

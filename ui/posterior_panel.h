@@ -63,9 +63,11 @@ class PosteriorPanel {
   std::vector<NesEpochStats> history_;  // guarded by mu_
   std::string status_;                  // guarded by mu_
   int epoch_ = 0, target_ = 0;          // guarded by mu_
-  std::string guarantee_;               // the finished bound's line, if any
-  std::optional<double> guaranteed_success_;  // and its 1 - C_bound, for the curves
+  std::string guarantee_;               // the certificate's statement, while it verifies
+  std::string guarantee_problem_;       // else why none is shown (a hash differs)
+  std::optional<double> guaranteed_success_;  // the certificate's 1 - C_bound, for the curves
   std::uint64_t guarantee_epoch_ = ~0ull;
+  FileWatch certificate_watch_;         // the folder's certificate.json (GUI thread only)
 
   // Samples view.
   bool samples_on_ = false, show_prior_ = true, show_posterior_ = true;

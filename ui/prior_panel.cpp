@@ -94,15 +94,16 @@ void PriorPanel::StartEvaluation(const std::string& task) {
       EglContext context;  // this thread's own GL context and renderer
       Renderer renderer;
       for (int i = 0; i < count && evaluating_; ++i) {
-        auto env = t->Make(t->Sample(kTestStream, i), &renderer);
-        const Eigen::VectorXd z = EpisodeLatent(kTestStream, i, prior.arch().latent_dim);
+        // The validation stream: this is where a person chooses settings, never on the test stream.
+        auto env = t->Make(t->Sample(kValidStream, i), &renderer);
+        const Eigen::VectorXd z = EpisodeLatent(kValidStream, i, prior.arch().latent_dim);
         const EpisodeTrace trace = RunEpisode(*env, [&](const Observation& o) { return prior.Act(o, z); }, [&] { return !evaluating_; });
         if (!trace.finished) break;
         eval_success_ += trace.success ? 1 : 0;
         ++eval_done_;
       }
       LogInfo("prior: " + std::to_string(eval_success_.load()) + " of " + std::to_string(eval_done_.load()) +
-              " held-out environments succeeded (stream 2, one z per episode, as 'rollout --policy prior')");
+              " validation environments succeeded (stream 3, one z per episode, as 'rollout --policy prior')");
     } catch (const std::exception& e) {
       LogError(std::string("prior evaluation: ") + e.what());
     }
@@ -188,7 +189,7 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   ImGui::InputInt("##evaln", &eval_count_, 0);
   eval_count_ = std::clamp(eval_count_, 1, 10000);
   ImGui::SameLine();
-  if (ImGui::Button("Evaluate on test envs", ImVec2(-1, 0))) StartEvaluation(task);
+  if (ImGui::Button("Evaluate on validation envs", ImVec2(-1, 0))) StartEvaluation(task);
   if (eval_blocked) ImGui::EndDisabled();
   if (eval_done_ > 0 || evaluating_) {
     char label[64];

@@ -149,7 +149,8 @@ nlohmann::json WriteReport(const ReportOptions& o) {
   nlohmann::json results{{"format", "pacstudio-results-1"}, {"preset", o.preset}, {"settings", o.settings}, {"tasks", nlohmann::json::array()},
                          {"pending", o.pending}};
   std::ostringstream md, html_tasks;
-  md << "| task | N | 1 - C_bound | prior success | posterior success |\n| --- | --- | --- | --- | --- |\n";
+  md << "| task | N | guaranteed success | cost bound | prior success | posterior success | prior mean cost | posterior mean cost | test environments |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::ostringstream notes;
   for (const std::string& name : o.tasks) {
     const auto dir = o.out / name;
@@ -157,25 +158,45 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     const TrainedPosterior post = LoadTrainedPosterior(dir / "posterior", name);
     const auto prior_history = ReadPriorHistory(dir / "prior");
     const auto nes_history = NesTrainer::History(post.file);
-    std::optional<double> guaranteed;
-    if (eval.contains("bound")) guaranteed = eval["bound"]["result"]["guaranteed_success"].get<double>();
+    // A guarantee only from a certificate of the posterior as it is on disk.
+    const CertificateCheck check = CheckCertificate(dir / "posterior");
+    std::optional<double> guaranteed, cost_bound;
+    if (check.ok) {
+      guaranteed = check.certificate->guaranteed_success();
+      cost_bound = check.certificate->cost_bound();
+    }
+    if (eval.value("posterior_hash", std::string()) != post.hash) {
+      throw std::runtime_error("report: " + (dir / "posterior" / "results.json").string() + " evaluated another posterior than " +
+                               (dir / "posterior" / "posterior.json").string() + " holds now: run eval again");
+    }
     const double prior_success = eval.at("prior_success").get<double>(), posterior_success = eval.at("posterior_success").get<double>();
+    const double prior_cost = eval.at("prior_mean_cost").get<double>(), posterior_cost = eval.at("posterior_mean_cost").get<double>();
+    const long long test_size = eval.at("test_size").get<long long>();
     nlohmann::json row{{"task", name},
                        {"n_envs", post.n_envs},
                        {"prior_success", prior_success},
                        {"posterior_success", posterior_success},
+                       {"prior_mean_cost", prior_cost},
+                       {"posterior_mean_cost", posterior_cost},
                        {"kl", post.kl},
                        {"best_epoch", post.file.at("best_epoch")},
+                       {"posterior_hash", post.hash},
                        {"nes_epochs", nes_history.size()},
                        {"prior_epochs", prior_history.size()},
                        {"test_envs", eval.at("test_envs")},
+                       {"test_size", test_size},
                        {"train_stream", eval.at("train_stream")},
-                       {"test_stream", eval.at("test_stream")}};
-    if (guaranteed) {
+                       {"test_stream", eval.at("test_stream")},
+                       {"certificate_verified", check.ok}};
+    const BoundAttempt* stated = check.ok ? &check.certificate->attempts[static_cast<std::size_t>(check.certificate->stated())] : nullptr;
+    if (check.ok) {
       row["guaranteed_success"] = *guaranteed;
-      row["bound"] = eval["bound"]["result"];
-      row["estimator"] = eval["bound"]["estimator"];
+      row["cost_bound"] = *cost_bound;
+      row["certificate"] = check.certificate->ToJson();
+      row["estimator"] = stated->estimator;
       row["guarantee_holds"] = *guaranteed <= posterior_success;
+    } else {
+      row["certificate_problems"] = check.problems;
     }
     // The paired comparison of eval (absent from results.json files written before it).
     std::optional<PairedComparison> paired;
@@ -183,14 +204,19 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       paired = PairedFromJson(eval["paired"]);
       row["paired"] = eval["paired"];
     }
-    md << "| " << name << " | " << post.n_envs << " | " << (guaranteed ? Fixed(*guaranteed) : std::string("-")) << " | " << Fixed(prior_success)
-       << " | " << Fixed(posterior_success) << " |\n";
+    md << "| " << name << " | " << post.n_envs << " | " << (guaranteed ? Fixed(*guaranteed) : std::string("-")) << " | "
+       << (cost_bound ? Fixed(*cost_bound) : std::string("-")) << " | " << Fixed(prior_success) << " | " << Fixed(posterior_success) << " | "
+       << Fixed(prior_cost) << " | " << Fixed(posterior_cost) << " | " << test_size << " |\n";
     notes << "- " << name << ": test environments " << eval["test_envs"][0].get<long long>() << ".." << eval["test_envs"][1].get<long long>() - 1
           << " of stream " << eval["test_stream"].get<long long>() << "; training environments 0.." << post.n_envs - 1 << " of stream "
           << eval["train_stream"].get<long long>();
-    if (guaranteed) {
-      notes << "; bound by the " << eval["bound"]["estimator"].get<std::string>() << " estimator (" << eval["bound"]["result"]["bound_samples"].get<long long>()
-            << " samples, delta " << eval["bound"]["result"]["delta"].get<double>() << ", delta' " << eval["bound"]["result"]["delta_prime"].get<double>() << ")";
+    if (stated) {
+      const Guarantees& g = stated->guarantees;
+      notes << "; certificate verified: " << stated->estimator << " estimator (" << g.samples << " samples, delta " << g.delta << ", delta' "
+            << g.delta_prime << (g.costs_binary ? "; the cost is 0 or 1, so one statement" : "; two statements, each with half of each delta")
+            << "), both hold with probability " << Fixed(check.certificate->probability_both());
+    } else {
+      notes << "; no guarantee shown: " << check.Summary();
     }
     notes << ".";
     if (paired) notes << " " << PairedSentence(*paired);
@@ -236,8 +262,11 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     row["figures"] = figs;
     results["tasks"].push_back(row);
     html_tasks << "<section><h2>" << HtmlEscape(name) << "</h2>\n<p>N = " << post.n_envs << " training environments; guaranteed success "
-               << (guaranteed ? Fixed(*guaranteed) : std::string("not computed")) << "; prior " << Fixed(prior_success) << ", posterior "
-               << Fixed(posterior_success) << " on test environments; KL(P || P0) " << Fixed(post.kl) << " nats."
+               << (guaranteed ? Fixed(*guaranteed) : std::string("not shown (" + HtmlEscape(check.Summary()) + ")"))
+               << (cost_bound ? ", expected cost at most " + Fixed(*cost_bound) : std::string()) << "; success rate of the prior "
+               << Fixed(prior_success) << " and of the posterior " << Fixed(posterior_success) << " on " << test_size
+               << " test environments (mean cost " << Fixed(prior_cost) << " and " << Fixed(posterior_cost) << "); KL(P || P0) " << Fixed(post.kl)
+               << " nats."
                << (paired ? " " + HtmlEscape(PairedSentence(*paired)) : std::string()) << "</p>\n";
     for (const auto& f : figs) {
       html_tasks << "<figure><img src=\"" << f["file"].get<std::string>() << "\" alt=\"" << HtmlEscape(f["caption"].get<std::string>())
@@ -253,11 +282,15 @@ nlohmann::json WriteReport(const ReportOptions& o) {
   WriteTextAtomically(o.out / "results.md", "# pacstudio results (" + o.preset + " preset)\n\n" + md.str());
   // The table again, as HTML.
   std::ostringstream table;
-  table << "<table><tr><th>task</th><th>N</th><th>1 - C<sub>bound</sub></th><th>prior success</th><th>posterior success</th></tr>\n";
+  table << "<table><tr><th>task</th><th>N</th><th>guaranteed success</th><th>cost bound</th><th>prior success</th><th>posterior success</th>"
+           "<th>prior mean cost</th><th>posterior mean cost</th><th>test environments</th></tr>\n";
   for (const auto& r : results["tasks"]) {
     table << "<tr><td>" << HtmlEscape(r["task"].get<std::string>()) << "</td><td>" << r["n_envs"].get<long long>() << "</td><td>"
           << (r.contains("guaranteed_success") ? Fixed(r["guaranteed_success"].get<double>()) : std::string("-")) << "</td><td>"
-          << Fixed(r["prior_success"].get<double>()) << "</td><td>" << Fixed(r["posterior_success"].get<double>()) << "</td></tr>\n";
+          << (r.contains("cost_bound") ? Fixed(r["cost_bound"].get<double>()) : std::string("-")) << "</td><td>"
+          << Fixed(r["prior_success"].get<double>()) << "</td><td>" << Fixed(r["posterior_success"].get<double>()) << "</td><td>"
+          << Fixed(r["prior_mean_cost"].get<double>()) << "</td><td>" << Fixed(r["posterior_mean_cost"].get<double>()) << "</td><td>"
+          << r["test_size"].get<long long>() << "</td></tr>\n";
   }
   table << "</table>\n";
   const std::string html =
@@ -267,8 +300,11 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       "pre{white-space:pre-wrap}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:.5em;vertical-align:top;max-width:100%}"
       "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555;max-width:720px}</style></head><body>\n"
       "<h1>Generalization guarantees for imitation learning: results</h1>\n<p>Preset <b>" + HtmlEscape(o.preset) +
-      "</b>. The guarantee 1 - C<sub>bound</sub> holds with probability at least 0.99 (delta + delta' = 0.01) over the draw of the training environments; "
-      "success rates are fractions of environments.</p>\n" + table.str() + (pending.empty() ? std::string() : "<p><b>" + HtmlEscape(pending) + "</b></p>\n") + "<pre>" + HtmlEscape(notes.str()) + "</pre>\n" + html_tasks.str() +
+      "</b>. The guaranteed success is 1 - C<sub>bound</sub> of the failure indicator (1 - success), the cost bound C<sub>bound</sub> of the task's cost; "
+      "where the cost is 0 or 1 (grasp, nav) the two are one statement, elsewhere (push) each is made with half of delta and delta'. "
+      "Together they hold with probability at least 1 - delta - delta' (0.99 at the paper's deltas) over the draw of the training environments, "
+      "and only a certificate whose hashes match the files on disk is shown. Success rates and mean costs are over the test environments, "
+      "whose number the preset fixes before any result is seen.</p>\n" + table.str() + (pending.empty() ? std::string() : "<p><b>" + HtmlEscape(pending) + "</b></p>\n") + "<pre>" + HtmlEscape(notes.str()) + "</pre>\n" + html_tasks.str() +
       "<p>Files: <a href=\"results.json\">results.json</a>, <a href=\"results.md\">results.md</a>.</p>\n</body></html>\n";
   WriteTextAtomically(o.out / "index.html", html);
   return results;

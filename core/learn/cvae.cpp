@@ -1,5 +1,6 @@
 // The cVAE networks, their training and their use as policies: every line
 // that touches libtorch is in this file (docs/LEARNING.md).
+#include <torch/script.h>
 #include <torch/torch.h>
 
 #include <chrono>
@@ -836,5 +837,110 @@ std::vector<Eigen::VectorXd> PriorPolicy::ActBatch(const std::vector<const Obser
 }
 
 Eigen::VectorXd PriorPolicy::Act(const Observation& o, const Eigen::VectorXd& z) const { return ActBatch({&o}, {z}).front(); }
+
+void PriorPolicy::ExportTorchScript(const std::filesystem::path& file, const Eigen::VectorXd& mu, const Eigen::VectorXd& log_var) const {
+  const PriorArch& a = impl_->arch;
+  const Normalisation& n = impl_->norm;
+  if (mu.size() != a.latent_dim || log_var.size() != a.latent_dim) {
+    throw PriorError("a posterior of " + std::to_string(mu.size()) + " dimensions for a prior of " + std::to_string(a.latent_dim));
+  }
+  torch::jit::Module m("pacstudio_policy");
+  const auto doubles = [](const std::vector<double>& v) {
+    return v.empty() ? torch::zeros({0}, torch::kFloat64) : torch::tensor(v, torch::kFloat64);
+  };
+  const auto eigen = [](const Eigen::VectorXd& v) { return torch::tensor(std::vector<double>(v.data(), v.data() + v.size()), torch::kFloat64); };
+  m.register_attribute("task", c10::StringType::get(), a.task);
+  m.register_attribute("latent_dim", c10::IntType::get(), static_cast<std::int64_t>(a.latent_dim));
+  m.register_attribute("depth_mean", c10::FloatType::get(), n.depth_mean);
+  m.register_attribute("depth_std", c10::FloatType::get(), n.depth_std);
+  m.register_buffer("state_mean", doubles(n.state_mean));
+  m.register_buffer("state_std", doubles(n.state_std));
+  m.register_buffer("action_mean", doubles(n.action_mean));
+  m.register_buffer("action_std", doubles(n.action_std));
+  m.register_buffer("mu", eigen(mu));
+  m.register_buffer("log_var", eigen(log_var));
+  // The code is written out layer by layer, each layer's weights registered
+  // beside it: the same operations, in the same order, as Decode.
+  int param = 0;
+  const auto weights = [&](const torch::Tensor& w, const torch::Tensor& b) {
+    const std::string name = "p" + std::to_string(param++);
+    m.register_parameter(name + "_w", w.detach().clone(), false);
+    m.register_parameter(name + "_b", b.detach().clone(), false);
+    return name;
+  };
+  std::ostringstream src;
+  src << "def spatial_softmax(self, x: Tensor) -> Tensor:\n"
+         "    n, c, h, w = x.size(0), x.size(1), x.size(2), x.size(3)\n"
+         "    p = torch.softmax(x.reshape(n, c, h * w), -1).reshape(n, c, h, w)\n"
+         "    xs = torch.linspace(-1.0, 1.0, w)\n"
+         "    ys = torch.linspace(-1.0, 1.0, h)\n"
+         "    return torch.cat([(p.sum(2) * xs).sum(-1), (p.sum(3) * ys).sum(-1)], 1)\n\n";
+  // The image as FillImage makes it: normalised in double, box-filtered to the networks' size, then float.
+  const int s = a.image_size;
+  src << "def image(self, observation: Dict[str, Tensor]) -> Tensor:\n    parts: List[Tensor] = []\n";
+  const auto box = [&](const std::string& var, int channels) {
+    src << "    f = " << var << ".size(1) // " << s << "\n"
+        << "    " << var << " = " << var << ".reshape(" << channels << ", " << s << ", f, " << s << ", f).sum(4).sum(2) / (f * f)\n"
+        << "    parts.append(" << var << ".float())\n";
+  };
+  if (a.image_channels == 1 || a.image_channels == 4) {
+    src << "    d = (observation['depth'].double() - self.depth_mean) / self.depth_std\n";
+    box("d", 1);
+  }
+  if (a.image_channels == 4) {
+    src << "    r = (observation['rgb'].double().permute(2, 0, 1) / 255.0 - 0.5) / 0.25\n";
+    box("r", 3);
+  }
+  src << "    return torch.cat(parts, 0).unsqueeze(0)\n\n";
+  // The decoder's image branches, each convolutions then a spatial softmax.
+  src << "def forward(self, observation: Dict[str, Tensor], z: Tensor) -> Tensor:\n    x = self.image(observation)\n    feats: List[Tensor] = []\n";
+  for (const auto& b : impl_->model->dec_image->branches) {
+    src << "    h = x.narrow(1, " << b.first_channel << ", " << b.channels << ")\n";
+    for (const auto& child : b.convs->children()) {
+      if (const auto* conv = child->as<nn::Conv2dImpl>()) {
+        const std::string w = weights(conv->weight, conv->bias);
+        const auto stride = (*conv->options.stride())[0];
+        src << "    h = torch.conv2d(h, self." << w << "_w, self." << w << "_b, [" << stride << ", " << stride << "])\n";
+      } else if (child->as<nn::ReLUImpl>() != nullptr) {
+        src << "    h = torch.relu(h)\n";
+      } else {
+        throw PriorError("export: the image branch holds a layer TorchScript export does not know");
+      }
+    }
+    src << "    feats.append(self.spatial_softmax(h))\n";
+  }
+  if (a.state_dim > 0) src << "    feats.append(((observation['state'].double().reshape(1, -1) - self.state_mean) / self.state_std).float())\n";
+  src << "    feats.append(z.reshape(1, -1).float())\n    h = torch.cat(feats, 1)\n";
+  for (const auto& child : impl_->model->decoder->children()) {
+    if (const auto* lin = child->as<nn::LinearImpl>()) {
+      const std::string w = weights(lin->weight, lin->bias);
+      src << "    h = torch.linear(h, self." << w << "_w, self." << w << "_b)\n";
+    } else if (child->as<nn::ReLUImpl>() != nullptr) {
+      src << "    h = torch.relu(h)\n";
+    } else {
+      throw PriorError("export: the decoder holds a layer TorchScript export does not know");
+    }
+  }
+  // The action as EnvAction codes it, in double.
+  src << "    o = h[0].double()\n";
+  if (a.task == "nav") {
+    src << "    return o\n";
+  } else {
+    const int scaled = a.task == "grasp" ? 3 : 2;
+    src << "    scaled = o.narrow(0, 0, " << scaled << ") * self.action_std + self.action_mean\n";
+    if (a.task == "grasp") {
+      src << "    return torch.cat([scaled, (0.5 * torch.atan2(o[3], o[4])).reshape(1)], 0)\n";
+    } else {
+      src << "    return scaled\n";
+    }
+  }
+  src << "\ndef sample_z(self, eps: Tensor) -> Tensor:\n    return self.mu + torch.exp(0.5 * self.log_var) * eps.double()\n";
+  try {
+    m.define(src.str());
+    m.save(file.string());
+  } catch (const std::exception& e) {
+    throw PriorError("export to " + file.string() + " failed: " + std::string(e.what()).substr(0, 400));
+  }
+}
 
 }  // namespace pac

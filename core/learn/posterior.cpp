@@ -1,6 +1,7 @@
 #include "core/learn/posterior.h"
 
 #include <algorithm>
+#include <fstream>
 
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
@@ -10,6 +11,26 @@
 
 namespace pac {
 
+void RequireDemosOffGuaranteeStreams(const std::filesystem::path& dir) {
+  const auto file = dir / "prior.json";
+  nlohmann::json meta;
+  try {
+    std::ifstream in(file);
+    if (!in) throw PriorError("checkpoint " + file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
+    in >> meta;
+  } catch (const nlohmann::json::exception& e) {
+    throw PriorError("checkpoint " + file.string() + " does not parse: " + e.what());
+  }
+  const auto& dataset = meta.value("dataset", nlohmann::json::object());
+  for (const std::uint64_t s : dataset.value("env_seeds", std::vector<std::uint64_t>{})) {
+    if (s == kTrainStream || s == kTestStream) {
+      throw PriorError("prior " + dir.string() + " was trained on demonstrations from the " + StreamName(s) + " stream (stream " +
+                       std::to_string(s) + ", dataset " + dataset.value("path", std::string("?")) +
+                       "): a guarantee or a test there would count environments it has seen; record demonstrations on stream 0");
+    }
+  }
+}
+
 TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const std::string& task) {
   TrainedPosterior p;
   p.file = NesTrainer::Read(dir);
@@ -18,6 +39,8 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   const auto mu = best.at("mu").get<std::vector<double>>(), lv = best.at("log_var").get<std::vector<double>>();
   p.mu = Eigen::Map<const Eigen::VectorXd>(mu.data(), static_cast<Eigen::Index>(mu.size()));
   p.log_var = Eigen::Map<const Eigen::VectorXd>(lv.data(), static_cast<Eigen::Index>(lv.size()));
+  p.epoch = p.file.at("best_epoch").get<int>();
+  p.hash = PosteriorHash(p.mu, p.log_var);
   p.kl = GaussianKlToStandard(p.mu, p.log_var);
   p.n_envs = p.file.at("config").at("n_envs").get<long long>();
   const auto& meta = p.file.at("metadata");
@@ -27,7 +50,73 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   if (HashFile(std::filesystem::path(p.prior) / "prior.pt") != meta.at("prior_hash").get<std::uint64_t>()) {
     throw NesError("posterior " + dir.string() + ": its prior " + p.prior + " has changed since fine-tuning (prior.pt's hash differs)");
   }
+  try {
+    RequireDemosOffGuaranteeStreams(p.prior);
+  } catch (const PriorError& e) {
+    throw NesError("posterior " + dir.string() + ": " + e.what());
+  }
   return p;
+}
+
+std::string CertificateCheck::Summary() const {
+  std::string s;
+  for (const auto& p : problems) s += (s.empty() ? "" : "; ") + p;
+  return s;
+}
+
+CertificateCheck CheckCertificate(const std::filesystem::path& dir) {
+  CertificateCheck check;
+  const auto file = dir / "certificate.json";
+  if (!std::filesystem::exists(file)) {
+    check.problems.push_back("no certificate (" + file.string() + "): run 'pacstudio bound --posterior " + dir.string() + " --samples M'");
+    return check;
+  }
+  try {
+    std::ifstream in(file);
+    nlohmann::json j;
+    in >> j;
+    check.certificate = Certificate::FromJson(j);
+  } catch (const std::exception& e) {
+    check.problems.push_back("certificate " + file.string() + " does not parse (" + e.what() + ")");
+    return check;
+  }
+  const Certificate& c = *check.certificate;
+  if (c.attempts.empty()) check.problems.push_back("certificate " + file.string() + " holds no finished bound");
+  // The posterior as posterior.json holds it now.
+  try {
+    const nlohmann::json post = NesTrainer::Read(dir);
+    const auto& best = post.at("best");
+    if (best.is_null()) {
+      check.problems.push_back("posterior.json has no finished epoch");
+    } else {
+      const auto mu = best.at("mu").get<std::vector<double>>(), lv = best.at("log_var").get<std::vector<double>>();
+      const std::string now = PosteriorHash(Eigen::Map<const Eigen::VectorXd>(mu.data(), static_cast<Eigen::Index>(mu.size())),
+                                            Eigen::Map<const Eigen::VectorXd>(lv.data(), static_cast<Eigen::Index>(lv.size())));
+      const int epoch = post.at("best_epoch").get<int>();
+      if (now != c.posterior_hash) {
+        check.problems.push_back("the posterior's hash differs: the certificate is of epoch " + std::to_string(c.posterior_epoch) + " (" +
+                                 c.posterior_hash + "), posterior.json's best epoch is now " + std::to_string(epoch) + " (" + now + ")");
+      }
+      const std::string prior = post.at("metadata").at("prior").get<std::string>();
+      if (std::filesystem::path(prior).lexically_normal() != std::filesystem::path(c.prior_path).lexically_normal()) {
+        check.problems.push_back("the posterior was fine-tuned from " + prior + ", the certificate names the prior " + c.prior_path);
+      }
+    }
+  } catch (const std::exception& e) {
+    check.problems.push_back(std::string("the posterior cannot be read: ") + e.what());
+  }
+  const std::string prior_now = HashHex(HashFile(std::filesystem::path(c.prior_path) / "prior.pt"));
+  if (prior_now != c.prior_hash) {
+    check.problems.push_back("the prior's hash differs: " + c.prior_path + "/prior.pt is " + prior_now + ", the certificate's " + c.prior_hash);
+  }
+  const std::string options_now = HashHex(TaskOptionsHash(TaskOptionsFromJson(c.task_options)));
+  if (options_now != c.task_options_hash) {
+    check.problems.push_back("the task options' hash differs (a room or mesh file changed): " + options_now + ", the certificate's " +
+                             c.task_options_hash);
+  }
+  for (const auto& p : Recompute(c)) check.problems.push_back("does not recompute: " + p);
+  check.ok = check.problems.empty();
+  return check;
 }
 
 std::vector<CostQuery> SampleQueries(const TrainedPosterior& p, std::int64_t index, int k) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/pacbayes/certificate.h"
 #include "core/pacbayes/nes.h"
 #include "core/tasks/task.h"
 
@@ -20,15 +21,37 @@ namespace pac {
 struct TrainedPosterior {
   nlohmann::json file;             // posterior.json
   Eigen::VectorXd mu, log_var;     // its best epoch's
+  int epoch = 0;                   // which epoch that is (1-based)
+  std::string hash;                // PosteriorHash(mu, log_var): what a certificate names
   double kl = 0.0;                 // KL(N(mu, sigma^2) || N(0, I))
   long long n_envs = 0;            // N
   std::string task, prior;         // the prior's folder it was fine-tuned from
 };
 
+// Refuses a prior whose demonstrations came from the training or the test
+// stream (prior.json's dataset env_seeds): a guarantee or a test there would
+// count environments the prior has seen. Throws PriorError naming the
+// stream and the files.
+void RequireDemosOffGuaranteeStreams(const std::filesystem::path& prior_dir);
+
 // Throws NesError naming the folder: no posterior.json, no finished epoch,
-// a posterior of another task than `task` (when not empty), or a prior
-// whose weights changed since fine-tuning.
+// a posterior of another task than `task` (when not empty), a prior whose
+// weights changed since fine-tuning, or one whose demonstrations came from
+// the training or the test stream (RequireDemosOffGuaranteeStreams).
 TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const std::string& task = "");
+
+// Whether DIR/certificate.json certifies the posterior in DIR as it is on
+// disk now: its posterior hash is that of posterior.json's best epoch, its
+// prior's that of the prior's prior.pt, its task options' that of the
+// options (room file, meshes) now, and every bound recomputes from its
+// counts. `problems` says what differs; a guarantee is shown only when `ok`.
+struct CertificateCheck {
+  bool ok = false;
+  std::vector<std::string> problems;
+  std::optional<Certificate> certificate;  // when the file parses
+  std::string Summary() const;             // the problems, joined
+};
+CertificateCheck CheckCertificate(const std::filesystem::path& posterior_dir);
 
 // One sampled policy's episode.
 struct SampleDraw {

@@ -153,6 +153,16 @@ class PriorPolicy {
   std::vector<Eigen::VectorXd> ActBatch(const std::vector<const Observation*>& observations,
                                         const std::vector<Eigen::VectorXd>& zs) const;
 
+  // The decoder as a TorchScript module that other programs load
+  // (torch.jit.load in Python, torch::jit::load in C++) without pacstudio:
+  // forward(observation, z) takes a Dict[str, Tensor] with a dataset's
+  // observation keys ("depth": H x W metres, "rgb": H x W x 3 uint8,
+  // "state") and the latent, and returns the environment's action as Act
+  // does (normalisation, box filter and action coding included; float64);
+  // sample_z(eps) = mu + sigma * eps for the posterior N(mu, sigma^2) given
+  // here; attributes task and latent_dim. Throws PriorError naming the file.
+  void ExportTorchScript(const std::filesystem::path& file, const Eigen::VectorXd& mu, const Eigen::VectorXd& log_var) const;
+
  private:
   struct Impl;
   explicit PriorPolicy(std::unique_ptr<Impl> impl);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <optional>
 
 #include "core/learn/prior.h"
@@ -139,7 +140,8 @@ std::vector<EpisodeTrace> RolloutPool::Run(const std::vector<CostQuery>& queries
 std::vector<double> RolloutPool::Costs(const std::vector<CostQuery>& queries, const std::atomic<bool>* cancel,
                                        const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<double> costs;
-  for (const auto& t : Run(queries, cancel, progress)) costs.push_back(t.cost);
+  // An episode a cancel cut short has no cost: NaN, which the trainer never counts.
+  for (const auto& t : Run(queries, cancel, progress)) costs.push_back(t.finished ? t.cost : std::numeric_limits<double>::quiet_NaN());
   return costs;
 }
 

@@ -220,8 +220,9 @@ EnvSpec GraspTask::Sample(std::uint64_t seed, std::int64_t index) const {
   if (objects_.empty()) {
     spec.params["mug"] = MugParams::Sample(rng).ToJson();
   } else {
-    const int k = rng.UniformInt(0, static_cast<int>(objects_.size()) - 1);
-    spec.params["object"] = {{"file", objects_[static_cast<std::size_t>(k)]}, {"scale", options_.object_scale},
+    const std::vector<std::string> mine = ObjectFilesForStream(objects_, seed, options_.object_split);
+    const int k = rng.UniformInt(0, static_cast<int>(mine.size()) - 1);
+    spec.params["object"] = {{"file", mine[static_cast<std::size_t>(k)]}, {"scale", options_.object_scale},
                              {"mass_kg", rng.Uniform(0.1, 0.5)}};
   }
   // SE(2) pose of the mug frame, SPEC.md: x in [0.45, 0.55], y in [-0.05, 0.05], yaw in [-pi, pi].

@@ -704,7 +704,8 @@ EnvSpec NavTask::Sample(std::uint64_t seed, std::int64_t index) const {
       f = std::string(slot) == "table" ? SampleTable(rng) : SampleChair(rng);
       shape = Shape::Compound(FurniturePieces(f));
     } else {
-      f = {{"file", objects_[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(objects_.size()) - 1))]},
+      const std::vector<std::string> mine = ObjectFilesForStream(objects_, seed, options_.object_split);
+      f = {{"file", mine[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(mine.size()) - 1))]},
            {"scale", options_.object_scale}};
       shape = ImportFurniture(f["file"].get<std::string>(), options_.object_scale).collision;
     }

@@ -18,6 +18,8 @@ class PushTask : public Task {
   // at its centre (demo 0), or near a corner, turning the box as it goes (demo 1).
   Eigen::VectorXd ExpertAction(Environment& env, int demo) const override;
   int demos_per_env() const override { return 2; }
+  // The cost is the distance short of the target region over 0.2 m: a near miss costs less than 1.
+  bool cost_is_failure() const override { return false; }
 
  private:
   bool hard_;

@@ -11,6 +11,7 @@
 
 #include "core/sim/world.h"
 #include "core/util/error.h"
+#include "core/util/rng.h"
 
 namespace pac {
 
@@ -50,7 +51,19 @@ std::vector<std::string> ObjectFiles(const TaskOptions& options) {
   if (files.empty()) {
     throw UsageError("--objects " + dir.string() + " holds no mesh files (.obj, .stl, .dae, .ply, .off, .gltf, .glb, .fbx, .3ds)");
   }
+  if (options.object_split && files.size() < 3) {
+    throw UsageError("--object-split needs at least 3 mesh files in --objects " + dir.string() + " (one part each for demonstrations, "
+                     "training and test), it has " + std::to_string(files.size()));
+  }
   return files;
+}
+
+std::vector<std::string> ObjectFilesForStream(const std::vector<std::string>& files, std::uint64_t stream, bool split) {
+  if (!split || stream > kValidStream) return files;
+  const std::size_t part = stream == kValidStream ? kTrainStream : stream;
+  std::vector<std::string> mine;
+  for (std::size_t i = part; i < files.size(); i += 3) mine.push_back(files[i]);
+  return mine;
 }
 
 nlohmann::json ObservationCameraJson(const Task& task) {
@@ -88,7 +101,35 @@ std::string ObservationCameraMismatch(const Task& task, const nlohmann::json& re
 }
 
 nlohmann::json TaskOptionsJson(const TaskOptions& options) {
-  return {{"objects", options.objects_dir}, {"object_scale", options.object_scale}, {"config_file", options.config_file}};
+  nlohmann::json j{{"objects", options.objects_dir}, {"object_scale", options.object_scale}, {"config_file", options.config_file}};
+  if (options.object_split) j["object_split"] = true;  // named only when on: older files' options read the same
+  return j;
+}
+
+std::uint64_t TaskOptionsHash(const TaskOptions& options) {
+  Fnv1a h;
+  h.Add(TaskOptionsJson(options).dump());
+  if (!options.config_file.empty()) h.AddFile(options.config_file);
+  if (!options.objects_dir.empty()) {
+    std::vector<std::string> files;
+    try {
+      files = ObjectFiles(options);
+    } catch (const UsageError&) {
+      h.Add(std::string("<no mesh files>"));
+    }
+    for (const auto& f : files) h.Add(std::filesystem::path(f).filename().string()).AddFile(f);
+  }
+  return h.value();
+}
+
+std::string StreamName(std::uint64_t stream) {
+  switch (stream) {
+    case kDemoStream: return "demonstrations";
+    case kTrainStream: return "training";
+    case kTestStream: return "test";
+    case kValidStream: return "validation";
+    default: return "stream " + std::to_string(stream);
+  }
 }
 
 TaskOptions TaskOptionsFromJson(const nlohmann::json& j) {
@@ -97,6 +138,7 @@ TaskOptions TaskOptionsFromJson(const nlohmann::json& j) {
   o.objects_dir = j.value("objects", std::string());
   o.object_scale = j.value("object_scale", 1.0);
   o.config_file = j.value("config_file", std::string());
+  o.object_split = j.value("object_split", false);
   return o;
 }
 

@@ -114,12 +114,22 @@ class Task {
   // mix versions, the pipeline redoes them). 1 for all until nav's routes
   // began to keep their distance (nav: 2).
   virtual int expert_version() const { return 1; }
+  // Whether an episode's cost is its failure indicator 1 - success, 0 or 1
+  // (grasp, nav); false where a failure can cost less than 1 (push: the
+  // box's distance short of the target). Bounds on the two then differ.
+  virtual bool cost_is_failure() const { return true; }
 };
 
 // Environment streams (docs/LEARNING.md): an environment is (seed, index) and
 // each seed its own stream. Demonstrations come from stream 0, the PAC-Bayes
 // training environments from 1, held-out tests from 2.
-inline constexpr std::uint64_t kDemoStream = 0, kTrainStream = 1, kTestStream = 2;
+// Choices a person or a preset makes (prior settings, lambda, epochs, the
+// test of a setting) are made on stream 3, validation, never on the test
+// stream. A prior whose demonstrations came from the training or the test
+// stream is refused by every verb that fine-tunes, bounds or tests it.
+inline constexpr std::uint64_t kDemoStream = 0, kTrainStream = 1, kTestStream = 2, kValidStream = 3;
+// "demonstrations", "training", "test", "validation", or "stream S".
+std::string StreamName(std::uint64_t stream);
 
 // One episode of a policy, start to end: the end effector's path (its
 // position before the first decision and after each one; nav: the base),
@@ -142,16 +152,35 @@ struct TaskOptions {
   std::string objects_dir;   // grasp: mesh files instead of procedural mugs; nav: furniture meshes
   double object_scale = 1.0; // scale applied to them (e.g. 0.001 for millimetres)
   std::string config_file;   // nav: a room JSON instead of assets/tasks/nav_room.json
+  // The meshes dealt to the streams (the paper split its mugs in three):
+  // false, every stream draws from all of them, so training and test
+  // environments come from one distribution, as the guarantee assumes; true,
+  // see ObjectFilesForStream.
+  bool object_split = false;
 };
 
 // As datasets' env_args (task_config) and priors record them: {"objects",
 // "object_scale", "config_file"}; missing keys read as the defaults.
 nlohmann::json TaskOptionsJson(const TaskOptions& options);
 TaskOptions TaskOptionsFromJson(const nlohmann::json& j);
+// The hash a certificate records of the environments' options: their JSON,
+// the room file's bytes and every mesh file's name and bytes, so that an
+// edited room or a mesh swapped under the same folder name is told apart.
+std::uint64_t TaskOptionsHash(const TaskOptions& options);
 
 // The mesh files in options.objects_dir (any format assimp reads), sorted;
-// throws UsageError naming a missing or empty folder or a bad scale.
+// throws UsageError naming a missing or empty folder or a bad scale (or
+// fewer than three files for a split).
 std::vector<std::string> ObjectFiles(const TaskOptions& options);
+// The meshes environments of `stream` draw from. Without a split, all. With
+// one, the sorted files are dealt in turn to three disjoint parts: the
+// demonstrations' (stream 0; files 0, 3, 6, ...), the training stream's
+// (1; files 1, 4, ...; the validation stream 3 draws from these too) and the
+// test stream's (2; files 2, 5, ...). Other streams draw from all. The test
+// then measures generalisation to meshes never seen in training: a harder
+// test than the guarantee promises, which is of environments like the
+// training ones.
+std::vector<std::string> ObjectFilesForStream(const std::vector<std::string>& files, std::uint64_t stream, bool split);
 
 // The task camera's intrinsics, as datasets and priors record what their
 // observations were seen through: {"width", "height", "fov_y_deg"}. The same

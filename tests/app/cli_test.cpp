@@ -79,9 +79,21 @@ TEST(CliTest, BoundPrintsTheGuaranteeAndNamesBadArguments) {
   EXPECT_NEAR(j.at("maurer").get<double>(), 0.15413547266669668952, 1e-12);
   EXPECT_NEAR(j.at("c_bar").get<double>(), 0.08038454798536318549, 1e-10);
   EXPECT_NEAR(j.at("c_bound").get<double>(), 0.13398606193442393179, 1e-10);
-  EXPECT_NEAR(j.at("guaranteed_success").get<double>(), 1.0 - 0.13398606193442393179, 1e-10);
+  // One loss, one bound: a "guaranteed success" only where the cost is the failure indicator, which the calculator cannot know.
+  EXPECT_FALSE(j.contains("guaranteed_success"));
+  EXPECT_DOUBLE_EQ(j.at("probability").get<double>(), 0.99);
   EXPECT_EQ(j.at("delta").get<double>(), 0.009);  // the paper's deltas by default
   EXPECT_EQ(j.at("delta_prime").get<double>(), 0.001);
+  // With the failure rate of the same samples: both bounds, the deltas split, the probability both hold.
+  const auto both = RunPacstudio("bound --kl 5.3 --emp-cost 0.07 --emp-failure 0.1 --n-envs 1000 --samples 10000 --json");
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  const auto g = nlohmann::json::parse(both.out);
+  EXPECT_DOUBLE_EQ(g.at("split").at("delta_each").get<double>(), 0.0045);
+  EXPECT_DOUBLE_EQ(g.at("probability_both").get<double>(), 0.99);
+  EXPECT_LT(g.at("guaranteed_success").get<double>(), 1.0 - g.at("cost_bound").get<double>());
+  EXPECT_GT(g.at("cost_bound").get<double>(), 0.13398606193442393179) << "half the deltas loosen the cost bound";
+  const auto text = RunPacstudio("bound --kl 5.3 --emp-cost 0.07 --emp-failure 0.1 --n-envs 1000 --samples 10000");
+  EXPECT_NE(text.out.find("both hold with probability 0.9900"), std::string::npos) << text.out;
   ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 0 --samples 100"), "N = 0");
   ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 0"), "L (samples) = 0");
   ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 10 --delta 1.2"), "delta = 1.2 is not in (0, 1)");

@@ -44,12 +44,16 @@ TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
   }
   // The fine-tuning moved the posterior: the comparison is not of two priors.
   EXPECT_GT(std::abs(a["mu"][0].get<double>()) + std::abs(a["log_var"][0].get<double>()), 1e-6);
-  r = test::RunPacstudio("bound --posterior '" + (dir / "single").string() + "' --samples 3 --threads 1", "env -u DISPLAY");
+  // The same seed for both (the default one comes from the posterior's hash, which a last bit would change).
+  r = test::RunPacstudio("bound --posterior '" + (dir / "single").string() + "' --samples 3 --seed 7 --threads 1", "env -u DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = test::RunPacstudio("bound --posterior '" + (dir / "ranks").string() + "' --samples 3 --threads 1 --mpi", mpirun);
+  r = test::RunPacstudio("bound --posterior '" + (dir / "ranks").string() + "' --samples 3 --seed 7 --threads 1 --mpi", mpirun);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const auto ba = ReadJson(dir / "single" / "bound-independent-3.json")["result"], bb = ReadJson(dir / "ranks" / "bound-independent-3.json")["result"];
-  for (const char* key : {"emp_cost", "c_bar", "c_bound", "guaranteed_success", "kl"}) {
+  const auto ca = ReadJson(dir / "single" / "certificate.json")["attempts"][0], cb = ReadJson(dir / "ranks" / "certificate.json")["attempts"][0];
+  EXPECT_EQ(ca["failures"], cb["failures"]);
+  EXPECT_NEAR(ca["cost_sum"].get<double>(), cb["cost_sum"].get<double>(), 1e-9);
+  const auto ba = ca["result"], bb = cb["result"];
+  for (const char* key : {"emp_cost", "emp_failure", "guaranteed_success", "cost_bound", "kl"}) {
     EXPECT_NEAR(ba[key].get<double>(), bb[key].get<double>(), 1e-6) << key;
   }
 }

@@ -84,7 +84,9 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   EXPECT_EQ(results["preset"], "smoke");
   ASSERT_EQ(results["tasks"].size(), 3u);
   const std::string md = Slurp(out / "results.md"), html = Slurp(out / "index.html");
-  EXPECT_NE(md.find("| task | N | 1 - C_bound | prior success | posterior success |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| task | N | guaranteed success | cost bound | prior success | posterior success | prior mean cost | posterior mean cost | test environments |"),
+            std::string::npos)
+      << md;
   EXPECT_EQ(results["pending"], nlohmann::json::array());
   EXPECT_EQ(html.find("Not finished yet"), std::string::npos);
   std::vector<std::string> names;
@@ -93,7 +95,7 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
     names.push_back(task);
     SCOPED_TRACE(task);
     EXPECT_EQ(t["n_envs"].get<long long>(), 32);
-    for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "kl"}) {
+    for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "cost_bound", "prior_mean_cost", "posterior_mean_cost", "kl"}) {
       const double v = t[key].get<double>();
       EXPECT_TRUE(std::isfinite(v)) << key;
       EXPECT_GE(v, 0.0) << key;
@@ -101,17 +103,37 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
         EXPECT_LE(v, 1.0) << key;
       }
     }
-    // The bound's chain: C_hat <= C_bar <= C_bound <= 1, by the independent estimator, with the paper's deltas.
-    const auto& b = t["bound"];
+    // The certificate verifies, and its chains hold: C_hat <= C_bar <= C_bound <= 1 for the failure
+    // indicator and for the cost, by the independent estimator, with the paper's deltas split
+    // between the two statements where they differ (push).
+    ASSERT_TRUE(t["certificate_verified"].get<bool>()) << t.dump();
+    const auto& cert = t["certificate"];
+    ASSERT_EQ(cert["attempts"].size(), 1u);
+    const auto& b = cert["attempts"][0]["result"];
     EXPECT_EQ(t["estimator"], "independent");
     EXPECT_EQ(b["bound_samples"].get<long long>(), 32 * 4);
     EXPECT_DOUBLE_EQ(b["delta"].get<double>(), 0.009);
     EXPECT_DOUBLE_EQ(b["delta_prime"].get<double>(), 0.001);
-    EXPECT_LE(b["emp_cost"].get<double>(), b["c_bar"].get<double>());
-    EXPECT_LE(b["c_bar"].get<double>(), b["c_bound"].get<double>());
-    EXPECT_LE(b["c_bound"].get<double>(), 1.0);
-    EXPECT_NEAR(t["guaranteed_success"].get<double>(), 1.0 - b["c_bound"].get<double>(), 1e-12);
+    EXPECT_DOUBLE_EQ(b["probability_both"].get<double>(), 0.99);
+    const bool binary = task != "push-easy";
+    EXPECT_EQ(b["costs_binary"].get<bool>(), binary);
+    EXPECT_DOUBLE_EQ(b["split"]["delta_each"].get<double>(), binary ? 0.009 : 0.0045);
+    EXPECT_DOUBLE_EQ(b["split"]["delta_prime_each"].get<double>(), binary ? 0.001 : 0.0005);
+    for (const char* which : {"failure", "cost"}) {
+      SCOPED_TRACE(which);
+      const auto& w = b[which];
+      EXPECT_LE(b[std::string(which) == "failure" ? "emp_failure" : "emp_cost"].get<double>(), w["c_bar"].get<double>());
+      EXPECT_LE(w["c_bar"].get<double>(), w["c_bound"].get<double>());
+      EXPECT_LE(w["c_bound"].get<double>(), 1.0);
+    }
+    if (binary) {
+      EXPECT_EQ(b["failure"], b["cost"]);
+    }
+    EXPECT_LE(b["emp_cost"].get<double>(), b["emp_failure"].get<double>() + 1e-12) << "a cost is at most 1, and 0 on success";
+    EXPECT_NEAR(t["guaranteed_success"].get<double>(), 1.0 - b["failure"]["c_bound"].get<double>(), 1e-12);
+    EXPECT_NEAR(t["cost_bound"].get<double>(), b["cost"]["c_bound"].get<double>(), 1e-12);
     EXPECT_NEAR(b["kl"].get<double>(), t["kl"].get<double>(), 1e-9);
+    EXPECT_EQ(t["test_size"].get<long long>(), 48);
     EXPECT_TRUE(t["guarantee_holds"].get<bool>()) << "1 - C_bound " << t["guaranteed_success"] << " > posterior " << t["posterior_success"];
     EXPECT_GE(t["posterior_success"].get<double>(), t["prior_success"].get<double>() - kPosteriorTolerance);
     EXPECT_EQ(t["test_stream"].get<int>(), 2);
@@ -148,7 +170,7 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
     }
     EXPECT_NE(md.find("Paired on the same 48 test environments"), std::string::npos) << md;
     // A table row per task.
-    EXPECT_TRUE(std::regex_search(md, std::regex("\\| " + task + " \\| 32 \\| [01]\\.[0-9]{3} \\| [01]\\.[0-9]{3} \\| [01]\\.[0-9]{3} \\|"))) << md;
+    EXPECT_TRUE(std::regex_search(md, std::regex("\\| " + task + " \\| 32 \\| ([01]\\.[0-9]{3} \\| ){6}48 \\|"))) << md;
     // Every stage left its marker.
     for (const char* stage : {"demos", "prior", "posterior", "bound", "eval"}) {
       EXPECT_TRUE(std::filesystem::exists(out / task / (std::string(stage) + ".done"))) << stage;
@@ -204,6 +226,15 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   EXPECT_EQ(ReadJson(out / "nav" / "demos.done")["settings"]["demos"]["expert_version"], 2);
 }
 
+// Whether a bound's progress file (bound-independent-M-seed-S.json) is in `dir`.
+bool BoundProgressFile(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().rfind("bound-independent-4-seed-", 0) == 0) return true;
+  }
+  return false;
+}
+
 // Starts the binary, waits until `ready` says so (checked every 20 ms), and SIGKILLs it.
 // Returns true if it was killed, false if it finished first.
 bool KillWhen(const std::vector<std::string>& args, const std::function<bool()>& ready) {
@@ -239,13 +270,18 @@ TEST(PipelineTest, RunKilledInSeveralStagesResumesToTheUninterruptedNumbers) {
   int kills = 0;
   kills += KillWhen(args, [&] { return std::filesystem::exists(g / "demos.hdf5"); });
   kills += KillWhen(args, [&] { return std::filesystem::exists(g / "posterior" / "posterior.json") && !std::filesystem::exists(g / "posterior.done"); });
-  kills += KillWhen(args, [&] { return std::filesystem::exists(g / "posterior" / "bound-independent-4.json") && !std::filesystem::exists(g / "bound.done"); });
+  kills += KillWhen(args, [&] { return BoundProgressFile(g / "posterior") && !std::filesystem::exists(g / "bound.done"); });
   EXPECT_GE(kills, 2) << "the runs finished before they could be killed";
   r = test::RunPacstudio("pipeline --task grasp --preset smoke --out '" + killed.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto a = ReadJson(whole / "results.json")["tasks"][0], b = ReadJson(killed / "results.json")["tasks"][0];
-  for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "kl", "best_epoch", "bound"}) {
+  for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "cost_bound", "kl", "best_epoch", "posterior_hash"}) {
     EXPECT_EQ(a[key], b[key]) << key;
+  }
+  // The certificate's counts and bounds (not its dates).
+  ASSERT_EQ(b["certificate"]["attempts"].size(), 1u);
+  for (const char* key : {"seed", "rollouts", "failures", "cost_sum", "result"}) {
+    EXPECT_EQ(a["certificate"]["attempts"][0][key], b["certificate"]["attempts"][0][key]) << key;
   }
   // The same posterior, to the bit.
   EXPECT_EQ(ReadJson(whole / "grasp" / "posterior" / "posterior.json")["best"], ReadJson(g / "posterior" / "posterior.json")["best"]);
@@ -265,14 +301,15 @@ TEST(PipelineTest, RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt) {
     EXPECT_NE(r.err.find(line), std::string::npos) << line << "\n" << r.err;
   }
   // Delete the bound's output: the bound and the evaluation run again; the prior and posterior do not.
-  std::filesystem::remove(out / "push-easy" / "posterior" / "bound-independent-4.json");
+  std::filesystem::remove(out / "push-easy" / "posterior" / "certificate.json");
   r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("stage 3/5 posterior: done"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("stage 4/5 bound: done"), std::string::npos) << r.err;
   EXPECT_TRUE(std::filesystem::exists(out / "push-easy" / "posterior" / "results.json.old"));
   const auto after = ReadJson(out / "results.json")["tasks"][0];
-  EXPECT_EQ(before["bound"], after["bound"]);
+  EXPECT_EQ(before["certificate"]["attempts"][0]["result"], after["certificate"]["attempts"][0]["result"]);
+  EXPECT_EQ(before["guaranteed_success"], after["guaranteed_success"]);
   EXPECT_EQ(before["posterior_success"], after["posterior_success"]);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -49,15 +50,19 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
   EXPECT_EQ(ind.at("rollouts").get<int>(), 8);
   EXPECT_EQ(ind.at("result").at("bound_samples").get<int>(), 8);
   const double g = ind.at("result").at("guaranteed_success").get<double>();
-  EXPECT_GT(g, 0.0);
-  EXPECT_LT(g, 1.0 - ind.at("result").at("emp_cost").get<double>());  // the guarantee is below what training saw
+  EXPECT_GE(g, 0.0);
+  EXPECT_LT(g, 1.0 - ind.at("result").at("emp_failure").get<double>());  // the guarantee is below what training saw
+  // Push's cost is continuous: both bounds, the success one from the failures.
+  EXPECT_FALSE(ind.at("result").at("costs_binary").get<bool>());
+  EXPECT_LE(ind.at("result").at("cost_bound").get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(ind.at("result").at("probability_both").get<double>(), 0.99);
   r = RunPacstudio("bound --posterior '" + whole.string() + "' --samples 3 --estimator paper --json", "env -u DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto paper = nlohmann::json::parse(r.out);
   EXPECT_EQ(paper.at("estimator"), "paper");
   EXPECT_EQ(paper.at("rollouts").get<int>(), 12);
   EXPECT_EQ(paper.at("result").at("bound_samples").get<int>(), 3);
-  // A finished estimate is not redone: the file answers.
+  // A finished estimate is not redone: the certificate answers.
   r = RunPacstudio("bound --posterior '" + whole.string() + "' --samples 2 --json", "env -u DISPLAY");
   EXPECT_EQ(nlohmann::json::parse(r.out).at("result"), ind.at("result"));
   // eval: prior and posterior on test environments, the table with the guarantee.
@@ -65,10 +70,19 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto ev = nlohmann::json::parse(r.out);
   EXPECT_EQ(ev.at("test_stream").get<int>(), 2);
-  EXPECT_EQ(ev.at("bound").at("estimator"), "independent");
+  EXPECT_TRUE(ev.at("guarantee").at("verified").get<bool>()) << ev.at("guarantee").dump();
+  // Both estimates are attempts of one certificate; it states the weaker (the paper's, from L = 3 policies).
+  EXPECT_EQ(ev.at("guarantee").at("attempts"), 2);
+  const bool paper_weaker = paper.at("result").at("guaranteed_success").get<double>() < g;
+  EXPECT_EQ(ev.at("guarantee").at("estimator"), paper_weaker ? "paper" : "independent");
+  EXPECT_DOUBLE_EQ(ev.at("guarantee").at("guaranteed_success").get<double>(),
+                   std::min(g, paper.at("result").at("guaranteed_success").get<double>()));
+  for (const char* key : {"prior_mean_cost", "posterior_mean_cost"}) EXPECT_TRUE(ev.at(key).is_number()) << key;
   std::ifstream md(whole / "results.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(table.find("| task | N | 1 - C_bound | prior success | posterior success |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| task | N | guaranteed success (1 - C_bound of failures) | cost bound (C_bound of costs) | prior success | posterior success |"),
+            std::string::npos)
+      << table;
   EXPECT_NE(table.find("| push-easy | 4 | "), std::string::npos) << table;
   // hard-envs: the Samples view's K prior and K posterior policies in every
   // test environment, hardest for the prior first; the table names the command that opens it.
@@ -104,6 +118,158 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
       << r.out;
   EXPECT_EQ(r.out.find("| " + std::to_string(envs[1].at("env").get<long long>()) + " | "), std::string::npos) << "--top 1 printed more rows: " << r.out;
   EXPECT_NE(r.out.find("pacstudio gui --task push-easy --seed 2 --env " + e0 + " --posterior"), std::string::npos) << r.out;
+}
+
+// Edits a JSON file the binary wrote, as a user with an editor would.
+void Edit(const std::filesystem::path& file, const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json j = ReadJson(file);
+  edit(j);
+  std::ofstream(file) << j.dump(1);
+}
+
+TEST(PosteriorTest, CertificateTiesTheGuaranteeToItsPosterior) {
+  const auto dir = PriorIn("posterior_certificate");
+  const std::string prior = (dir / "prior").string();
+  const auto post = dir / "post";
+  ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 3 --epochs 2 --threads 2 --out '" + post.string() + "'", "env -u DISPLAY")
+                .exit_code,
+            0);
+  auto r = RunPacstudio("bound --posterior '" + post.string() + "' --samples 2 --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto first = nlohmann::json::parse(r.out);
+  const auto cert = ReadJson(post / "certificate.json");
+  EXPECT_EQ(cert.at("format"), "pacstudio-certificate-1");
+  EXPECT_EQ(cert.at("task"), "push-easy");
+  EXPECT_FALSE(cert.at("costs_binary").get<bool>());
+  EXPECT_EQ(cert.at("training_environments").at("stream"), 1);
+  EXPECT_EQ(cert.at("training_environments").at("indices"), (nlohmann::json{0, 3}));
+  const auto posterior_json = ReadJson(post / "posterior.json");
+  EXPECT_EQ(cert.at("posterior").at("epoch"), posterior_json.at("best_epoch"));
+  EXPECT_EQ(cert.at("prior").at("hash").get<std::string>().rfind("fnv1a64:", 0), 0u);
+  EXPECT_FALSE(cert.at("software").at("version").get<std::string>().empty());
+  EXPECT_FALSE(cert.at("task_options_hash").get<std::string>().empty());
+  ASSERT_EQ(cert.at("attempts").size(), 1u);
+  const auto& a = cert.at("attempts")[0];
+  EXPECT_EQ(a.at("rollouts"), 6);
+  EXPECT_NE(a.at("seed").get<std::uint64_t>(), 0u) << "the default seed comes from the posterior's hash";
+  EXPECT_GE(a.at("failures").get<long long>(), 0);
+  EXPECT_NEAR(a.at("result").at("emp_failure").get<double>(), a.at("failures").get<double>() / 6.0, 1e-15);
+  // An untouched certificate verifies.
+  r = RunPacstudio("verify '" + post.string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("verifies"), std::string::npos) << r.out;
+  // Another seed is another attempt: kept beside the first, and the certificate states the weaker.
+  r = RunPacstudio("bound --posterior '" + post.string() + "' --samples 2 --seed 5 --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto second = nlohmann::json::parse(r.out);
+  EXPECT_EQ(second.at("attempt"), 2);
+  const auto both = ReadJson(post / "certificate.json");
+  ASSERT_EQ(both.at("attempts").size(), 2u);
+  EXPECT_EQ(both.at("attempts")[0], a) << "a rerun replaced the first attempt";
+  EXPECT_DOUBLE_EQ(both.at("statement").at("guaranteed_success").get<double>(),
+                   std::min(first.at("result").at("guaranteed_success").get<double>(), second.at("result").at("guaranteed_success").get<double>()));
+  // The posterior changed after the bound (an edited file): every verb that shows a guarantee shows none, and says why.
+  const auto saved = ReadJson(post / "posterior.json");
+  Edit(post / "posterior.json", [](nlohmann::json& j) { j["best"]["mu"][0] = j["best"]["mu"][0].get<double>() + 0.25; });
+  r = RunPacstudio("verify '" + post.string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("the posterior's hash differs"), std::string::npos) << r.err;
+  r = RunPacstudio("eval --posterior '" + post.string() + "' --envs 0:2 --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto ev = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(ev.at("guarantee").at("verified").get<bool>());
+  EXPECT_FALSE(ev.at("guarantee").contains("guaranteed_success"));
+  EXPECT_NE(ev.at("guarantee").at("problems").dump().find("the posterior's hash differs"), std::string::npos);
+  std::ifstream md(post / "results.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("| push-easy | 3 | - | - |"), std::string::npos) << table;
+  EXPECT_NE(table.find("No guarantee is shown: the posterior's hash differs"), std::string::npos) << table;
+  // Restored, it verifies again; a bound edited in the certificate does not recompute.
+  std::ofstream(post / "posterior.json") << saved.dump(1);
+  EXPECT_EQ(RunPacstudio("verify '" + post.string() + "'", "env -u DISPLAY").exit_code, 0);
+  Edit(post / "certificate.json", [](nlohmann::json& j) { j["attempts"][0]["result"]["failure"]["c_bound"] = 0.0; });
+  r = RunPacstudio("verify '" + post.string() + "' --json", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("does not recompute"), std::string::npos) << r.out;
+  EXPECT_EQ(RunPacstudio("verify '" + (dir / "nowhere").string() + "'", "env -u DISPLAY").exit_code, 1);
+}
+
+TEST(PosteriorTest, DemonstrationsFromTheTrainingOrTestStreamAreRefused) {
+  const auto dir = PriorIn("posterior_streams");
+  const std::string prior = (dir / "prior").string();
+  const auto post = dir / "post";
+  ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 2 --epochs 1 --threads 2 --out '" + post.string() + "'", "env -u DISPLAY")
+                .exit_code,
+            0);
+  // Recording there is refused before a demo is made.
+  auto r = RunPacstudio("collect --task push-easy --expert --envs 0:1 --seed 1 --out '" + (dir / "train.hdf5").string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("on the training stream (stream 1)"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "train.hdf5"));
+  r = RunPacstudio("collect --task push-easy --expert --envs 0:1 --seed 2 --out '" + (dir / "test.hdf5").string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("on the test stream (stream 2)"), std::string::npos) << r.err;
+  // A prior whose demos came from the test stream (its prior.json says so): every verb that takes it refuses it, naming the stream.
+  Edit(dir / "prior" / "prior.json", [](nlohmann::json& j) { j["dataset"]["env_seeds"] = {0, 2}; });
+  for (const std::string& verb :
+       {"train-posterior --checkpoint '" + prior + "' --n-envs 2 --epochs 1 --out '" + (dir / "other").string() + "'",
+        "bound --posterior '" + post.string() + "' --samples 1", "eval --posterior '" + post.string() + "' --envs 0:1",
+        "hard-envs --posterior '" + post.string() + "' --envs 0:1 --samples 1",
+        "rollout --task push-easy --policy prior --checkpoint '" + prior + "' --envs 0:1"}) {
+    SCOPED_TRACE(verb);
+    r = RunPacstudio(verb, "env -u DISPLAY");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("demonstrations from the test stream (stream 2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("demos.hdf5"), std::string::npos) << r.err;
+  }
+  Edit(dir / "prior" / "prior.json", [](nlohmann::json& j) { j["dataset"]["env_seeds"] = {1}; });
+  r = RunPacstudio("eval --posterior '" + post.string() + "' --envs 0:1", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("from the training stream (stream 1"), std::string::npos) << r.err;
+}
+
+// The Python block of docs/PACBAYES.md that loads an exported policy, as a file.
+std::filesystem::path DocsPythonCheck(const std::filesystem::path& dir) {
+  std::ifstream in(std::filesystem::path(PACSTUDIO_TEST_ASSET_DIR).parent_path() / "docs" / "PACBAYES.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string open = "```python\n# check_policy.py";
+  const auto begin = md.find(open);
+  EXPECT_NE(begin, std::string::npos) << "docs/PACBAYES.md has no check_policy.py block";
+  const auto end = md.find("```", begin + open.size());
+  const auto py = dir / "check_policy.py";
+  std::ofstream(py) << md.substr(begin + 10, end - begin - 10);
+  return py;
+}
+
+TEST(PosteriorTest, ExportedPolicyReproducesPacstudiosActionInPython) {
+  const auto dir = test::OutputDir("posterior_export");
+  const auto py = DocsPythonCheck(dir);
+  for (const std::string task : {"push-easy", "grasp", "nav"}) {
+    SCOPED_TRACE(task);
+    std::string error;
+    const auto prior = test::TrainSmallPrior(dir / task, task, 2, &error);
+    ASSERT_FALSE(prior.empty()) << error;
+    const auto post = dir / task / "post", out = dir / task / "exported";
+    ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior.string() + "' --n-envs 2 --epochs 1 --threads 2 --out '" + post.string() + "'",
+                           "env -u DISPLAY").exit_code,
+              0);
+    // No certificate yet: the policy does not travel without its guarantee.
+    auto r = RunPacstudio("export --posterior '" + post.string() + "' --out '" + out.string() + "'", "env -u DISPLAY");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("no certificate"), std::string::npos) << r.err;
+    ASSERT_EQ(RunPacstudio("bound --posterior '" + post.string() + "' --samples 1", "env -u DISPLAY").exit_code, 0);
+    r = RunPacstudio("export --posterior '" + post.string() + "' --out '" + out.string() + "'", "env -u DISPLAY");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* f : {"policy.pt", "posterior.json", "certificate.json", "example.json"}) EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+    EXPECT_EQ(ReadJson(out / "certificate.json"), ReadJson(post / "certificate.json"));
+    // The docs' Python, on Debian's torch: the same action to 1e-5.
+    const std::string log = (dir / (task + "_python.log")).string();
+    const int rc = std::system(("/usr/bin/python3 '" + py.string() + "' '" + out.string() + "' > '" + log + "' 2>&1").c_str());
+    std::ifstream in(log);
+    const std::string printed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(rc, 0) << printed;
+    EXPECT_EQ(printed.rfind(task + " [", 0), 0u) << printed;
+  }
 }
 
 TEST(PosteriorTest, BadInputsAreNamed) {

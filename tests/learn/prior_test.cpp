@@ -223,14 +223,14 @@ TEST(PriorTest, GraspRotationAugmentationIsTheSceneTurned) {
   }
 }
 
-TEST(PriorTest, RolloutWithThePriorSamplesOneLatentPerEpisodeOnTheTestStream) {
+TEST(PriorTest, RolloutWithThePriorSamplesOneLatentPerEpisodeOnTheValidationStream) {
   const auto file = Demos("grasp_rollout", "--task grasp --envs 0:2 --per-env 1");
   const auto dir = test::OutputDir("prior_rollout");
   ASSERT_EQ(test::RunPacstudio("train-prior --dataset '" + file.string() + "' --out '" + dir.string() + "' --epochs 2").exit_code, 0);
   const auto r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + dir.string() + "' --envs 0:3 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["seed"], 2);  // the test stream
+  EXPECT_EQ(j["seed"], 3);  // the validation stream, where settings are chosen
   EXPECT_EQ(j["episodes"], 3);
   ASSERT_EQ(j["per_episode"].size(), 3u);
   EXPECT_EQ(j["per_episode"][0]["z"].size(), 10u);

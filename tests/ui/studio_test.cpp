@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -245,9 +246,13 @@ void SmallPushPosteriorIn(const std::filesystem::path& dir) {
 TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   const auto dir = test::OutputDir("studio_posterior");
   ASSERT_NO_FATAL_FAILURE(SmallPushPosteriorIn(dir));
+  ASSERT_EQ(test::RunPacstudio("bound --posterior '" + (dir / "post").string() + "' --samples 1", "env -u DISPLAY").exit_code, 0);
   const auto shot = (dir / "samples.png").string();
   const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --quit-after 12 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The Posterior section shows the guarantee of its certificate, both statements of push's.
+  EXPECT_NE(r.err.find("posterior: certificate verifies: guaranteed success "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected cost at most "), std::string::npos) << r.err;
   const std::string line = "samples view: environment 0 of seed 2: prior ";
   const auto logged = r.err.find(line);
   ASSERT_NE(logged, std::string::npos) << r.err;
@@ -268,6 +273,15 @@ TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   // (the reports' figures' viewpoint): the 20 paths cover some 950 pixels,
   // about 200 from the default view.
   EXPECT_GT(green + red, 450) << "the viewport is not framed on the samples in " << shot;
+  // The posterior edited after its bound: the section shows no guarantee and says which hash differs.
+  const auto file = dir / "post" / "posterior.json";
+  nlohmann::json post = test::ReadJson(file);
+  post["best"]["log_var"][0] = post["best"]["log_var"][0].get<double>() - 0.5;
+  std::ofstream(file) << post.dump();
+  const auto edited = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --frames 3");
+  ASSERT_EQ(edited.exit_code, 0) << edited.err;
+  EXPECT_EQ(edited.err.find("certificate verifies"), std::string::npos) << edited.err;
+  EXPECT_NE(edited.err.find("posterior: no guarantee shown: the posterior's hash differs"), std::string::npos) << edited.err;
 }
 
 // The hard-environment finder: the Samples view's K prior and K posterior

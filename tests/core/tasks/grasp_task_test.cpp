@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
+#include <map>
+
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
@@ -144,6 +148,45 @@ TEST(GraspTaskTest, ExpertGraspsImportedMugMeshesByTheirRim) {
   }
   // The issue asks for 80%; 98 of 100 succeed with SAT contacts (70 with GJK).
   EXPECT_GE(successes, 80) << "failed: " << ::testing::PrintToString(failed);
+}
+
+TEST(GraspTaskTest, ObjectSplitDealsDisjointMugsToDemonstrationTrainingAndTest) {
+  const auto dir = test::OutputDir("grasp_objects_split");
+  Rng rng(12);
+  for (int k = 0; k < 7; ++k) WriteObj(dir / ("mug_" + std::to_string(k) + ".obj"), BuildMug(MugParams::Sample(rng)).mesh);
+  TaskOptions options;
+  options.objects_dir = dir.string();
+  const auto all = ObjectFiles(options);
+  ASSERT_EQ(all.size(), 7u);
+  // Without a split every stream draws from every mug: one distribution for training and test.
+  std::map<std::uint64_t, std::set<std::string>> seen;
+  const GraspTask whole(options);
+  for (int i = 0; i < 60; ++i) seen[kTestStream].insert(whole.Sample(kTestStream, i).params["object"]["file"].get<std::string>());
+  EXPECT_EQ(seen[kTestStream].size(), 7u);
+  // With one: three disjoint parts, dealt in turn; validation draws from the training part.
+  options.object_split = true;
+  const GraspTask split(options);
+  seen.clear();
+  for (const std::uint64_t s : {kDemoStream, kTrainStream, kTestStream, kValidStream}) {
+    for (int i = 0; i < 60; ++i) seen[s].insert(split.Sample(s, i).params["object"]["file"].get<std::string>());
+  }
+  EXPECT_EQ(seen[kDemoStream], (std::set<std::string>{all[0], all[3], all[6]}));
+  EXPECT_EQ(seen[kTrainStream], (std::set<std::string>{all[1], all[4]}));
+  EXPECT_EQ(seen[kTestStream], (std::set<std::string>{all[2], all[5]}));
+  EXPECT_EQ(seen[kValidStream], seen[kTrainStream]);
+  // The split is part of the options environments are made with (priors and certificates record it).
+  EXPECT_TRUE(TaskOptionsFromJson(TaskOptionsJson(options)).object_split);
+  EXPECT_NE(TaskOptionsHash(options), TaskOptionsHash(TaskOptions{dir.string(), 1.0, "", false}));
+  // Two meshes cannot be split in three.
+  const auto two = test::OutputDir("grasp_objects_split_two");
+  for (int k = 0; k < 2; ++k) WriteObj(two / ("mug_" + std::to_string(k) + ".obj"), BuildMug(MugParams::Sample(rng)).mesh);
+  options.objects_dir = two.string();
+  try {
+    GraspTask bad(options);
+    ADD_FAILURE() << "two meshes split in three";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("at least 3 mesh files"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GraspTaskTest, BadObjectFoldersAreNamed) {
