@@ -148,13 +148,9 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
   Certificate cert;
   if (std::filesystem::exists(cert_file)) {
     try {
-      std::ifstream in(cert_file);
-      nlohmann::json j;
-      in >> j;
-      cert = Certificate::FromJson(j);
-    } catch (const std::exception& e) {
-      throw std::runtime_error("bound: " + cert_file.string() + " does not parse (" + e.what() +
-                               "); it is left as it is: move it away to start a new certificate");
+      cert = Certificate::Read(cert_file);
+    } catch (const BoundError& e) {
+      throw std::runtime_error(std::string("bound: ") + e.what() + "; it is left as it is: move it away to start a new certificate");
     }
     if (cert.posterior_hash != p.hash) {
       nlohmann::json old = cert.ToJson();

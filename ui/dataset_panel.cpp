@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include "ui/widgets.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -91,7 +93,7 @@ void DatasetPanel::Draw(TaskRunner& runner, const TaskSnapshot& snap, const std:
     pending_replay_ = -1;
     Replay(runner, k);
   }
-  if (!error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.4f, 1.0f), "%s", error_.c_str());
+  if (!error_.empty()) ColouredTextWrapped(ImVec4(1.0f, 0.6f, 0.4f, 1.0f), error_);
   if (!data_) return;
   ImGui::Text("%zu demos, %d samples, %s", data_->demos().size(), data_->total_samples(),
               data_->env_args().value("task", std::string("?")).c_str());

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include "ui/curves.h"
+#include "ui/widgets.h"
 
 #include <algorithm>
 #include <cfloat>
@@ -326,8 +327,8 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     PlotWidget("##post_success", success, 190.0f);
     PlotWidget("##post_kl", kl, 110.0f);
   }
-  if (!guarantee_.empty()) ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.5f, 1.0f), "%s", guarantee_.c_str());
-  if (!guarantee_problem_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%s", guarantee_problem_.c_str());
+  if (!guarantee_.empty()) ColouredTextWrapped(ImVec4(0.4f, 0.9f, 0.5f, 1.0f), guarantee_);
+  if (!guarantee_problem_.empty()) ColouredTextWrapped(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), guarantee_problem_);
   // Samples view.
   ImGui::Checkbox("samples: prior vs posterior", &samples_on_);
   if (samples_on_) {

@@ -2,6 +2,8 @@
 
 #include <imgui.h>
 
+#include "ui/widgets.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -195,7 +197,7 @@ void RecordingPanel::Draw(TaskRunner& runner, const TaskSnapshot& snap, std::uin
   if (!last_.empty()) {
     ImGui::TextColored(last_success_ ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "last: %s", last_.c_str());
   }
-  if (!error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", error_.c_str());
+  if (!error_.empty()) ColouredTextWrapped(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), error_);
 }
 
 }  // namespace pac

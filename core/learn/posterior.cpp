@@ -72,12 +72,9 @@ CertificateCheck CheckCertificate(const std::filesystem::path& dir) {
     return check;
   }
   try {
-    std::ifstream in(file);
-    nlohmann::json j;
-    in >> j;
-    check.certificate = Certificate::FromJson(j);
-  } catch (const std::exception& e) {
-    check.problems.push_back("certificate " + file.string() + " does not parse (" + e.what() + ")");
+    check.certificate = Certificate::Read(file);
+  } catch (const BoundError& e) {
+    check.problems.push_back(e.what());
     return check;
   }
   const Certificate& c = *check.certificate;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 
 #include "core/pacbayes/estimator.h"
 #include "core/util/rng.h"
@@ -159,6 +160,20 @@ Certificate Certificate::FromJson(const nlohmann::json& j) {
     return c;
   } catch (const nlohmann::json::exception& e) {
     throw BoundError(std::string("malformed certificate: ") + e.what());
+  }
+}
+
+Certificate Certificate::Read(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw BoundError("certificate " + file.string() + " cannot be read");
+  try {
+    nlohmann::json j;
+    in >> j;
+    return FromJson(j);
+  } catch (const nlohmann::json::exception& e) {
+    throw BoundError("certificate " + file.string() + " is not JSON (" + e.what() + ")");
+  } catch (const BoundError& e) {
+    throw BoundError("certificate " + file.string() + ": " + e.what());
   }
 }
 

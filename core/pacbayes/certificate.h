@@ -17,6 +17,7 @@
 // statements hold, so at least with that attempt's probability.
 #include <Eigen/Core>
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -79,6 +80,8 @@ struct Certificate {
 
   nlohmann::json ToJson() const;
   static Certificate FromJson(const nlohmann::json& j);  // throws BoundError naming what is missing or malformed
+  // A certificate.json; throws BoundError naming the file and what is wrong with it.
+  static Certificate Read(const std::filesystem::path& file);
 };
 
 // The hash of a posterior: FNV-1a over its dimension and the IEEE bytes of mu, then log sigma^2.

@@ -120,6 +120,14 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
   EXPECT_NE(r.out.find("pacstudio gui --task push-easy --seed 2 --env " + e0 + " --posterior"), std::string::npos) << r.out;
 }
 
+// train-posterior on N environments for some epochs, as a user runs it.
+void FineTune(const std::string& prior, const std::filesystem::path& post, int n_envs, int epochs) {
+  const auto r = RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs " + std::to_string(n_envs) + " --epochs " +
+                                  std::to_string(epochs) + " --threads 2 --out '" + post.string() + "'",
+                              "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
 // Edits a JSON file the binary wrote, as a user with an editor would.
 void Edit(const std::filesystem::path& file, const std::function<void(nlohmann::json&)>& edit) {
   nlohmann::json j = ReadJson(file);
@@ -131,9 +139,7 @@ TEST(PosteriorTest, CertificateTiesTheGuaranteeToItsPosterior) {
   const auto dir = PriorIn("posterior_certificate");
   const std::string prior = (dir / "prior").string();
   const auto post = dir / "post";
-  ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 3 --epochs 2 --threads 2 --out '" + post.string() + "'", "env -u DISPLAY")
-                .exit_code,
-            0);
+  ASSERT_NO_FATAL_FAILURE(FineTune(prior, post, 3, 2));
   auto r = RunPacstudio("bound --posterior '" + post.string() + "' --samples 2 --json", "env -u DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto first = nlohmann::json::parse(r.out);
@@ -198,9 +204,7 @@ TEST(PosteriorTest, DemonstrationsFromTheTrainingOrTestStreamAreRefused) {
   const auto dir = PriorIn("posterior_streams");
   const std::string prior = (dir / "prior").string();
   const auto post = dir / "post";
-  ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 2 --epochs 1 --threads 2 --out '" + post.string() + "'", "env -u DISPLAY")
-                .exit_code,
-            0);
+  ASSERT_NO_FATAL_FAILURE(FineTune(prior, post, 2, 1));
   // Recording there is refused before a demo is made.
   auto r = RunPacstudio("collect --task push-easy --expert --envs 0:1 --seed 1 --out '" + (dir / "train.hdf5").string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
@@ -250,9 +254,7 @@ TEST(PosteriorTest, ExportedPolicyReproducesPacstudiosActionInPython) {
     const auto prior = test::TrainSmallPrior(dir / task, task, 2, &error);
     ASSERT_FALSE(prior.empty()) << error;
     const auto post = dir / task / "post", out = dir / task / "exported";
-    ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior.string() + "' --n-envs 2 --epochs 1 --threads 2 --out '" + post.string() + "'",
-                           "env -u DISPLAY").exit_code,
-              0);
+    ASSERT_NO_FATAL_FAILURE(FineTune(prior.string(), post, 2, 1));
     // No certificate yet: the policy does not travel without its guarantee.
     auto r = RunPacstudio("export --posterior '" + post.string() + "' --out '" + out.string() + "'", "env -u DISPLAY");
     EXPECT_EQ(r.exit_code, 2);
