@@ -311,6 +311,27 @@ TEST(PipelineTest, RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt) {
   EXPECT_EQ(before["certificate"]["attempts"][0]["result"], after["certificate"]["attempts"][0]["result"]);
   EXPECT_EQ(before["guaranteed_success"], after["guaranteed_success"]);
   EXPECT_EQ(before["posterior_success"], after["posterior_success"]);
+  // A certificate edited to promise more than its counts give: the report shows no guarantee, and says why.
+  const auto cert_file = out / "push-easy" / "posterior" / "certificate.json";
+  nlohmann::json cert = ReadJson(cert_file);
+  cert["attempts"][0]["result"]["failure"]["c_bound"] = 0.0;
+  std::ofstream(cert_file) << cert.dump();
+  r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto edited = ReadJson(out / "results.json")["tasks"][0];
+  EXPECT_FALSE(edited["certificate_verified"].get<bool>());
+  EXPECT_FALSE(edited.contains("guaranteed_success"));
+  EXPECT_NE(edited["certificate_problems"].dump().find("does not recompute"), std::string::npos) << edited.dump();
+  EXPECT_NE(Slurp(out / "results.md").find("| push-easy | 32 | - | - |"), std::string::npos) << Slurp(out / "results.md");
+  EXPECT_NE(Slurp(out / "index.html").find("not shown (does not recompute"), std::string::npos);
+  // The posterior edited after its evaluation: the report refuses to pass the old numbers off as this posterior's.
+  const auto post_file = out / "push-easy" / "posterior" / "posterior.json";
+  nlohmann::json post = ReadJson(post_file);
+  post["best"]["mu"][0] = post["best"]["mu"][0].get<double>() + 0.5;
+  std::ofstream(post_file) << post.dump();
+  r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("evaluated another posterior"), std::string::npos) << r.err;
 }
 
 TEST(PipelineTest, BadPresetOrTaskIsAUsageError) {
