@@ -32,7 +32,8 @@ int RunInspectVerb(const InspectVerbOptions& o) {
   double drift = 0.0;
   for (int k = 0; k < static_cast<int>(std::lround(1.0 / scene.world.time_step_s)); ++k) {
     world.Step();
-    drift = std::max(drift, (world.JointPositions(0) - q0).cwiseAbs().maxCoeff());
+    // A robot without a moving joint (one link, fixed joints only) has nothing to drift.
+    if (q0.size() > 0) drift = std::max(drift, (world.JointPositions(0) - q0).cwiseAbs().maxCoeff());
   }
 
   nlohmann::json j{{"robot", model->name}, {"file", o.urdf}, {"total_mass_kg", model->TotalMass()},

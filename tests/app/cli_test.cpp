@@ -174,6 +174,42 @@ TEST(CliTest, RenderedFilesAgreeWithTheirCalibration) {
   EXPECT_NEAR(sv / n, top.y(), 1.0);
 }
 
+// Valid robots that crashed inspect (a segmentation fault on an empty joint vector): one link, fixed joints only, a link without geometry.
+TEST(CliTest, InspectDescribesRobotsWithoutMovingJointsOrGeometry) {
+  const auto dir = test::OutputDir("inspect_edge");
+  const std::string inertial = "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+  const std::string box = "<collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>";
+  const struct {
+    const char* name;
+    std::string xml;
+    int links, joints, dof;
+  } robots[] = {
+      {"single", "<robot name=\"single\"><link name=\"base\">" + inertial + box + "</link></robot>", 1, 0, 0},
+      {"fixed", "<robot name=\"fixed\"><link name=\"base\">" + inertial + box + "</link><link name=\"arm\">" + inertial + box +
+                    "</link><joint name=\"j\" type=\"fixed\"><parent link=\"base\"/><child link=\"arm\"/><origin xyz=\"0 0 0.2\"/></joint></robot>",
+       2, 1, 0},
+      {"bare", "<robot name=\"bare\"><link name=\"base\">" + inertial + box +
+                   "</link><link name=\"empty\"/><joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"empty\"/>"
+                   "<axis xyz=\"0 0 1\"/></joint></robot>",
+       2, 1, 1},
+  };
+  for (const auto& robot : robots) {
+    SCOPED_TRACE(robot.name);
+    const auto file = dir / (std::string(robot.name) + ".urdf");
+    std::ofstream(file) << robot.xml;
+    auto r = RunPacstudio("inspect '" + file.string() + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["links"].size(), static_cast<std::size_t>(robot.links));
+    EXPECT_EQ(j["joints"].size(), static_cast<std::size_t>(robot.joints));
+    EXPECT_EQ(j["dof"].get<int>(), robot.dof);
+    EXPECT_EQ(j["hold_still_1s_max_joint_drift"].get<double>(), 0.0);
+    r = RunPacstudio("inspect '" + file.string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find(std::string("robot '") + robot.name + "'"), std::string::npos) << r.out;
+  }
+}
+
 TEST(CliTest, InspectDescribesARobotAndHoldsItStill) {
   const std::string urdf = std::string(PACSTUDIO_TEST_ASSET_DIR) + "/robots/panda_like/panda_like.urdf";
   const auto r = RunPacstudio("inspect '" + urdf + "' --json");
