@@ -75,7 +75,7 @@ int RunCollectVerb(const CollectVerbOptions& o) {
 
 int RunDatasetVerb(const DatasetVerbOptions& o) {
   if (o.action == "validate") {
-    const auto problems = ValidateDataset(o.file);
+    const auto problems = ValidateDataset(o.file, /*contents=*/true);
     for (const auto& p : problems) std::fprintf(stderr, "pacstudio: error: %s\n", p.c_str());
     if (!problems.empty()) return 1;
     const Dataset d = Dataset::Open(o.file);

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <type_traits>
 #include <functional>
 #include <cerrno>
 #include <cstring>
@@ -124,16 +126,45 @@ std::vector<hsize_t> Dims(hid_t set) {
   return dims;
 }
 
+// The most one array of a demo may claim (4 GiB): a file whose shapes claim
+// more is refused before anything is allocated for it.
+constexpr hsize_t kMaxArrayBytes = hsize_t{1} << 32;
+
+// An array's shape as its reader needs it: `shape` lists the dimensions
+// after the rows, each a fixed size or 0 for any positive one (depth: H, W
+// and an optional trailing 1). Anything else is a DatasetError naming it.
 template <typename T>
 std::vector<T> ReadAll(hid_t group, const char* name, hid_t mem_type, std::vector<hsize_t>& dims,
-                       const std::filesystem::path& file, const std::string& where) {
+                       const std::filesystem::path& file, const std::string& where, std::vector<hsize_t> shape = {},
+                       bool optional_last_one = false) {
   H set(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
   if (!set.ok()) Fail(file, where + " has no dataset '" + name + "'");
   dims = Dims(set);
+  if (optional_last_one && dims.size() == shape.size()) dims.push_back(1);  // N x H x W, read as N x H x W x 1
+  if (optional_last_one) shape.push_back(1);
+  std::string expected = "N";
+  for (const hsize_t d : shape) expected += d == 0 ? " x (any)" : " x " + std::to_string(d);
+  std::string got;
+  for (const hsize_t d : dims) got += (got.empty() ? "" : " x ") + std::to_string(d);
+  bool ok = dims.size() == shape.size() + 1;
+  for (std::size_t k = 0; ok && k < shape.size(); ++k) ok = shape[k] == 0 ? dims[k + 1] > 0 : dims[k + 1] == shape[k];
+  if (!ok) Fail(file, where + "/" + name + " is " + (dims.empty() ? std::string("a scalar") : got) + ", not " + expected);
   hsize_t n = 1;
-  for (const hsize_t d : dims) n *= d;
+  for (const hsize_t d : dims) {
+    if (d > 0 && n > kMaxArrayBytes / sizeof(T) / d) Fail(file, where + "/" + name + " claims " + got + " values: more than 4 GiB");
+    n *= d;
+  }
   std::vector<T> out(n);
   if (n > 0) Check(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), file, "cannot read " + where + "/" + name);
+  if constexpr (std::is_floating_point_v<T>) {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!std::isfinite(out[i])) {
+        const std::size_t row_values = dims.empty() || dims[0] == 0 ? 1 : out.size() / dims[0];
+        Fail(file, where + "/" + name + " holds " + std::to_string(out[i]) + " in row " + std::to_string(i / row_values) +
+                       ": not a finite number (training and physics cannot take it)");
+      }
+    }
+  }
   return out;
 }
 
@@ -438,12 +469,12 @@ DemoRecord Dataset::Read(const std::string& name) const {
   if (!g.ok()) Fail(file_, "has no demo '" + name + "'");
   DemoRecord r;
   std::vector<hsize_t> dims;
-  r.actions = Rows(ReadAll<float>(g, "actions", H5T_NATIVE_FLOAT, dims, file_, name), dims);
+  r.actions = Rows(ReadAll<float>(g, "actions", H5T_NATIVE_FLOAT, dims, file_, name, {0}), dims);
   r.rewards = ReadAll<float>(g, "rewards", H5T_NATIVE_FLOAT, dims, file_, name);
-  r.states = Rows(ReadAll<float>(g, "states", H5T_NATIVE_FLOAT, dims, file_, name), dims);
+  r.states = Rows(ReadAll<float>(g, "states", H5T_NATIVE_FLOAT, dims, file_, name, {0}), dims);
   H obs(H5Gopen2(g, "obs", H5P_DEFAULT), H5Gclose);
   if (obs.ok() && H5Lexists(obs, "depth", H5P_DEFAULT) > 0) {
-    const auto all = ReadAll<float>(obs, "depth", H5T_NATIVE_FLOAT, dims, file_, name + "/obs");
+    const auto all = ReadAll<float>(obs, "depth", H5T_NATIVE_FLOAT, dims, file_, name + "/obs", {0, 0}, true);
     const std::size_t frame = dims[1] * dims[2];
     for (std::size_t i = 0; i < dims[0]; ++i) {
       DepthImage im;
@@ -453,7 +484,7 @@ DemoRecord Dataset::Read(const std::string& name) const {
     }
   }
   if (obs.ok() && H5Lexists(obs, "rgb", H5P_DEFAULT) > 0) {
-    const auto all = ReadAll<std::uint8_t>(obs, "rgb", H5T_NATIVE_UINT8, dims, file_, name + "/obs");
+    const auto all = ReadAll<std::uint8_t>(obs, "rgb", H5T_NATIVE_UINT8, dims, file_, name + "/obs", {0, 0, 3});
     const std::size_t frame = dims[1] * dims[2] * 3;
     for (std::size_t i = 0; i < dims[0]; ++i) {
       RgbImage im;
@@ -463,7 +494,7 @@ DemoRecord Dataset::Read(const std::string& name) const {
     }
   }
   if (obs.ok() && H5Lexists(obs, "state", H5P_DEFAULT) > 0) {
-    r.obs_state = Rows(ReadAll<float>(obs, "state", H5T_NATIVE_FLOAT, dims, file_, name + "/obs"), dims);
+    r.obs_state = Rows(ReadAll<float>(obs, "state", H5T_NATIVE_FLOAT, dims, file_, name + "/obs", {0}), dims);
   }
   long long demo = -1, success = 0;
   ReadIntAttr(g, "demo", demo);
@@ -476,7 +507,7 @@ DemoRecord Dataset::Read(const std::string& name) const {
   return r;
 }
 
-std::vector<std::string> ValidateDataset(const std::filesystem::path& file) {
+std::vector<std::string> ValidateDataset(const std::filesystem::path& file, bool contents) {
   std::vector<std::string> problems;
   const auto problem = [&](const std::string& p) { problems.push_back("dataset " + file.string() + ": " + p); };
   try {
@@ -532,6 +563,20 @@ std::vector<std::string> ValidateDataset(const std::filesystem::path& file) {
       }
     }
     if (total >= 0 && total != sum) problem("data's total is " + std::to_string(total) + " but the demos hold " + std::to_string(sum) + " samples");
+  } catch (const DatasetError& e) {
+    problems.push_back(e.what());
+  }
+  if (!contents || !problems.empty()) return problems;
+  // Every demo read as training reads it: shapes, every value finite, every chunk decompressed.
+  try {
+    const Dataset d = Dataset::Open(file);
+    for (const auto& demo : d.demos()) {
+      try {
+        d.Read(demo.name);
+      } catch (const DatasetError& e) {
+        problems.push_back(e.what());
+      }
+    }
   } catch (const DatasetError& e) {
     problems.push_back(e.what());
   }

@@ -77,6 +77,8 @@ class Dataset {
 
   // Writes one finished episode as the next demo_<k>, then flushes, closes and fsyncs.
   void Append(const DemoRecord& demo);
+  // Throws DatasetError naming the demo and the array for one of a shape its
+  // reader cannot take or holding a NaN or infinite value.
   DemoRecord Read(const std::string& name) const;
   // The demo names under /mask/<name> (robomimic's filter keys, e.g. train
   // and valid); empty if there is none.
@@ -97,7 +99,11 @@ class Dataset {
 
 // Every problem found in `file` (empty: valid): opens as HDF5, has /data with
 // total and env_args, each demo has actions, rewards, dones, states and
-// matching lengths, total equals the sum of num_samples.
-std::vector<std::string> ValidateDataset(const std::filesystem::path& file);
+// matching lengths, total equals the sum of num_samples. With `contents`,
+// every demo is also read as Read reads it: each array of the rank and
+// widths its reader needs (actions N x A with A > 0, depth N x H x W x 1
+// with H, W > 0, ...), none claiming more than 4 GiB, every float finite,
+// every chunk readable.
+std::vector<std::string> ValidateDataset(const std::filesystem::path& file, bool contents = false);
 
 }  // namespace pac

@@ -252,5 +252,43 @@ TEST(DatasetTest, ValidateNamesTruncatedForeignAndIncompleteFiles) {
   EXPECT_NE(ok.out.find("valid, 2 demos"), std::string::npos) << ok.out;
 }
 
+// Files whose structure is right but whose contents no reader can take: a NaN
+// action, depth stored 1-D, actions 0 wide. validate names the demo and the
+// array (it called them valid), and train-prior refuses the NaN rather than
+// train to NaN losses.
+TEST(DatasetTest, NonFiniteValuesAndWrongShapesAreNamedByValidateAndTraining) {
+  const auto good = Collect("contents.hdf5", "--task push-easy --envs 0:2");
+  const auto dir = test::OutputDir("datasets_contents");
+  const struct {
+    const char* name;
+    const char* edit;  // Python on h5py's File f
+    const char* what;
+  } cases[] = {
+      {"nan_action", "a = f['data/demo_0/actions']; v = a[()]; v[1, 0] = float('nan'); a[...] = v", "demo_0/actions holds nan in row 1"},
+      {"inf_depth", "a = f['data/demo_1/obs/depth']; v = a[0]; v[3, 4, 0] = float('inf'); a[0] = v", "demo_1/obs/depth holds inf in row 0"},
+      {"flat_depth", "g = f['data/demo_1/obs']; n = g['depth'].shape[0]; del g['depth']; g.create_dataset('depth', data=[0.5] * n, dtype='f4')",
+       "demo_1/obs/depth is "},
+      {"no_width", "g = f['data/demo_0']; n = g['actions'].shape[0]; del g['actions']; g.create_dataset('actions', shape=(n, 0), dtype='f4')",
+       "demo_0/actions is "},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto file = dir / (std::string(c.name) + ".hdf5");
+    std::filesystem::copy_file(good, file, std::filesystem::copy_options::overwrite_existing);
+    const auto py = dir / (std::string(c.name) + ".py");
+    std::ofstream(py) << "import h5py\nf = h5py.File('" << file.string() << "', 'r+')\n" << c.edit << "\nf.close()\n";
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + py.string()).c_str()), 0);
+    const auto r = test::RunPacstudio("dataset validate " + file.string());
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.what), std::string::npos) << r.err;
+  }
+  const auto r = test::RunPacstudio("train-prior --dataset '" + (dir / "nan_action.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 1",
+                                    "env -u DISPLAY");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("demo_0/actions holds nan in row 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "prior" / "prior.pt")) << "a checkpoint was written from NaN demos";
+}
+
 }  // namespace
 }  // namespace pac
