@@ -1,5 +1,6 @@
 // pacstudio: the studio (no verb, or `gui`) and the headless verbs.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -53,6 +54,10 @@ void AddTaskOptions(CLI::App* cmd, pac::TaskOptions& t) {
 }
 
 int main(int argc, char** argv) {
+  // A peer that closes a socket or pipe (a spacenavd that accepts and hangs
+  // up, a reader of our output that quits) makes the write fail with EPIPE,
+  // which the caller handles, instead of killing the process with SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"pacstudio: imitation learning with PAC-Bayes guarantees", "pacstudio"};
   app.set_help_all_flag("--help-all", "all verbs' options");
   std::string gfx_name;

@@ -2,7 +2,9 @@
 // a fake spacenavd on a UNIX socket, scripted keys, real datasets.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <fstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "datasets/hdf5_dataset.h"
@@ -81,6 +83,35 @@ TEST(TeleopTest, ABacklogOfAThousandEventsCausesNoLag) {
   const TeleopRun run = RunWithDaemon(daemon, socket, 2.5);
   EXPECT_EQ(run.json["spacemouse"]["events"].get<int>(), 1000) << run.json.dump(2);
   EXPECT_LT(run.move.norm(), 0.04) << run.json.dump(2);
+}
+
+// A daemon that accepts the connection and closes it at once: libspnav's
+// handshake then writes into a closed socket, which killed the process
+// with SIGPIPE (exit 141); now the device is simply not connected.
+TEST(TeleopTest, ADaemonThatHangsUpAtOnceIsNotConnectedAndNothingDies) {
+  const auto socket = test::FakeSpacenavd::SocketPath("teleop_hangup");
+  std::filesystem::remove(socket);
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strncpy(addr.sun_path, socket.c_str(), sizeof addr.sun_path - 1);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ASSERT_EQ(::listen(fd, 8), 0);
+  std::atomic<bool> stop{false};
+  std::thread hangup([&] {
+    while (!stop) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 20) > 0) ::close(::accept(fd, nullptr, nullptr));
+    }
+  });
+  const auto r = test::RunPacstudio("teleop --headless --task grasp --device spacemouse --duration 0.5 --json", "env SPNAV_SOCKET='" + socket.string() + "'");
+  stop = true;
+  hangup.join();
+  ::close(fd);
+  std::filesystem::remove(socket);
+  ASSERT_EQ(r.exit_code, 0) << "exit " << r.exit_code << ": " << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["displacement_m"].get<double>(), 1e-3);
 }
 
 TEST(TeleopTest, NoDaemonIsSaidAndNothingMoves) {
