@@ -1,5 +1,7 @@
 #include "datasets/hdf5_dataset.h"
 
+#include "core/util/atomic_file.h"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -215,14 +217,6 @@ EnvSpec EnvFromJson(const nlohmann::json& j) {
   return e;
 }
 
-void FsyncFile(const std::filesystem::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
 H OpenFile(const std::filesystem::path& file, unsigned flags) {
   QuietHdf5();
   if (!std::filesystem::exists(file)) Fail(file, "does not exist");
@@ -286,13 +280,14 @@ Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json&
     WriteStringAttr(data, "env_args", env_args.dump(), file);
     Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file, "cannot flush");
   }
-  FsyncFile(tmp);
+  FsyncPath(tmp);
   if (::link(tmp.c_str(), file.c_str()) != 0) {
     const int error = errno;
     std::filesystem::remove(tmp);
     Fail(file, error == EEXIST ? "exists already (resume it, or remove it first)" : "cannot be created: " + std::string(std::strerror(error)));
   }
   std::filesystem::remove(tmp);
+  FsyncPath(file.has_parent_path() ? file.parent_path() : std::filesystem::path("."));  // the new name survives a power cut
   Dataset d;
   d.file_ = file;
   d.env_args_ = env_args;
@@ -383,7 +378,7 @@ void Dataset::Append(const DemoRecord& r) {
     WriteIntAttr(data, "total", total_samples() + static_cast<long long>(n), file_);
     Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file_, "cannot flush");
   }
-  FsyncFile(file_);
+  FsyncPath(file_);
   demos_.push_back({name, r.env, r.demo, r.num_samples(), r.success});
   ++next_index_;
 }
@@ -409,7 +404,7 @@ void Dataset::SetMask(const std::string& name, const std::vector<std::string>& d
     WriteNames(mask, name, demos, file_);
     Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file_, "cannot flush");
   }
-  FsyncFile(file_);
+  FsyncPath(file_);
 }
 
 int Dataset::Delete(const std::vector<std::string>& names) {
@@ -456,8 +451,9 @@ int Dataset::Delete(const std::vector<std::string>& names) {
     }
     Check(H5Fflush(dst, H5F_SCOPE_GLOBAL), tmp, "cannot flush");
   }
-  FsyncFile(tmp);
+  FsyncPath(tmp);
   std::filesystem::rename(tmp, file_);
+  FsyncPath(file_.has_parent_path() ? file_.parent_path() : std::filesystem::path("."));
   demos_ = keep;
   next_index_ = static_cast<int>(keep.size());
   return removed;

@@ -9,7 +9,13 @@
 
 namespace pac {
 
-// `write` fills the temporary path it is given.
+// Flushes a file's (or a folder's) contents to the disk: what a rename that
+// must survive a power cut needs before it (the file) and after it (its folder).
+void FsyncPath(const std::filesystem::path& path);
+
+// `write` fills the temporary path it is given; the file is fsync'ed before
+// the rename and its folder after it, so a power cut leaves the old file or
+// the new one, whole.
 void WriteFileAtomically(const std::filesystem::path& file, const std::function<void(const std::filesystem::path& tmp)>& write);
 void WriteJsonAtomically(const std::filesystem::path& file, const nlohmann::json& j, int indent = 2);
 void WriteTextAtomically(const std::filesystem::path& file, const std::string& text);
