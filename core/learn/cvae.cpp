@@ -517,25 +517,72 @@ struct PriorTrainer::Impl {
   std::vector<EpochStats> history;
   nlohmann::json dataset_info;
 
+  // A checkpoint is three files, committed together: each is written whole
+  // as NAME.next (prior.json.next last, naming the weights' hashes), then the
+  // three are renamed into place. A kill before prior.json.next is whole
+  // leaves the old checkpoint (and .next files CompleteCheckpoint removes);
+  // a kill between the renames leaves prior.json.next, from which
+  // CompleteCheckpoint finishes the commit.
   void Save() {
     std::filesystem::create_directories(out);
-    WriteFileAtomically(out / "prior.pt", [&](const std::filesystem::path& p) { torch::save(model, p.string()); });
-    WriteFileAtomically(out / "optimizer.pt", [&](const std::filesystem::path& p) { torch::save(*optimizer, p.string()); });
+    WriteFileAtomically(out / "prior.pt.next", [&](const std::filesystem::path& p) { torch::save(model, p.string()); });
+    WriteFileAtomically(out / "optimizer.pt.next", [&](const std::filesystem::path& p) { torch::save(*optimizer, p.string()); });
     nlohmann::json h = nlohmann::json::array();
     for (const auto& e : history) {
       h.push_back({{"epoch", e.epoch}, {"reconstruction", e.reconstruction}, {"kl", e.kl},
                    {"valid_reconstruction", e.valid_reconstruction}, {"samples_per_second", e.samples_per_second}, {"seconds", e.seconds}});
     }
     const nlohmann::json meta{{"format", kFormat}, {"arch", arch.ToJson()}, {"config", config.ToJson()},
-                              {"normalisation", norm.ToJson()}, {"dataset", dataset_info}, {"epochs_done", epoch}, {"history", h}};
+                              {"normalisation", norm.ToJson()}, {"dataset", dataset_info}, {"epochs_done", epoch}, {"history", h},
+                              {"weights", {{"prior.pt", HashHex(HashFile(out / "prior.pt.next"))},
+                                           {"optimizer.pt", HashHex(HashFile(out / "optimizer.pt.next"))}}}};
     // The metadata last: a checkpoint counts once its JSON says so.
-    WriteJsonAtomically(out / "prior.json", meta);
+    WriteJsonAtomically(out / "prior.json.next", meta);
+    for (const char* f : {"prior.pt", "optimizer.pt", "prior.json"}) std::filesystem::rename(out / (std::string(f) + ".next"), out / f);
+    FsyncPath(out);
   }
 };
+
+namespace {
+
+// The writer's repair of a checkpoint a kill cut short (see Impl::Save):
+// with prior.json.next whole, the commit is finished; without it, the
+// .next files of an unfinished one are removed. Then the weights must be
+// the ones prior.json names.
+void CompleteCheckpoint(const std::filesystem::path& dir) {
+  const auto next = [&](const char* f) { return dir / (std::string(f) + ".next"); };
+  if (std::filesystem::exists(next("prior.json"))) {
+    for (const char* f : {"prior.pt", "optimizer.pt", "prior.json"}) {
+      if (std::filesystem::exists(next(f))) std::filesystem::rename(next(f), dir / f);
+    }
+    FsyncPath(dir);
+    LogWarning("prior: " + dir.string() + ": the last checkpoint was cut between its files; its commit is finished now");
+  } else {
+    for (const char* f : {"prior.pt", "optimizer.pt"}) std::filesystem::remove(next(f));
+  }
+}
+
+// Whether prior.pt and optimizer.pt are the files `meta` names (checkpoints
+// from before it named them: yes); else what differs.
+std::string WeightsMismatch(const std::filesystem::path& dir, const nlohmann::json& meta, bool with_optimizer) {
+  if (!meta.contains("weights")) return "";
+  for (const char* f : {"prior.pt", "optimizer.pt"}) {
+    if (!with_optimizer && std::string(f) == "optimizer.pt") continue;
+    const std::string now = HashHex(HashFile(dir / f));
+    if (now != meta["weights"].value(f, std::string())) {
+      return (dir / f).string() + " is not the file prior.json names (" + now + ", not " + meta["weights"].value(f, std::string()) +
+             "): a checkpoint cut between its files, or a file replaced";
+    }
+  }
+  return "";
+}
+
+}  // namespace
 
 PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::filesystem::path& out_dir, const PriorTrainingConfig& config)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  CompleteCheckpoint(out_dir);
   // Every core; a fixed count, so that a resumed run adds up as an uninterrupted one did.
   torch::set_num_threads(config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   m.config = config;
@@ -615,6 +662,8 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
   m.optimizer = std::make_unique<torch::optim::AdamW>(
       m.model->parameters(), torch::optim::AdamWOptions(config.learning_rate).weight_decay(config.weight_decay));
   if (!meta.is_null()) {
+    const std::string torn = WeightsMismatch(out_dir, meta, true);
+    if (!torn.empty()) throw PriorError("checkpoint " + meta_file.string() + ": " + torn + "; resuming would train another model: use another --out folder");
     try {
       torch::load(m.model, (out_dir / "prior.pt").string());
       torch::load(*m.optimizer, (out_dir / "optimizer.pt").string());
@@ -788,22 +837,39 @@ std::int64_t PriorPolicy::decoder_parameters() const {
 PriorPolicy PriorPolicy::Load(const std::filesystem::path& dir) {
   auto impl = std::make_unique<Impl>();
   const auto meta_file = dir / "prior.json";
-  std::ifstream in(meta_file);
-  if (!in) throw PriorError("checkpoint " + meta_file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
-  try {
-    in >> impl->meta;
-    if (impl->meta.value("format", std::string()) != kFormat) throw std::runtime_error("not a pacstudio prior");
-    impl->arch = PriorArch::FromJson(impl->meta.at("arch"));
-    impl->norm = Normalisation::FromJson(impl->meta.at("normalisation"));
-  } catch (const std::exception& e) {
-    throw PriorError("checkpoint " + meta_file.string() + ": " + e.what());
+  // The weights' bytes, read once and checked against the hash prior.json
+  // names before they are loaded: a trainer may be committing a newer
+  // checkpoint meanwhile (then a moment later both agree again).
+  std::string weights;
+  for (int attempt = 0;; ++attempt) {
+    std::ifstream in(meta_file);
+    if (!in) throw PriorError("checkpoint " + meta_file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
+    try {
+      in >> impl->meta;
+      if (impl->meta.value("format", std::string()) != kFormat) throw std::runtime_error("not a pacstudio prior");
+      impl->arch = PriorArch::FromJson(impl->meta.at("arch"));
+      impl->norm = Normalisation::FromJson(impl->meta.at("normalisation"));
+    } catch (const std::exception& e) {
+      throw PriorError("checkpoint " + meta_file.string() + ": " + e.what());
+    }
+    std::ifstream w(dir / "prior.pt", std::ios::binary);
+    weights.assign(std::istreambuf_iterator<char>(w), std::istreambuf_iterator<char>());
+    const std::string named = impl->meta.contains("weights") ? impl->meta["weights"].value("prior.pt", std::string()) : "";
+    const std::string now = HashHex(Fnv1a().Add(weights.data(), weights.size()).value());
+    if (named.empty() || named == now) break;
+    if (attempt == 40) {
+      throw PriorError("checkpoint " + (dir / "prior.pt").string() + " is not the file prior.json names (" + now + ", not " + named +
+                       "): a checkpoint cut between its files, or a file replaced; the same train-prior command repairs a cut one");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   const std::string camera =
       ObservationCameraMismatch(*MakeTask(impl->arch.task), impl->meta.at("dataset").value("observation_camera", nlohmann::json()));
   if (!camera.empty()) throw PriorError("checkpoint " + meta_file.string() + ": its demos were " + camera + ": train it again on demos recorded now");
   impl->model = Cvae(impl->arch);
   try {
-    torch::load(impl->model, (dir / "prior.pt").string());
+    std::istringstream bytes(weights);
+    torch::load(impl->model, bytes);
   } catch (const std::exception& e) {
     throw PriorError("checkpoint " + (dir / "prior.pt").string() + " does not hold the weights of the " + impl->arch.task +
                      " architecture its JSON names: " + std::string(e.what()).substr(0, 200));

@@ -15,6 +15,7 @@
 #include "core/tasks/grasp_task.h"
 #include "core/tasks/tabletop_setup.h"
 #include "datasets/hdf5_dataset.h"
+#include "core/util/rng.h"
 #include "tests/support/test_paths.h"
 
 namespace pac {
@@ -111,6 +112,58 @@ TEST(PriorTest, CancelledAndResumedTrainingEndsWithTheUninterruptedWeights) {
   EXPECT_EQ(resumed.history().size(), 2u);
   while (!resumed.done()) resumed.RunEpoch();
   EXPECT_EQ(PriorPolicy::Load(parts).Act(o, z), PriorPolicy::Load(whole).Act(o, z));
+}
+
+// A kill between the three files of one checkpoint: the commit the next run
+// finishes (prior.json.next was whole), and a prior.pt that is not the one
+// prior.json names, which a resume refuses instead of training another model.
+TEST(PriorTest, ACheckpointCutBetweenItsFilesIsFinishedOrRefused) {
+  const auto file = Demos("push_torn", "--task push-easy --envs 0:2 --per-env 1");
+  const auto two = test::OutputDir("prior_torn_two"), three = test::OutputDir("prior_torn_three"), four = test::OutputDir("prior_torn_four");
+  const PriorTrainingConfig c = Quick(4);
+  const auto train = [&](const std::filesystem::path& dir, int epochs) {
+    PriorTrainer t(file, dir, c);
+    while (t.epoch() < epochs) t.RunEpoch();
+  };
+  train(two, 2);
+  train(three, 3);
+  train(four, 4);
+  for (const auto& d : {two, three, four}) {
+    for (const char* f : {"prior.pt.next", "optimizer.pt.next", "prior.json.next"}) EXPECT_FALSE(std::filesystem::exists(d / f)) << f;
+  }
+  // Epoch 3's commit into `two`, killed after its first rename: prior.pt is epoch 3's, prior.json still epoch 2's.
+  const auto cut = test::OutputDir("prior_torn_cut");
+  std::filesystem::copy(two, cut);
+  std::filesystem::copy_file(three / "prior.pt", cut / "prior.pt", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(three / "optimizer.pt", cut / "optimizer.pt.next");
+  std::filesystem::copy_file(three / "prior.json", cut / "prior.json.next");
+  // A reader does not load weights prior.json does not name.
+  EXPECT_THROW(PriorPolicy::Load(cut), PriorError);
+  {
+    PriorTrainer resumed(file, cut, c);
+    EXPECT_EQ(resumed.epoch(), 3) << "the cut commit was not finished";
+    while (!resumed.done()) resumed.RunEpoch();
+  }
+  EXPECT_EQ(HashFile(cut / "prior.pt"), HashFile(four / "prior.pt")) << "not the uninterrupted run's weights";
+  // A prior.pt replaced by another epoch's, with no commit to finish: refused, named.
+  const auto swapped = test::OutputDir("prior_torn_swapped");
+  std::filesystem::copy(two, swapped);
+  std::filesystem::copy_file(three / "prior.pt", swapped / "prior.pt", std::filesystem::copy_options::overwrite_existing);
+  try {
+    PriorTrainer t(file, swapped, c);
+    ADD_FAILURE() << "a resume from weights prior.json does not name";
+  } catch (const PriorError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not the file prior.json names"), std::string::npos) << e.what();
+  }
+  // A kill before prior.json.next was whole: the old checkpoint stands, the stray files go.
+  const auto early = test::OutputDir("prior_torn_early");
+  std::filesystem::copy(two, early);
+  std::filesystem::copy_file(three / "prior.pt", early / "prior.pt.next");
+  {
+    PriorTrainer t(file, early, c);
+    EXPECT_EQ(t.epoch(), 2);
+  }
+  EXPECT_FALSE(std::filesystem::exists(early / "prior.pt.next"));
 }
 
 TEST(PriorTest, BadInputsAreNamed) {
