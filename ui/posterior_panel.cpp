@@ -295,7 +295,8 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   // The guarantee of the folder's certificate, shown only while it certifies
   // the posterior on disk (checked again whenever either file changes).
   const bool cert_changed = certificate_watch_.Changed(std::filesystem::path(out_) / "certificate.json");
-  if (static_cast<std::uint64_t>(epoch) != guarantee_epoch_ || cert_changed) {
+  const bool post_changed = guarantee_posterior_watch_.Changed(std::filesystem::path(out_) / "posterior.json");
+  if (static_cast<std::uint64_t>(epoch) != guarantee_epoch_ || cert_changed || post_changed) {
     guarantee_epoch_ = static_cast<std::uint64_t>(epoch);
     guarantee_.clear();
     guarantee_problem_.clear();

@@ -67,7 +67,8 @@ class PosteriorPanel {
   std::string guarantee_problem_;       // else why none is shown (a hash differs)
   std::optional<double> guaranteed_success_;  // the certificate's 1 - C_bound, for the curves
   std::uint64_t guarantee_epoch_ = ~0ull;
-  FileWatch certificate_watch_;         // the folder's certificate.json (GUI thread only)
+  FileWatch certificate_watch_;         // the folder's certificate.json and posterior.json,
+  FileWatch guarantee_posterior_watch_;  // checked again when either changes (GUI thread only)
 
   // Samples view.
   bool samples_on_ = false, show_prior_ = true, show_posterior_ = true;
