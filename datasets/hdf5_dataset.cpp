@@ -142,7 +142,7 @@ std::vector<T> ReadAll(hid_t group, const char* name, hid_t mem_type, std::vecto
   H set(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
   if (!set.ok()) Fail(file, where + " has no dataset '" + name + "'");
   dims = Dims(set);
-  if (optional_last_one && dims.size() == shape.size()) dims.push_back(1);  // N x H x W, read as N x H x W x 1
+  if (optional_last_one && dims.size() == shape.size() + 1) dims.push_back(1);  // N x H x W, read as N x H x W x 1
   if (optional_last_one) shape.push_back(1);
   std::string expected = "N";
   for (const hsize_t d : shape) expected += d == 0 ? " x (any)" : " x " + std::to_string(d);

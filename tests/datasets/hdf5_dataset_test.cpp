@@ -283,6 +283,15 @@ TEST(DatasetTest, NonFiniteValuesAndWrongShapesAreNamedByValidateAndTraining) {
     EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.what), std::string::npos) << r.err;
   }
+  // Depth stored N x H x W, without the trailing 1, is still depth.
+  const auto flat3 = dir / "depth_rank3.hdf5";
+  std::filesystem::copy_file(good, flat3, std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir / "depth_rank3.py") << "import h5py\nf = h5py.File('" << flat3.string()
+                                        << "', 'r+')\ng = f['data/demo_0/obs']; v = g['depth'][()][..., 0]; del g['depth']; g.create_dataset('depth', data=v)\nf.close()\n";
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + (dir / "depth_rank3.py").string()).c_str()), 0);
+  const auto rank3 = test::RunPacstudio("dataset validate " + flat3.string());
+  EXPECT_EQ(rank3.exit_code, 0) << rank3.err;
+  EXPECT_EQ(Dataset::Open(flat3).Read("demo_0").depth.front().data, Dataset::Open(good).Read("demo_0").depth.front().data);
   const auto r = test::RunPacstudio("train-prior --dataset '" + (dir / "nan_action.hdf5").string() + "' --out '" + (dir / "prior").string() + "' --epochs 1",
                                     "env -u DISPLAY");
   EXPECT_NE(r.exit_code, 0);
