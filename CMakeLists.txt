@@ -16,6 +16,39 @@ option(PACSTUDIO_BUILD_UI "Build the desktop studio (GLFW + Dear ImGui)" ON)
 
 include(cmake/PacstudioWarnings.cmake)
 
+# Sanitizers for every target of ours (scripts/test --sanitize builds with
+# "address,undefined" in its own folder). The libraries from Debian are not
+# instrumented; their own leaks are suppressed in tests/sanitizers/lsan.supp.
+set(PACSTUDIO_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")
+if(PACSTUDIO_SANITIZE)
+  add_compile_options(-fsanitize=${PACSTUDIO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${PACSTUDIO_SANITIZE})
+  # The suppressions, as a C string for sanitizer_defaults.cpp.
+  file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/tests/sanitizers/lsan.supp" _supp REGEX "^[^#]")
+  set(_inc "")
+  foreach(_line IN LISTS _supp)
+    string(APPEND _inc "\"${_line}\\n\"\n")
+  endforeach()
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/sanitizers/lsan_supp.inc" "${_inc}")
+  set_property(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS tests/sanitizers/lsan.supp)
+endif()
+# libFuzzer targets (scripts/fuzz): clang only; our code gets the fuzzer's
+# coverage instrumentation, the targets link libFuzzer's main.
+option(PACSTUDIO_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(PACSTUDIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PACSTUDIO_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+# Every executable of ours: pacstudio_executable_defaults(TARGET).
+function(pacstudio_executable_defaults target)
+  if(PACSTUDIO_SANITIZE)
+    target_sources(${target} PRIVATE "${PROJECT_SOURCE_DIR}/tests/sanitizers/sanitizer_defaults.cpp")
+    target_include_directories(${target} PRIVATE "${PROJECT_BINARY_DIR}/sanitizers")
+  endif()
+endfunction()
+
 # Every dependency comes from a Debian package, through find_package or pkg-config.
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
@@ -58,4 +91,7 @@ add_subdirectory(app)
 if(PACSTUDIO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PACSTUDIO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

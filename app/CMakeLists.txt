@@ -3,3 +3,4 @@ add_executable(pacstudio main.cpp render_verb.cpp bench_verb.cpp inspect_verb.cp
 target_link_libraries(pacstudio PRIVATE pacstudio::core pacstudio::datasets pacstudio::ui pacstudio::devices pacstudio::learn CLI11::CLI11
                                         nlohmann_json::nlohmann_json MPI::MPI_CXX)
 pacstudio_target_warnings(pacstudio)
+pacstudio_executable_defaults(pacstudio)

@@ -217,13 +217,7 @@ nlohmann::json BenchTrainPrior(const std::string& task_name, int demos, double s
 // The prior's decoder: one observation, and a batch of 64, median wall
 // milliseconds over repeated calls (torch uses every core).
 nlohmann::json BenchPrior(const std::string& checkpoint, double seconds) {
-  const PriorPolicy prior = [&] {
-    try {
-      return PriorPolicy::Load(checkpoint);
-    } catch (const PriorError& e) {
-      throw UsageError(e.what());
-    }
-  }();
+  const PriorPolicy prior = PriorPolicy::Load(checkpoint);
   const auto task = MakeTask(prior.arch().task);
   EglContext context;
   Renderer renderer;
@@ -257,11 +251,7 @@ nlohmann::json BenchPrior(const std::string& checkpoint, double seconds) {
 // checkpoint) from the prior, in a scratch folder.
 nlohmann::json BenchNesEpoch(const std::string& checkpoint, long long n_envs) {
   std::unique_ptr<RolloutPool> pool;
-  try {
-    pool = std::make_unique<RolloutPool>(checkpoint, kTrainStream, 0);
-  } catch (const PriorError& e) {
-    throw UsageError(e.what());
-  }
+  pool = std::make_unique<RolloutPool>(checkpoint, kTrainStream, 0);
   const auto dir = ScratchPath("nes");
   std::filesystem::remove_all(dir);
   NesConfig config;

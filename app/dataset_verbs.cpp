@@ -1,8 +1,8 @@
 // collect (expert demonstrations into a dataset) and dataset info|validate.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <set>
 
 #include "app/verbs.h"
@@ -83,13 +83,7 @@ int RunDatasetVerb(const DatasetVerbOptions& o) {
     return 0;
   }
   if (o.action == "info") {
-    Dataset d = [&] {
-      try {
-        return Dataset::Open(o.file);
-      } catch (const DatasetError& e) {
-        throw UsageError(e.what());
-      }
-    }();
+    Dataset d = Dataset::Open(o.file);
     if (o.json) {
       nlohmann::json j{{"file", o.file}, {"env_args", d.env_args()}, {"demos", nlohmann::json::array()}, {"total", d.total_samples()}};
       for (const auto& s : d.demos()) {
@@ -112,13 +106,13 @@ int RunDatasetVerb(const DatasetVerbOptions& o) {
     if (o.demos.empty()) throw UsageError("dataset delete: name the demos (--demo 3 --demo 7, by index)");
     Dataset d = Dataset::Open(o.file);
     std::vector<std::string> names;
-    for (const int k : o.demos) names.push_back("demo_" + std::to_string(k));
-    try {
-      const int removed = d.Delete(names);
-      std::printf("%s: removed %d demos, %zu left (renumbered demo_0..)\n", o.file.c_str(), removed, d.demos().size());
-    } catch (const DatasetError& e) {
-      throw UsageError(e.what());
+    for (const int k : o.demos) {
+      names.push_back("demo_" + std::to_string(k));
+      const bool held = std::any_of(d.demos().begin(), d.demos().end(), [&](const DemoSummary& s) { return s.name == names.back(); });
+      if (!held) throw UsageError("dataset delete: " + o.file + " has no demo '" + names.back() + "' (" + std::to_string(d.demos().size()) + " demos)");
     }
+    const int removed = d.Delete(names);
+    std::printf("%s: removed %d demos, %zu left (renumbered demo_0..)\n", o.file.c_str(), removed, d.demos().size());
     return 0;
   }
   if (o.action == "replay") {

@@ -25,23 +25,13 @@ std::vector<double> Vec(const Eigen::VectorXd& v) { return {v.data(), v.data() +
 
 int RunPolicyExportVerb(const PolicyExportVerbOptions& o) {
   TrainedPosterior p;
-  try {
-    p = LoadTrainedPosterior(o.posterior);
-  } catch (const NesError& e) {
-    throw UsageError(e.what());
-  }
+  p = LoadTrainedPosterior(o.posterior);
   const CertificateCheck check = CheckCertificate(o.posterior);
   if (!check.ok) {
     throw UsageError("export: " + o.posterior + " has no certificate of this posterior (" + check.Summary() +
                      "): a policy travels with its guarantee; run 'pacstudio bound --posterior " + o.posterior + " --samples M' first");
   }
-  const PriorPolicy prior = [&] {
-    try {
-      return PriorPolicy::Load(p.prior);
-    } catch (const PriorError& e) {
-      throw UsageError(e.what());
-    }
-  }();
+  const PriorPolicy prior = PriorPolicy::Load(p.prior);
   const std::filesystem::path out(o.out);
   EnsureWritableDir(out.string());
   prior.ExportTorchScript(out / "policy.pt", p.mu, p.log_var);

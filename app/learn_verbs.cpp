@@ -24,11 +24,7 @@ void OnInterrupt(int) { g_cancel = true; }
 
 int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
   std::unique_ptr<PriorTrainer> trainer;
-  try {
-    trainer = std::make_unique<PriorTrainer>(o.dataset, o.out, o.config);
-  } catch (const PriorError& e) {
-    throw UsageError(e.what());
-  }
+  trainer = std::make_unique<PriorTrainer>(o.dataset, o.out, o.config);
   if (!o.task.empty() && trainer->arch().task != o.task) {
     throw UsageError("dataset " + o.dataset + " holds " + trainer->arch().task + " demos, not " + o.task);
   }
@@ -67,13 +63,7 @@ int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
 namespace pac {
 
 int RunSamplePriorVerb(const SamplePriorVerbOptions& o) {
-  const PriorPolicy prior = [&] {
-    try {
-      return PriorPolicy::Load(o.checkpoint);
-    } catch (const PriorError& e) {
-      throw UsageError(e.what());
-    }
-  }();
+  const PriorPolicy prior = PriorPolicy::Load(o.checkpoint);
   const std::string task_name = prior.arch().task;
   const auto task = MakeTask(task_name, prior.task_options());  // where its demonstrations were recorded
   EglContext context;

@@ -3,6 +3,8 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <new>
 #include <string>
 
 #include "app/mpi_job.h"
@@ -40,6 +42,34 @@ constexpr const char* kUsage =
 int UsageFailure(const std::string& message) {
   std::fprintf(stderr, "pacstudio: error: %s\n%s\n", message.c_str(), kUsage);
   return 2;
+}
+
+// The one place where error types become exit codes (the table in
+// docs/CLI.md): prints the message and returns the code.
+int ExitCodeOf(const std::exception_ptr& error) {
+  auto fail = [](int code, const char* kind, const char* what) {
+    std::fprintf(stderr, "pacstudio: %s: %s\n", kind, what);
+    return code;
+  };
+  try {
+    std::rethrow_exception(error);
+  } catch (const pac::UsageError& e) {
+    return UsageFailure(e.what());
+  } catch (const pac::InputError& e) {
+    return fail(1, "error", e.what());
+  } catch (const pac::ResourceError& e) {
+    return fail(3, "error", e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(3, "error", "out of memory");
+  } catch (const std::filesystem::filesystem_error& e) {
+    return fail(3, "error", e.what());  // a folder that cannot be made or written, a full disk
+  } catch (const pac::InternalError& e) {
+    return fail(4, "internal error (a bug in pacstudio; please report it)", e.what());
+  } catch (const std::exception& e) {
+    return fail(4, "internal error (a bug in pacstudio; please report it)", e.what());
+  } catch (...) {
+    return fail(4, "internal error (a bug in pacstudio; please report it)", "an exception of unknown type");
+  }
 }
 
 }  // namespace
@@ -341,13 +371,9 @@ int main(int argc, char** argv) {
       studio.find_hard_end = r.end;
     }
     return pac::RunStudio(studio);
-  } catch (const pac::UsageError& e) {
-    const int code = UsageFailure(e.what());
+  } catch (...) {
+    const int code = ExitCodeOf(std::current_exception());
     pac::AbortMpiJob(code);  // under mpirun the other ranks may be waiting for this one
     return code;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pacstudio: error: %s\n", e.what());
-    pac::AbortMpiJob(1);
-    return 1;
   }
 }

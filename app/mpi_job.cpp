@@ -1,4 +1,5 @@
 #include "app/mpi_job.h"
+#include "core/util/error.h"
 
 #include <mpi.h>
 
@@ -15,7 +16,7 @@ MpiJob::MpiJob() {
   int initialised = 0;
   MPI_Initialized(&initialised);
   if (!initialised) {
-    if (MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("--mpi: MPI_Init failed");
+    if (MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw ResourceError("--mpi: MPI_Init failed");
     owner_ = true;
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

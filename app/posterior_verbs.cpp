@@ -32,19 +32,11 @@ std::atomic<bool> g_cancel{false};
 void OnInterrupt(int) { g_cancel = true; }
 
 TrainedPosterior LoadPosterior(const std::string& dir, const std::string& task) {
-  try {
-    return LoadTrainedPosterior(dir, task);
-  } catch (const NesError& e) {
-    throw UsageError(e.what());
-  }
+  return LoadTrainedPosterior(dir, task);
 }
 
 std::unique_ptr<RolloutPool> MakePool(const std::string& prior, std::uint64_t stream, int threads) {
-  try {
-    return std::make_unique<RolloutPool>(prior, stream, threads);
-  } catch (const PriorError& e) {
-    throw UsageError(e.what());
-  }
+  return std::make_unique<RolloutPool>(prior, stream, threads);
 }
 
 }  // namespace
@@ -53,19 +45,11 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
   const bool root = !mpi || mpi->root();
   std::unique_ptr<RolloutPool> pool;
-  try {
-    RequireDemosOffGuaranteeStreams(o.checkpoint);
-    pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads);
-  } catch (const PriorError& e) {
-    throw UsageError(e.what());
-  }
+  RequireDemosOffGuaranteeStreams(o.checkpoint);
+  pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads);
   if (!o.task.empty() && pool->task() != o.task) throw UsageError("checkpoint " + o.checkpoint + " is a " + pool->task() + " prior, not " + o.task);
   std::unique_ptr<NesTrainer> trainer;
-  try {
-    trainer = std::make_unique<NesTrainer>(pool->latent_dim(), o.config, o.out, PosteriorMetadata(*pool, o.checkpoint));
-  } catch (const NesError& e) {
-    throw UsageError(e.what());
-  }
+  trainer = std::make_unique<NesTrainer>(pool->latent_dim(), o.config, o.out, PosteriorMetadata(*pool, o.checkpoint));
   trainer->set_saving(root);
   if (root) {
     std::fprintf(stderr, "train-posterior %s: N = %lld training environments (stream %llu), epochs %d to %d, %d rollout threads%s -> %s\n",
@@ -149,8 +133,8 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
   if (std::filesystem::exists(cert_file)) {
     try {
       cert = Certificate::Read(cert_file);
-    } catch (const BoundError& e) {
-      throw std::runtime_error(std::string("bound: ") + e.what() + "; it is left as it is: move it away to start a new certificate");
+    } catch (const InputError& e) {
+      throw InputError(std::string("bound: ") + e.what() + "; it is left as it is: move it away to start a new certificate");
     }
     if (cert.posterior_hash != p.hash) {
       nlohmann::json old = cert.ToJson();
@@ -279,7 +263,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
       for (std::size_t i = 0; i < queries.size(); ++i) counts.Add(first + static_cast<long long>(i), values[2 * i], values[2 * i + 1], binary);
     } catch (const BoundError& e) {
       std::signal(SIGINT, previous);
-      throw std::runtime_error(std::string("bound: ") + e.what());
+      throw InternalError(std::string("bound: ") + e.what());
     }
     state["cost_sum"] = state["cost_sum"].get<double>() + counts.cost_sum;
     state["failures"] = state["failures"].get<long long>() + counts.failures;

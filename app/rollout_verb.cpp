@@ -114,11 +114,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
   std::optional<PriorPolicy> prior;
   if (o.policy == "prior") {
     if (o.checkpoint.empty()) throw UsageError("--policy prior needs --checkpoint DIR (from 'pacstudio train-prior')");
-    try {
-      prior.emplace(PriorPolicy::Load(o.checkpoint));
-    } catch (const PriorError& e) {
-      throw UsageError(e.what());
-    }
+    prior.emplace(PriorPolicy::Load(o.checkpoint));
     if (prior->arch().task != o.task) {
       throw UsageError("checkpoint " + o.checkpoint + " is a " + prior->arch().task + " prior, not " + o.task);
     }
@@ -128,11 +124,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
                          std::to_string(kValidStream) + ", the validation stream, by default)");
       }
     }
-    try {
-      RequireDemosOffGuaranteeStreams(o.checkpoint);
-    } catch (const PriorError& e) {
-      throw UsageError(e.what());
-    }
+    RequireDemosOffGuaranteeStreams(o.checkpoint);
   }
   // A prior runs where its demonstrations were recorded (their imported
   // meshes or room), unless the command names other options.

@@ -32,12 +32,13 @@
 
 #include "core/render/image.h"
 #include "core/tasks/task.h"
+#include "core/util/error.h"
 
 namespace pac {
 
 // A bad, foreign or damaged dataset file: the message names it and the problem.
-struct DatasetError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct DatasetError : InputError {
+  using InputError::InputError;
 };
 
 struct DemoRecord {

@@ -1,4 +1,5 @@
 #include "datasets/image_io.h"
+#include "core/util/error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,17 +18,17 @@ void Write(const std::filesystem::path& path, const cv::Mat& mat) {
   try {
     ok = cv::imwrite(path.string(), mat);
   } catch (const cv::Exception& e) {
-    throw std::runtime_error("cannot write " + path.string() + ": " + e.what());
+    throw ResourceError("cannot write " + path.string() + ": " + e.what());
   }
-  if (!ok) throw std::runtime_error("cannot write " + path.string());
+  if (!ok) throw ResourceError("cannot write " + path.string());
 }
 
 cv::Mat Read(const std::filesystem::path& path, int expected_type, const char* what) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + " does not exist");
+  if (!std::filesystem::exists(path)) throw InputError(path.string() + " does not exist");
   cv::Mat m = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw std::runtime_error(path.string() + " is not a readable image");
+  if (m.empty()) throw InputError(path.string() + " is not a readable image");
   if (m.type() != expected_type) {
-    throw std::runtime_error(path.string() + " is not " + what + " (OpenCV type " + std::to_string(m.type()) + ")");
+    throw InputError(path.string() + " is not " + what + " (OpenCV type " + std::to_string(m.type()) + ")");
   }
   return m;
 }
@@ -69,7 +70,7 @@ void WriteMaskPng(const std::filesystem::path& path, const MaskImage& mask) {
   for (int v = 0; v < mask.height; ++v) {
     for (int u = 0; u < mask.width; ++u) {
       const std::uint32_t id = mask.at(u, v);
-      if (id > 65535) throw std::runtime_error("cannot write " + path.string() + ": body id over 65535");
+      if (id > 65535) throw ResourceError("cannot write " + path.string() + ": body id over 65535");
       m.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(id);
     }
   }
@@ -147,12 +148,12 @@ void EnsureWritableDir(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
-    throw std::runtime_error("cannot create output folder " + dir.string() + (ec ? ": " + ec.message() : ""));
+    throw ResourceError("cannot create output folder " + dir.string() + (ec ? ": " + ec.message() : ""));
   }
   const auto probe = dir / ".pacstudio-write-test";
   {
     std::ofstream f(probe);
-    if (!f) throw std::runtime_error("output folder " + dir.string() + " is not writable");
+    if (!f) throw ResourceError("output folder " + dir.string() + " is not writable");
   }
   std::filesystem::remove(probe, ec);
 }
@@ -167,7 +168,7 @@ void WriteCameraImages(const std::filesystem::path& dir, const CameraImages& ima
   const auto json_path = dir / "camera.json";
   std::ofstream f(json_path);
   f << CameraToCalibrationJson(camera, &scene).dump(2) << "\n";
-  if (!f) throw std::runtime_error("cannot write " + json_path.string());
+  if (!f) throw ResourceError("cannot write " + json_path.string());
 }
 
 }  // namespace pac

@@ -56,7 +56,7 @@ DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Rende
   std::size_t t = 0;
   DemoRecord r = RecordEpisode(*env, [&](Environment&) -> Eigen::VectorXd {
     if (t >= episode.actions.size()) {
-      throw std::runtime_error("the hand episode of environment " + std::to_string(episode.spec.index) +
+      throw InternalError("the hand episode of environment " + std::to_string(episode.spec.index) +
                                " ended after " + std::to_string(episode.actions.size()) +
                                " actions but its re-simulation did not: the simulation is not deterministic");
     }
@@ -96,13 +96,7 @@ Dataset OpenForRecording(const RecordingPlan& p) {
   }
   if (!std::filesystem::exists(p.file)) return Dataset::Create(p.file, RecordingEnvArgs(p));
   if (!p.resume) throw UsageError("dataset " + p.file.string() + " exists: pass --resume to add to it, or remove it");
-  Dataset d = [&] {
-    try {
-      return Dataset::Open(p.file);
-    } catch (const DatasetError& e) {
-      throw UsageError(e.what());
-    }
-  }();
+  Dataset d = Dataset::Open(p.file);
   const std::string task = d.env_args().value("task", std::string());
   if (task != p.task) throw UsageError("dataset " + p.file.string() + " holds task '" + task + "', not '" + p.task + "'");
   const auto task_model = MakeTask(task);

@@ -26,7 +26,7 @@ VideoWriter::VideoWriter(const std::filesystem::path& file, int width, int heigh
       return;
     }
   }
-  throw UsageError("cannot write video " + file.string() +
+  throw ResourceError("cannot write video " + file.string() +
                    ": OpenCV's FFmpeg backend opened no encoder for it (try a .mp4 or .avi name)");
 }
 

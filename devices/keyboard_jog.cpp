@@ -52,7 +52,7 @@ int PrimitiveOf(const std::string& k) {
 
 KeyScript KeyScript::Load(const std::string& file) {
   std::ifstream in(file);
-  if (!in) throw UsageError("key script " + file + ": cannot be read");
+  if (!in) throw InputError("key script " + file + ": cannot be read");
   std::stringstream ss;
   ss << in.rdbuf();
   return Parse(ss.str(), file);
@@ -76,17 +76,17 @@ KeyScript KeyScript::Parse(const std::string& text, const std::string& name) {
       if (!(words >> end)) throw std::invalid_argument("end");
       l.end = std::stod(end);
     } catch (const std::exception&) {
-      throw UsageError(where() + "expected 'START END KEY...' (seconds, then key names)");
+      throw InputError(where() + "expected 'START END KEY...' (seconds, then key names)");
     }
-    if (!(l.start >= 0.0 && l.end >= l.start)) throw UsageError(where() + "needs 0 <= START <= END");
+    if (!(l.start >= 0.0 && l.end >= l.start)) throw InputError(where() + "needs 0 <= START <= END");
     for (std::string k; words >> k;) {
       for (auto& c : k) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       if (JogKeyOf(k) < 0 && PrimitiveOf(k) < 0 && k != "shift" && k != "g" && k != "enter") {
-        throw UsageError(where() + "unknown key '" + k + "' (w s a d r f u o i k j l shift g enter up down left right)");
+        throw InputError(where() + "unknown key '" + k + "' (w s a d r f u o i k j l shift g enter up down left right)");
       }
       l.keys.push_back(k);
     }
-    if (l.keys.empty()) throw UsageError(where() + "no keys");
+    if (l.keys.empty()) throw InputError(where() + "no keys");
     s.lines_.push_back(std::move(l));
   }
   return s;

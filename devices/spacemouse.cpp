@@ -35,17 +35,17 @@ bool IsSocket(const std::string& path) {
 
 SpaceMouseConfig SpaceMouseConfig::Load(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw UsageError("SpaceMouse config " + file.string() + ": cannot be read");
+  if (!in) throw InputError("SpaceMouse config " + file.string() + ": cannot be read");
   nlohmann::json j;
   try {
     in >> j;
   } catch (const std::exception& e) {
-    throw UsageError("SpaceMouse config " + file.string() + ": not JSON (" + e.what() + ")");
+    throw InputError("SpaceMouse config " + file.string() + ": not JSON (" + e.what() + ")");
   }
-  if (!j.is_object()) throw UsageError("SpaceMouse config " + file.string() + ": expected a JSON object");
+  if (!j.is_object()) throw InputError("SpaceMouse config " + file.string() + ": expected a JSON object");
   SpaceMouseConfig c;
   const auto bad = [&](const std::string& key, const std::string& why) {
-    return UsageError("SpaceMouse config " + file.string() + ": '" + key + "' " + why);
+    return InputError("SpaceMouse config " + file.string() + ": '" + key + "' " + why);
   };
   const auto number = [&](const char* key, double& out, double lo, double hi) {
     if (!j.contains(key)) return;

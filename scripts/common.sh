@@ -42,12 +42,15 @@ ensure_packages() {
   rm -f "$log"
 }
 
-# Configures (once) and builds everything with all cores.
+# Configures (once) and builds everything with all cores. CMAKE_ARGS (an
+# array, optional) adds configuration options: scripts/test --sanitize's.
 build() {
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     echo "pacstudio: configuring $BUILD_DIR"
     local log="$BUILD_DIR.configure.log"
-    if ! cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$log" 2>&1; then
+    local extra=()
+    [ -n "${CMAKE_ARGS+x}" ] && extra=("${CMAKE_ARGS[@]}")
+    if ! cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${extra[@]}" >"$log" 2>&1; then
       cat "$log" >&2
       echo "pacstudio: cmake configuration failed (log above)" >&2
       exit 1

@@ -4,10 +4,24 @@ include(GoogleTest)
 # Tests that need a real window run under Xvfb through this wrapper.
 set(PACSTUDIO_XVFB_RUN "${CMAKE_CURRENT_SOURCE_DIR}/with_xvfb.sh")
 
-# pacstudio_test(NAME SOURCES... [XVFB] [LIBS libs...])
+# ctest's time limits are a safety net against a hang, never the measure of a
+# test: each test waits for its own condition. A sanitizer build runs several
+# times slower, and so gets several times the net.
+if(PACSTUDIO_SANITIZE)
+  set(PACSTUDIO_TEST_TIMEOUT_SCALE 4)
+else()
+  set(PACSTUDIO_TEST_TIMEOUT_SCALE 1)
+endif()
+math(EXPR PACSTUDIO_TEST_TIMEOUT "600 * ${PACSTUDIO_TEST_TIMEOUT_SCALE}")
+math(EXPR PACSTUDIO_PIPELINE_TEST_TIMEOUT "1800 * ${PACSTUDIO_TEST_TIMEOUT_SCALE}")
+
+# pacstudio_test(NAME SOURCES... [XVFB] [LIBS libs...]); its tests are labelled
+# with NAME less "_tests" (core, datasets, devices, ...), for ctest -L.
 function(pacstudio_test name)
   cmake_parse_arguments(T "XVFB" "" "SOURCES;LIBS" ${ARGN})
+  string(REGEX REPLACE "_tests$" "" label "${name}")
   add_executable(${name} ${T_SOURCES})
+  pacstudio_executable_defaults(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PACSTUDIO_TEST_ASSET_DIR="${PACSTUDIO_ASSET_DIR}"
@@ -16,9 +30,9 @@ function(pacstudio_test name)
   pacstudio_target_warnings(${name})
   if(T_XVFB)
     set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${PACSTUDIO_XVFB_RUN}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK xvfb LABELS gui TIMEOUT 300)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK xvfb LABELS "${label};gui" TIMEOUT ${PACSTUDIO_TEST_TIMEOUT})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${label}" TIMEOUT ${PACSTUDIO_TEST_TIMEOUT})
   endif()
 endfunction()
 
@@ -45,10 +59,11 @@ pacstudio_test(learn_tests SOURCES learn/prior_test.cpp learn/rollout_pool_test.
 add_dependencies(learn_tests pacstudio)
 # The headless pipeline end to end and the MPI runs (minutes): their own executable for their own time limit.
 add_executable(pipeline_tests app/pipeline_test.cpp app/mpi_test.cpp)
+pacstudio_executable_defaults(pipeline_tests)
 target_link_libraries(pipeline_tests PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs GTest::gtest GTest::gtest_main)
 target_include_directories(pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pipeline_tests PRIVATE PACSTUDIO_BINARY="$<TARGET_FILE:pacstudio>" PACSTUDIO_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 pacstudio_target_warnings(pipeline_tests)
 add_dependencies(pipeline_tests pacstudio)
 # Each uses both cores (rollout pools, torch): none runs beside another test, which it would starve (a nav training test timed out beside one).
-gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS pipeline PROCESSORS 2)
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PACSTUDIO_PIPELINE_TEST_TIMEOUT} LABELS pipeline PROCESSORS 2)

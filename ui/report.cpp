@@ -23,19 +23,20 @@
 #include "ui/figures.h"
 #include "ui/gl_texture.h"
 #include "ui/sample_overlay.h"
+#include "core/util/error.h"
 
 namespace pac {
 namespace {
 
 nlohmann::json ReadJson(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw std::runtime_error("report: " + file.string() + " is missing (its pipeline stage has not finished)");
+  if (!in) throw InputError("report: " + file.string() + " is missing (its pipeline stage has not finished)");
   try {
     nlohmann::json j;
     in >> j;
     return j;
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("report: " + file.string() + " does not parse: " + e.what());
+    throw InputError("report: " + file.string() + " does not parse: " + e.what());
   }
 }
 
@@ -166,7 +167,7 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       cost_bound = check.certificate->cost_bound();
     }
     if (eval.value("posterior_hash", std::string()) != post.hash) {
-      throw std::runtime_error("report: " + (dir / "posterior" / "results.json").string() + " evaluated another posterior than " +
+      throw InputError("report: " + (dir / "posterior" / "results.json").string() + " evaluated another posterior than " +
                                (dir / "posterior" / "posterior.json").string() + " holds now: run eval again");
     }
     const double prior_success = eval.at("prior_success").get<double>(), posterior_success = eval.at("posterior_success").get<double>();

@@ -73,7 +73,7 @@ CertificateCheck CheckCertificate(const std::filesystem::path& dir) {
   }
   try {
     check.certificate = Certificate::Read(file);
-  } catch (const BoundError& e) {
+  } catch (const InputError& e) {
     check.problems.push_back(e.what());
     return check;
   }

@@ -15,13 +15,14 @@
 #include <vector>
 
 #include "core/tasks/task.h"
+#include "core/util/error.h"
 
 namespace pac {
 
 // Training a prior went wrong because of an input (a dataset of another task,
 // an empty one, a checkpoint of another architecture): the message names the file.
-struct PriorError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct PriorError : InputError {
+  using InputError::InputError;
 };
 
 // The architecture of a task's cVAE (docs/LEARNING.md).

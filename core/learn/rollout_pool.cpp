@@ -22,15 +22,22 @@ RolloutPool::RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t e
     options_ = options.value_or(probe.task_options());
   }
   SetTorchThreads(1);  // the workers are the parallelism
-  const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (int i = 0; i < n; ++i) workers_.emplace_back([this, i] { Work(i); });
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // Each worker holds a GL context, a renderer and a copy of the prior: more
+  // workers than four per core only cost memory (--threads 1024 asked for 1024 contexts).
+  if (threads > 4 * cores) {
+    throw UsageError("--threads " + std::to_string(threads) + ": at most " + std::to_string(4 * cores) + " on this machine (" +
+                     std::to_string(cores) + " hardware threads; 0 picks one per thread)");
+  }
+  const int n = threads > 0 ? threads : cores;
+  for (int i = 0; i < n; ++i) workers_.emplace_back([this] { Work(); });
   std::unique_lock lock(mu_);
-  finished_.wait(lock, [&] { return ready_ == n || !error_.empty(); });
-  if (!error_.empty()) {
-    const std::string e = error_;
+  finished_.wait(lock, [&] { return ready_ == n || error_ != nullptr; });
+  if (error_ != nullptr) {
+    const std::exception_ptr e = error_;
     lock.unlock();
     Stop();  // join the workers before leaving the constructor
-    throw PriorError(e);
+    std::rethrow_exception(e);
   }
 }
 
@@ -48,7 +55,7 @@ void RolloutPool::Stop() {
   workers_.clear();
 }
 
-void RolloutPool::Work(int id) {
+void RolloutPool::Work() {
   std::optional<EglContext> context;
   std::optional<Renderer> renderer;
   std::optional<PriorPolicy> prior;
@@ -58,9 +65,9 @@ void RolloutPool::Work(int id) {
     renderer.emplace();
     prior.emplace(PriorPolicy::Load(prior_dir_));
     task = MakeTask(task_, options_);
-  } catch (const std::exception& e) {
+  } catch (...) {
     std::lock_guard lock(mu_);
-    error_ = "rollout worker " + std::to_string(id) + ": " + e.what();
+    error_ = std::current_exception();
     finished_.notify_all();
     return;
   }
@@ -92,9 +99,9 @@ void RolloutPool::Work(int id) {
           done_.fetch_add(1);
         }
       }
-    } catch (const std::exception& e) {
+    } catch (...) {
       std::lock_guard lock(mu_);
-      if (error_.empty()) error_ = "rollout worker " + std::to_string(id) + ": " + e.what();
+      if (error_ == nullptr) error_ = std::current_exception();
     }
     std::lock_guard lock(mu_);
     --busy_;
@@ -120,7 +127,7 @@ std::vector<EpisodeTrace> RolloutPool::Run(const std::vector<CostQuery>& queries
   // Chunks small enough to balance the workers, large enough to keep the counter cold.
   chunk_ = std::max<std::size_t>(1, queries.size() / (8 * workers_.size()));
   busy_ = static_cast<int>(workers_.size());
-  error_.clear();
+  error_ = nullptr;
   ++job_;
   wake_.notify_all();
   while (busy_ > 0) {
@@ -133,7 +140,7 @@ std::vector<EpisodeTrace> RolloutPool::Run(const std::vector<CostQuery>& queries
   }
   queries_ = nullptr;
   results_ = nullptr;
-  if (!error_.empty()) throw PriorError(error_);
+  if (error_ != nullptr) std::rethrow_exception(error_);  // the worker's own exception, its type kept
   return results;
 }
 

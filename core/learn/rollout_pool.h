@@ -6,6 +6,7 @@
 // one thread per worker, so the results do not depend on the number of
 // workers (tested). Scale beyond one machine comes from MPI over these pools.
 #include <atomic>
+#include <exception>
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
@@ -51,7 +52,7 @@ class RolloutPool {
                             const std::function<void(std::size_t, std::size_t)>& progress = {});
 
  private:
-  void Work(int id);
+  void Work();
   void Stop();
 
   std::filesystem::path prior_dir_;
@@ -71,7 +72,7 @@ class RolloutPool {
   std::size_t chunk_ = 1;
   int busy_ = 0;                     // workers still on the batch
   int ready_ = 0;                    // workers that loaded their decoder
-  std::string error_;                // a worker's failure, reported by Run
+  std::exception_ptr error_;         // a worker's failure, rethrown by Run
   bool quit_ = false;
 };
 

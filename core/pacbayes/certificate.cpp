@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/pacbayes/estimator.h"
+#include "core/util/error.h"
 #include "core/util/rng.h"
 
 namespace pac {
@@ -165,15 +166,15 @@ Certificate Certificate::FromJson(const nlohmann::json& j) {
 
 Certificate Certificate::Read(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw BoundError("certificate " + file.string() + " cannot be read");
+  if (!in) throw InputError("certificate " + file.string() + " cannot be read");
   try {
     nlohmann::json j;
     in >> j;
     return FromJson(j);
   } catch (const nlohmann::json::exception& e) {
-    throw BoundError("certificate " + file.string() + " is not JSON (" + e.what() + ")");
+    throw InputError("certificate " + file.string() + " is not JSON (" + e.what() + ")");
   } catch (const BoundError& e) {
-    throw BoundError("certificate " + file.string() + ": " + e.what());
+    throw InputError("certificate " + file.string() + ": " + e.what());
   }
 }
 

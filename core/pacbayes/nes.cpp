@@ -80,10 +80,10 @@ NesConfig NesConfig::FromJson(const nlohmann::json& j) {
 
 NesTrainer::NesTrainer(int dim, const NesConfig& config, const std::filesystem::path& out_dir, nlohmann::json metadata)
     : config_(config), out_(out_dir), metadata_(std::move(metadata)), dim_(dim) {
-  if (dim <= 0) throw NesError("the latent needs at least one dimension");
-  if (config.n_envs <= 0) throw NesError("N = " + std::to_string(config.n_envs) + ": fine-tuning needs at least one training environment");
-  if (config.epochs <= 0) throw NesError("epochs = " + std::to_string(config.epochs) + " must be at least 1");
-  if (!(config.delta > 0.0 && config.delta < 1.0)) throw NesError("delta = " + std::to_string(config.delta) + " is not in (0, 1)");
+  if (dim <= 0) throw UsageError("the latent needs at least one dimension");
+  if (config.n_envs <= 0) throw UsageError("N = " + std::to_string(config.n_envs) + ": fine-tuning needs at least one training environment");
+  if (config.epochs <= 0) throw UsageError("epochs = " + std::to_string(config.epochs) + " must be at least 1");
+  if (!(config.delta > 0.0 && config.delta < 1.0)) throw UsageError("delta = " + std::to_string(config.delta) + " is not in (0, 1)");
   mu_ = Eigen::VectorXd::Zero(dim);  // the prior N(0, I)
   log_var_ = Eigen::VectorXd::Zero(dim);
   m_mu_ = v_mu_ = m_lv_ = v_lv_ = Eigen::VectorXd::Zero(dim);
@@ -151,7 +151,7 @@ bool NesTrainer::RunEpoch(const CostFunction& cost, const std::atomic<bool>* can
   const std::vector<CostQuery> queries = EpochQueries();
   const std::vector<double> costs = cost(queries, cancel);
   if (cancel != nullptr && cancel->load()) return false;
-  if (costs.size() != queries.size()) throw NesError("the cost function answered " + std::to_string(costs.size()) + " of " + std::to_string(queries.size()) + " rollouts");
+  if (costs.size() != queries.size()) throw InternalError("the cost function answered " + std::to_string(costs.size()) + " of " + std::to_string(queries.size()) + " rollouts");
   const Eigen::MatrixXd eps = EpochNoise(config_, epoch_ + 1, dim_);
   const Eigen::VectorXd sigma = (0.5 * log_var_.array()).exp();
   const auto n = static_cast<Eigen::Index>(queries.size());
@@ -160,7 +160,7 @@ bool NesTrainer::RunEpoch(const CostFunction& cost, const std::atomic<bool>* can
   NesEpochStats s;
   s.epoch = epoch_ + 1;
   for (const double c : costs) {
-    if (!(c >= 0.0 && c <= 1.0)) throw NesError("a rollout cost " + std::to_string(c) + ", outside [0, 1]");
+    if (!(c >= 0.0 && c <= 1.0)) throw InternalError("a rollout cost " + std::to_string(c) + ", outside [0, 1]");
   }
   s.empirical_cost = std::accumulate(costs.begin(), costs.end(), 0.0) / static_cast<double>(n);
   s.kl = GaussianKlToStandard(mu_, log_var_);

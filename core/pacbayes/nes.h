@@ -17,10 +17,13 @@
 #include <string>
 #include <vector>
 
+#include "core/util/error.h"
+
 namespace pac {
 
-struct NesError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// A posterior file that does not read or does not fit (the message names it).
+struct NesError : InputError {
+  using InputError::InputError;
 };
 
 struct NesConfig {

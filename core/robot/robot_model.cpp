@@ -26,16 +26,16 @@ class UrdfReader {
       : urdf_(std::move(urdf)), search_(std::move(search)) {}
 
   RobotModel Read() {
-    if (!std::filesystem::exists(urdf_)) throw UsageError("URDF file " + urdf_.string() + " does not exist");
+    if (!std::filesystem::exists(urdf_)) throw InputError("URDF file " + urdf_.string() + " does not exist");
     const std::string xml = ReadTextFile(urdf_);
     urdf::ModelInterfaceSharedPtr model;
     try {
       model = urdf::parseURDF(xml);
     } catch (const std::exception& e) {
-      throw UsageError("URDF file " + urdf_.string() + " is malformed: " + e.what());
+      throw InputError("URDF file " + urdf_.string() + " is malformed: " + e.what());
     }
     if (!model || !model->getRoot()) {
-      throw UsageError("URDF file " + urdf_.string() +
+      throw InputError("URDF file " + urdf_.string() +
                        " is malformed (not XML, no <robot>, a joint naming a missing link, or more than one root)");
     }
     RobotModel out;
@@ -104,7 +104,7 @@ class UrdfReader {
     for (const auto& c : candidates) {
       if (std::filesystem::is_regular_file(c)) return c;
     }
-    throw UsageError("URDF file " + urdf_.string() + ": mesh '" + filename + "' not found (looked in " +
+    throw InputError("URDF file " + urdf_.string() + ": mesh '" + filename + "' not found (looked in " +
                      (candidates.empty() ? std::string("nothing") : candidates.front().parent_path().string()) +
                      (candidates.size() > 1 ? " and " + std::to_string(candidates.size() - 1) + " other places" : "") +
                      "; add folders with --search-path)");
@@ -121,7 +121,7 @@ class UrdfReader {
   }
 
   Shape ReadGeometry(const urdf::GeometrySharedPtr& g, const std::string& link) {
-    if (!g) throw UsageError("URDF file " + urdf_.string() + ": link '" + link + "' has a shape with no geometry");
+    if (!g) throw InputError("URDF file " + urdf_.string() + ": link '" + link + "' has a shape with no geometry");
     switch (g->type) {
       case urdf::Geometry::SPHERE: return Shape::Sphere(static_cast<const urdf::Sphere&>(*g).radius);
       case urdf::Geometry::BOX: {
@@ -142,14 +142,14 @@ class UrdfReader {
         if (it == mesh_cache_.end()) {
           try {
             it = mesh_cache_.emplace(key, LoadMesh(path, scale)).first;
-          } catch (const UsageError& e) {
-            throw UsageError("URDF file " + urdf_.string() + ", link '" + link + "': " + e.what());
+          } catch (const Error& e) {
+            throw InputError("URDF file " + urdf_.string() + ", link '" + link + "': " + e.what());
           }
         }
         return Shape::Mesh(it->second, path.string());
       }
     }
-    throw UsageError("URDF file " + urdf_.string() + ": link '" + link + "' has an unknown geometry type");
+    throw InputError("URDF file " + urdf_.string() + ": link '" + link + "' has an unknown geometry type");
   }
 
   LinkDesc ReadLink(const urdf::Link& link) {
@@ -196,12 +196,12 @@ class UrdfReader {
       case urdf::Joint::CONTINUOUS: out.type = JointType::kContinuous; break;
       case urdf::Joint::PRISMATIC: out.type = JointType::kPrismatic; break;
       default:
-        throw UsageError("URDF file " + urdf_.string() + ": joint '" + j.name +
+        throw InputError("URDF file " + urdf_.string() + ": joint '" + j.name +
                          "' is floating, planar or unknown (supported: fixed, revolute, continuous, prismatic)");
     }
     Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
     if (out.movable()) {
-      if (axis.norm() < 1e-9) throw UsageError("URDF file " + urdf_.string() + ": joint '" + j.name + "' has a zero axis");
+      if (axis.norm() < 1e-9) throw InputError("URDF file " + urdf_.string() + ": joint '" + j.name + "' has a zero axis");
       out.axis_J = axis.normalized();
     }
     if (j.limits) {
@@ -210,11 +210,11 @@ class UrdfReader {
       out.velocity_limit = j.limits->velocity;
       out.effort_limit = j.limits->effort;
     } else if (out.limited()) {
-      throw UsageError("URDF file " + urdf_.string() + ": " + JointTypeName(out.type) + " joint '" + j.name +
+      throw InputError("URDF file " + urdf_.string() + ": " + JointTypeName(out.type) + " joint '" + j.name +
                        "' has no <limit>");
     }
     if (out.limited() && out.lower > out.upper) {
-      throw UsageError("URDF file " + urdf_.string() + ": joint '" + j.name + "' has lower limit above upper");
+      throw InputError("URDF file " + urdf_.string() + ": joint '" + j.name + "' has lower limit above upper");
     }
     if (j.dynamics) {
       out.damping = j.dynamics->damping;

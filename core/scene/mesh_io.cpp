@@ -15,12 +15,12 @@ namespace pac {
 namespace {
 
 const aiScene* Import(Assimp::Importer& importer, const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw UsageError("mesh file " + path.string() + " does not exist");
+  if (!std::filesystem::exists(path)) throw InputError("mesh file " + path.string() + " does not exist");
   const aiScene* scene = importer.ReadFile(
       path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
                          aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (scene == nullptr) {
-    throw UsageError("mesh file " + path.string() + " cannot be read: " + importer.GetErrorString());
+    throw InputError("mesh file " + path.string() + " cannot be read: " + importer.GetErrorString());
   }
   return scene;
 }
@@ -55,7 +55,7 @@ std::shared_ptr<TriangleMesh> LoadMesh(const std::filesystem::path& path, const 
       out->indices.insert(out->indices.end(), {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
-  if (out->indices.empty()) throw UsageError("mesh file " + path.string() + " has no triangles");
+  if (out->indices.empty()) throw InputError("mesh file " + path.string() + " has no triangles");
   return out;
 }
 
@@ -79,7 +79,7 @@ bool MeshFileColor(const std::filesystem::path& path, Eigen::Vector3f& color) {
 
 void WriteObj(const std::filesystem::path& path, const TriangleMesh& mesh) {
   std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+  if (!f) throw ResourceError("cannot write " + path.string());
   f << "# written by pacstudio; metres\n";
   for (const auto& v : mesh.vertices) f << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
   for (const auto& n : mesh.normals) f << "vn " << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
@@ -91,7 +91,7 @@ void WriteObj(const std::filesystem::path& path, const TriangleMesh& mesh) {
     }
     f << '\n';
   }
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+  if (!f) throw ResourceError("cannot write " + path.string());
 }
 
 TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3f>& points) {

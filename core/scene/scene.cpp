@@ -264,20 +264,20 @@ SceneDesc LoadScene(const std::string& name_or_path) {
       throw UsageError("unknown scene '" + name_or_path + "' (known scenes: " + known + ", or a path to a .json file)");
     }
   } else if (!std::filesystem::exists(path)) {
-    throw UsageError("scene file " + path.string() + " does not exist");
+    throw InputError("scene file " + path.string() + " does not exist");
   }
   json j;
   try {
     j = json::parse(ReadTextFile(path));
   } catch (const json::parse_error& e) {
-    throw UsageError("scene file " + path.string() + " is not valid JSON: " + e.what());
+    throw InputError("scene file " + path.string() + " is not valid JSON: " + e.what());
   }
   try {
     return SceneFromJson(j);
   } catch (const UsageError& e) {
-    throw UsageError("scene file " + path.string() + ": " + e.what());
+    throw InputError("scene file " + path.string() + ": " + e.what());
   } catch (const json::exception& e) {
-    throw UsageError("scene file " + path.string() + ": " + e.what());
+    throw InputError("scene file " + path.string() + ": " + e.what());
   }
 }
 

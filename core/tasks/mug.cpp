@@ -246,7 +246,7 @@ MugModel ImportMug(const std::filesystem::path& file, double scale, double mass_
     }
   }
   if (n_top < 8 || r_in < 0.2 * r_out || r_out - r_in > 0.03) {
-    throw UsageError("object " + file.string() + " is not mug-like: no open ring of vertices at its top (rim radii " +
+    throw InputError("object " + file.string() + " is not mug-like: no open ring of vertices at its top (rim radii " +
                      std::to_string(r_in) + " to " + std::to_string(r_out) + " m)");
   }
   // The handle: the direction of the vertex furthest from the rim's axis.
@@ -283,7 +283,7 @@ MugModel ImportMug(const std::filesystem::path& file, double scale, double mass_
     if (hull->indices.empty() || ComputeMassProperties(*hull).volume_m3 < 1e-9) continue;
     mug.pieces.push_back({Shape::Mesh(hull, file.string()), Eigen::Isometry3d::Identity()});
   }
-  if (mug.pieces.size() < 4) throw UsageError("object " + file.string() + " gives too few collision pieces");
+  if (mug.pieces.size() < 4) throw InputError("object " + file.string() + " gives too few collision pieces");
   HullMassProperties(mug, mass_kg);
   return mug;
 }

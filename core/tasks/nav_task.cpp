@@ -119,7 +119,7 @@ ImportedFurniture ImportFurniture(const std::string& file, double scale) {
   const Eigen::Vector3f shift(-0.5f * (lo.x() + hi.x()), -0.5f * (lo.y() + hi.y()), -lo.z());
   for (auto& v : mesh->vertices) v += shift;
   if ((hi - lo).maxCoeff() > 4.0f) {
-    throw UsageError("furniture " + file + " is " + std::to_string((hi - lo).maxCoeff()) +
+    throw InputError("furniture " + file + " is " + std::to_string((hi - lo).maxCoeff()) +
                      " m across: check --object-scale (0.001 for millimetres)");
   }
   ImportedFurniture f{mesh, CollisionForMesh(mesh, file).shape};
@@ -286,7 +286,7 @@ NavRoom NavRoom::Load(const std::filesystem::path& file) {
   NavRoom r;
   r.file = file.string();
   std::ifstream in(file);
-  if (!in) throw UsageError("nav room " + file.string() + " cannot be read");
+  if (!in) throw InputError("nav room " + file.string() + " cannot be read");
   try {
     const auto j = nlohmann::json::parse(in);
     r.scene = SceneFromJson(j);
@@ -305,15 +305,15 @@ NavRoom NavRoom::Load(const std::filesystem::path& file) {
     r.robot_height = n.value("robot_height", r.robot_height);
     r.max_steps = n.value("max_steps", r.max_steps);
   } catch (const nlohmann::json::exception& e) {
-    throw UsageError("nav room " + file.string() + ": " + e.what());
+    throw InputError("nav room " + file.string() + ": " + e.what());
   } catch (const UsageError& e) {
-    throw UsageError("nav room " + file.string() + ": " + e.what());
+    throw InputError("nav room " + file.string() + ": " + e.what());
   }
   // The start must be free: inside the room, clear of every body.
   const Eigen::Vector2d st(r.start.x, r.start.y);
   if (st.x() - r.robot_radius < r.room[0] || st.x() + r.robot_radius > r.room[1] || st.y() - r.robot_radius < r.room[2] ||
       st.y() + r.robot_radius > r.room[3]) {
-    throw UsageError("nav room " + file.string() + ": the start (" + std::to_string(st.x()) + ", " +
+    throw InputError("nav room " + file.string() + ": the start (" + std::to_string(st.x()) + ", " +
                      std::to_string(st.y()) + ") is not inside the room with the robot's radius");
   }
   // A start inside a body is named first; then one that the robot's disc overlaps.
@@ -324,7 +324,7 @@ NavRoom NavRoom::Load(const std::filesystem::path& file) {
       for (const auto& p : fp) {
         const double d = DistanceOutside(p, st);
         if (centre ? d == 0.0 : d < r.robot_radius) {
-          throw UsageError("nav room " + file.string() + ": the start (" + std::to_string(st.x()) + ", " +
+          throw InputError("nav room " + file.string() + ": the start (" + std::to_string(st.x()) + ", " +
                            std::to_string(st.y()) + ") is " + (centre ? "inside" : "within the robot's radius of") +
                            " body '" + b.name + "'");
         }

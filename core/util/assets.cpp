@@ -1,4 +1,5 @@
 #include "core/util/assets.h"
+#include "core/util/error.h"
 
 #include <cstdlib>
 #include <fstream>
@@ -15,7 +16,7 @@ std::filesystem::path AssetDir() {
     dir = PACSTUDIO_ASSET_DIR;
   }
   if (!std::filesystem::is_directory(dir)) {
-    throw std::runtime_error("asset folder " + dir.string() +
+    throw ResourceError("asset folder " + dir.string() +
                              " does not exist (set PACSTUDIO_ASSETS to the repository's assets/ folder)");
   }
   return dir;
@@ -24,14 +25,14 @@ std::filesystem::path AssetDir() {
 std::filesystem::path AssetPath(const std::filesystem::path& relative) {
   auto path = AssetDir() / relative;
   if (!std::filesystem::exists(path)) {
-    throw std::runtime_error("asset " + path.string() + " does not exist");
+    throw ResourceError("asset " + path.string() + " does not exist");
   }
   return path;
 }
 
 std::string ReadTextFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
+  if (!in) throw InputError(path, "cannot be read");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -1,4 +1,5 @@
 #include "core/util/atomic_file.h"
+#include "core/util/error.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -29,7 +30,7 @@ void WriteTextAtomically(const std::filesystem::path& file, const std::string& t
     std::ofstream out(tmp);
     out << text;
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    if (!out) throw ResourceError("cannot write " + tmp.string());
   });
 }
 

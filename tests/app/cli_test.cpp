@@ -123,7 +123,7 @@ TEST(CliTest, RenderCreatesMissingFoldersAndNamesUnwritableOnes) {
   const auto file = test::OutputDir("cli_render_bad") / "a_file";
   std::ofstream(file) << "x";
   const auto bad = RunPacstudio("render --out '" + (file / "out").string() + "'", "env -u DISPLAY");
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 3);  // a resource error (docs/CLI.md)
   EXPECT_NE(bad.err.find((file / "out").string()), std::string::npos) << bad.err;
 }
 
@@ -224,11 +224,11 @@ TEST(CliTest, InspectDescribesARobotAndHoldsItStill) {
   EXPECT_TRUE(saw_mimic);
   const auto text = RunPacstudio("inspect '" + urdf + "'");
   EXPECT_NE(text.out.find("panda_joint4             revolute"), std::string::npos) << text.out;
-  // A malformed file is a usage error naming the file.
+  // A malformed file is an input error (exit 1) naming the file.
   const auto dir = test::OutputDir("cli_inspect");
   std::ofstream(dir / "bad.urdf") << "<robot name='x'><link name='a'></robot>";
   const auto bad = RunPacstudio("inspect '" + (dir / "bad.urdf").string() + "'");
-  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find((dir / "bad.urdf").string()), std::string::npos) << bad.err;
 }
 
@@ -289,7 +289,7 @@ TEST(CliTest, RolloutWritesAVideoOfItsEpisodes) {
 
 TEST(CliTest, RolloutVideoInAnUnwritablePlaceIsNamed) {
   const auto r = RunPacstudio("rollout --task grasp --envs 0:1 --video /proc/nowhere/v.mp4", "env -u DISPLAY");
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 3);  // a resource error (docs/CLI.md)
   EXPECT_NE(r.err.find("/proc/nowhere"), std::string::npos) << r.err;
 }
 
@@ -363,7 +363,7 @@ TEST(CliTest, EglDevicePlatformGivesTheSameImagesAsSurfaceless) {
   EXPECT_NE(r.err.find("EGL device 0"), std::string::npos) << r.err;
   EXPECT_EQ(ReadDepthTiff(a / "depth.tiff").data, ReadDepthTiff(b / "depth.tiff").data);
   const auto bad = RunPacstudio("render --out '" + b.string() + "'", "env -u DISPLAY PACSTUDIO_EGL_DEVICE=99");
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 3);  // a resource error (docs/CLI.md)
   EXPECT_NE(bad.err.find("PACSTUDIO_EGL_DEVICE=99"), std::string::npos) << bad.err;
 }
 

@@ -141,7 +141,7 @@ TEST(TeleopTest, ABadKeyScriptIsNamedWithItsLine) {
   const auto dir = test::OutputDir("teleop_bad_keys");
   std::ofstream(dir / "keys.txt") << "0.5 1.0 w\n1.0 2.0 q\n";
   const auto r = test::RunPacstudio("teleop --headless --task grasp --device keyboard --keys '" + (dir / "keys.txt").string() + "' --duration 1");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("keys.txt, line 2: unknown key 'q'"), std::string::npos) << r.err;
 }
 

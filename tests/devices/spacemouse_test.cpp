@@ -52,7 +52,7 @@ TEST(SpaceMouseTest, ConfigFileLoadsAndNamesWhatIsWrong) {
     try {
       SpaceMouseConfig::Load(dir / "bad.json");
       ADD_FAILURE() << "accepted " << text;
-    } catch (const UsageError& e) {
+    } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
@@ -62,7 +62,7 @@ TEST(SpaceMouseTest, ConfigFileLoadsAndNamesWhatIsWrong) {
   expect_error("{\"axis_map\": [0, 1, 2, 3, 4, 9]}", "device axes 0..5");
   expect_error("{\"deadzone\": 0.1}", "'deadzone' is not a SpaceMouse setting");
   expect_error("{dead", "not JSON");
-  EXPECT_THROW(SpaceMouseConfig::Load(dir / "missing.json"), UsageError);
+  EXPECT_THROW(SpaceMouseConfig::Load(dir / "missing.json"), InputError);
 }
 
 TEST(SpaceMouseTest, ADaemonThatAppearsLaterIsPickedUpAndOneThatGoesIsSaid) {
@@ -132,9 +132,9 @@ TEST(KeyScriptTest, HeldKeysAndTapsAtTheirTimes) {
   EXPECT_FALSE(s.TapsIn(0.0, 0.99).gripper);
   EXPECT_TRUE(s.TapsIn(0.99, 1.01).gripper);
   EXPECT_EQ(s.TapsIn(1.9, 2.1).primitives, (std::vector<int>{0, 3}));
-  EXPECT_THROW(KeyScript::Parse("1 0 w\n", "test"), UsageError);
-  EXPECT_THROW(KeyScript::Parse("a b w\n", "test"), UsageError);
-  EXPECT_THROW(KeyScript::Parse("0 1\n", "test"), UsageError);
+  EXPECT_THROW(KeyScript::Parse("1 0 w\n", "test"), InputError);
+  EXPECT_THROW(KeyScript::Parse("a b w\n", "test"), InputError);
+  EXPECT_THROW(KeyScript::Parse("0 1\n", "test"), InputError);
 }
 
 }  // namespace

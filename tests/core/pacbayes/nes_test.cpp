@@ -107,11 +107,11 @@ TEST(NesTest, AResumedRunFollowsTheUninterruptedOne) {
 
 TEST(NesTest, RefusesBadSettingsAndAnotherRunsFolder) {
   NesConfig c;
-  c.n_envs = 0;
-  EXPECT_THROW(NesTrainer(2, c, test::OutputDir("nes_bad")), NesError);
+  c.n_envs = 0;  // settings are the command line's: usage errors
+  EXPECT_THROW(NesTrainer(2, c, test::OutputDir("nes_bad")), UsageError);
   c.n_envs = 10;
   c.delta = 1.5;
-  EXPECT_THROW(NesTrainer(2, c, test::OutputDir("nes_bad")), NesError);
+  EXPECT_THROW(NesTrainer(2, c, test::OutputDir("nes_bad")), UsageError);
   c.delta = 0.009;
   c.epochs = 2;
   const auto dir = test::OutputDir("nes_other");

@@ -254,7 +254,7 @@ TEST(UrdfTest, BadFilesGiveErrorsNamingTheFile) {
     try {
       LoadUrdf(p);
       ADD_FAILURE() << "no error for " << p;
-    } catch (const UsageError& e) {
+    } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }

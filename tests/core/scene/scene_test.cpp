@@ -61,7 +61,7 @@ TEST(SceneTest, BadFilesAreNamedInTheError) {
   try {
     LoadScene(broken.string());
     FAIL() << "no error";
-  } catch (const UsageError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(broken.string()), std::string::npos) << e.what();
   }
   const auto negative = dir / "negative.json";
@@ -69,7 +69,7 @@ TEST(SceneTest, BadFilesAreNamedInTheError) {
   try {
     LoadScene(negative.string());
     FAIL() << "no error";
-  } catch (const UsageError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("negative mass"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
   }
