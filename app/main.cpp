@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
   std::string find_hard;
   gui->add_option("--find-hard", find_hard, "task mode, with --posterior: scan test environments A:B for the hardest (the Samples view's K) and open it");
   gui->add_option("--quit-after", studio.quit_after_s, "quit after this many seconds (tests; with --screenshot)")->check(CLI::Range(0.1, 1e6));
+  gui->add_option("--quit-when-logged", studio.quit_when_logged,
+                  "quit a few frames after a log line matching the regular expression RE (repeatable: lines in this order; tests; --quit-after is then the limit, exit 1 past it)");
 
   pac::RenderVerbOptions render;
   auto* render_cmd = app.add_subcommand("render", "render a scene's camera headless");

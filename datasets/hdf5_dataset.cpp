@@ -68,9 +68,18 @@ void WriteIntAttr(hid_t obj, const char* name, long long value, const std::files
   Check(attr.ok() ? H5Awrite(attr, H5T_NATIVE_LLONG, &value) : -1, file, std::string("cannot write attribute ") + name);
 }
 
+// True if the attribute holds one value: H5Aread writes every element of its
+// dataspace, and a crafted file's attribute of 10^6 elements would overflow
+// the one value read here.
+bool HoldsOneValue(hid_t attr) {
+  H space(H5Aget_space(attr), H5Sclose);
+  return space.ok() && H5Sget_simple_extent_npoints(space) == 1;
+}
+
 bool ReadStringAttr(hid_t obj, const char* name, std::string& out) {
   if (H5Aexists(obj, name) <= 0) return false;
   H attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || !HoldsOneValue(attr)) return false;
   H type(H5Aget_type(attr), H5Tclose);
   if (H5Tget_class(type) != H5T_STRING) return false;
   if (H5Tis_variable_str(type) > 0) {
@@ -83,6 +92,7 @@ bool ReadStringAttr(hid_t obj, const char* name, std::string& out) {
     H5free_memory(p);
   } else {
     const std::size_t n = H5Tget_size(type);
+    if (n == 0 || n > (std::size_t{64} << 20)) return false;  // a string attribute of more than 64 MiB is not ours
     std::string s(n, '\0');
     if (H5Aread(attr, type, s.data()) < 0) return false;
     out = s.substr(0, s.find('\0'));
@@ -93,6 +103,9 @@ bool ReadStringAttr(hid_t obj, const char* name, std::string& out) {
 bool ReadIntAttr(hid_t obj, const char* name, long long& out) {
   if (H5Aexists(obj, name) <= 0) return false;
   H attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || !HoldsOneValue(attr)) return false;
+  H type(H5Aget_type(attr), H5Tclose);
+  if (H5Tget_class(type) != H5T_INTEGER) return false;
   return H5Aread(attr, H5T_NATIVE_LLONG, &out) >= 0;
 }
 
@@ -208,6 +221,33 @@ std::vector<std::string> GroupNames(hid_t group) {
   return names;
 }
 
+// Copies every attribute of `from` onto `to`, but those named in `skip`,
+// whatever their type: a tool that rewrites a file keeps what it does not know.
+void CopyAttributes(hid_t from, hid_t to, const std::vector<std::string>& skip, const std::filesystem::path& file) {
+  struct Context {
+    hid_t to;
+    const std::vector<std::string>* skip;
+    bool ok = true;
+  } context{to, &skip};
+  const auto copy = [](hid_t loc, const char* name, const H5A_info_t*, void* data) -> herr_t {
+    auto& c = *static_cast<Context*>(data);
+    if (std::find(c.skip->begin(), c.skip->end(), name) != c.skip->end()) return 0;
+    H attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+    H type(H5Aget_type(attr), H5Tclose);
+    H space(H5Aget_space(attr), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    const std::size_t width = H5Tget_size(type);
+    if (!attr.ok() || !type.ok() || n < 0 || width == 0) return (c.ok = false), 0;
+    std::vector<unsigned char> buf(static_cast<std::size_t>(n) * width + 1);
+    if (H5Aread(attr, type, buf.data()) < 0) return (c.ok = false), 0;
+    H out(H5Acreate2(c.to, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!out.ok() || H5Awrite(out, type, buf.data()) < 0) c.ok = false;
+    if (H5Tdetect_class(type, H5T_VLEN) > 0 || H5Tis_variable_str(type) > 0) H5Dvlen_reclaim(type, space, H5P_DEFAULT, buf.data());
+    return 0;
+  };
+  if (H5Aiterate2(from, H5_INDEX_NAME, H5_ITER_INC, nullptr, copy, &context) < 0 || !context.ok) Fail(file, "cannot copy its attributes");
+}
+
 EnvSpec EnvFromJson(const nlohmann::json& j) {
   EnvSpec e;
   e.task = j.at("task").get<std::string>();
@@ -243,7 +283,7 @@ void WriteNames(hid_t group, const std::string& name, const std::vector<std::str
         "cannot write mask " + name);
 }
 
-std::vector<std::string> ReadNames(hid_t group, const std::string& name) {
+std::vector<std::string> ReadNames(hid_t group, const std::string& name, const std::filesystem::path& file) {
   std::vector<std::string> out;
   if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) return out;
   H set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
@@ -251,6 +291,11 @@ std::vector<std::string> ReadNames(hid_t group, const std::string& name) {
   const auto dims = Dims(set);
   if (dims.size() != 1 || H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0) return out;
   const std::size_t width = H5Tget_size(type);
+  // A mask names demos ("demo_12345"): a crafted one of 10^9 entries or names
+  // of a megabyte is refused before the buffer is made.
+  if (width == 0 || width > 256 || dims[0] > 10'000'000) {
+    Fail(file, "mask/" + name + " holds " + std::to_string(dims[0]) + " names of " + std::to_string(width) + " bytes (at most 10^7 of 256)");
+  }
   std::vector<char> buf(dims[0] * width + 1, '\0');
   if (dims[0] > 0 && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) return out;
   for (std::size_t i = 0; i < dims[0]; ++i) {
@@ -387,7 +432,7 @@ std::vector<std::string> Dataset::Mask(const std::string& name) const {
   H f = OpenFile(file_, H5F_ACC_RDONLY);
   if (H5Lexists(f, "mask", H5P_DEFAULT) <= 0) return {};
   H mask(H5Gopen2(f, "mask", H5P_DEFAULT), H5Gclose);
-  return ReadNames(mask, name);
+  return ReadNames(mask, name, file_);
 }
 
 void Dataset::SetMask(const std::string& name, const std::vector<std::string>& demos) {
@@ -422,7 +467,15 @@ int Dataset::Delete(const std::vector<std::string>& names) {
     H src = OpenFile(file_, H5F_ACC_RDONLY);
     H dst(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!dst.ok()) Fail(tmp, "cannot be created");
+    // What this file holds beyond pacstudio's layout stays: the root's
+    // attributes and objects, data's attributes, each demo's whole group.
+    CopyAttributes(src, dst, {}, tmp);
+    for (const auto& name : GroupNames(src)) {
+      if (name != "data" && name != "mask") Check(H5Ocopy(src, name.c_str(), dst, name.c_str(), H5P_DEFAULT, H5P_DEFAULT), tmp, "cannot copy " + name);
+    }
+    H src_data(H5Gopen2(src, "data", H5P_DEFAULT), H5Gclose);
     H data(H5Gcreate2(dst, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    CopyAttributes(src_data, data, {"env_args", "total"}, tmp);
     WriteStringAttr(data, "env_args", env_args_.dump(), tmp);
     long long total = 0;
     for (std::size_t k = 0; k < keep.size(); ++k) {
@@ -443,7 +496,7 @@ int Dataset::Delete(const std::vector<std::string>& names) {
       H dst_mask(H5Gcreate2(dst, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
       for (const auto& key : GroupNames(src_mask)) {
         std::vector<std::string> kept;
-        for (const auto& n : ReadNames(src_mask, key)) {
+        for (const auto& n : ReadNames(src_mask, key, file_)) {
           if (renamed.count(n) != 0) kept.push_back(renamed[n]);
         }
         WriteNames(dst_mask, key, kept, tmp);
@@ -553,7 +606,7 @@ std::vector<std::string> ValidateDataset(const std::filesystem::path& file, bool
       H mask(H5Gopen2(f, "mask", H5P_DEFAULT), H5Gclose);
       const auto demo_names = GroupNames(data);
       for (const auto& key : GroupNames(mask)) {
-        for (const auto& n : ReadNames(mask, key)) {
+        for (const auto& n : ReadNames(mask, key, file)) {
           if (std::find(demo_names.begin(), demo_names.end(), n) == demo_names.end()) problem("mask/" + key + " names '" + n + "', which is not a demo");
         }
       }

@@ -80,9 +80,10 @@ SpaceMouseConfig SpaceMouseConfig::Load(const std::filesystem::path& file) {
     if (!j[key].is_number_integer() || j[key].get<int>() < 0) throw bad(key, "must be a button number (0, 1, ...)");
     (std::string(key) == "gripper_button" ? c.gripper_button : c.record_button) = j[key].get<int>();
   }
-  for (const auto& [key, value] : j.items()) {
+  for (const auto& item : j.items()) {
     static const char* known[] = {"full_scale", "dead_zone", "timeout_s", "linear_speed_mps", "angular_speed_radps",
                                   "axis_map", "sensitivity", "invert", "gripper_button", "record_button"};
+    const std::string key = item.key();
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) == std::end(known)) {
       throw bad(key, "is not a SpaceMouse setting");
     }

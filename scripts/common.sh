@@ -42,8 +42,9 @@ ensure_packages() {
   rm -f "$log"
 }
 
-# Configures (once) and builds everything with all cores. CMAKE_ARGS (an
-# array, optional) adds configuration options: scripts/test --sanitize's.
+# Configures (once) and builds with all cores: everything, or what the
+# arguments name (--target T...). CMAKE_ARGS (an array, optional) adds
+# configuration options: scripts/test --sanitize's.
 build() {
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     echo "pacstudio: configuring $BUILD_DIR"
@@ -56,5 +57,5 @@ build() {
       exit 1
     fi
   fi
-  cmake --build "$BUILD_DIR" -j"$(nproc)"
+  cmake --build "$BUILD_DIR" -j"$(nproc)" "$@"
 }

@@ -25,6 +25,7 @@ function(pacstudio_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PACSTUDIO_TEST_ASSET_DIR="${PACSTUDIO_ASSET_DIR}"
+    PACSTUDIO_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     PACSTUDIO_BINARY="$<TARGET_FILE:pacstudio>"
     PACSTUDIO_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
   pacstudio_target_warnings(${name})

@@ -13,7 +13,11 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <regex>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "core/render/colormap.h"
 #include "core/render/renderer.h"
@@ -102,6 +106,13 @@ class Studio {
   Studio(const StudioOptions& options, std::string gl_description)
       : gl_description_(std::move(gl_description)), seed_(static_cast<int>(options.seed)),
         env_index_(static_cast<int>(options.env)) {
+    for (const auto& p : options.quit_when_logged) {
+      try {
+        quit_when_logged_.emplace_back(p, std::regex(p));
+      } catch (const std::regex_error& e) {
+        throw UsageError("--quit-when-logged '" + p + "' is not a regular expression: " + e.what());
+      }
+    }
     if (options.task.empty()) {
       sim_ = std::make_unique<SimRunner>(LoadScene(options.scene), !options.start_paused);
       SetScene(sim_->scene());
@@ -163,11 +174,15 @@ class Studio {
     CameraPanel(l);
     LogPanel(l);
     StatusBar(l);
+    ++frames_drawn_;
     Shortcuts();
     if (task_runner_) Teleoperate();
   }
 
   bool quit_requested() const { return quit_; }
+  // --quit-when-logged: its line was logged, and the frames since have drawn what it says.
+  bool quit_when_ready() const { return quit_when_frame_ >= 0 && frames_drawn_ >= quit_when_frame_ + kFramesAfterQuitWhen; }
+  std::string quit_when_awaited() const { return quit_when_next_ < quit_when_logged_.size() ? quit_when_logged_[quit_when_next_].first : std::string(); }
 
  private:
   enum class ViewMode { kFree, kFollow, kTop };
@@ -679,6 +694,12 @@ class Studio {
       ImGui::SameLine();
       ImGui::Image(ToImTexture(r->rgb.empty() ? depth_texture_.id() : task_target_.color_texture()), ImVec2(half, half),
                    r->rgb.empty() ? ImVec2(0, 0) : ImVec2(0, 1), r->rgb.empty() ? ImVec2(1, 1) : ImVec2(1, 0));
+      if (step > 0 && !replay_compared_logged_) {  // once per replay: a re-simulated observation is on screen
+        LogInfo("replay: step " + std::to_string(step) + " drawn beside its stored observation");
+        replay_compared_logged_ = true;
+      }
+    } else {
+      replay_compared_logged_ = false;
     }
     if (map) {
       // The room from above: obstacles, the expert's margin, the target, the trajectory.
@@ -696,6 +717,10 @@ class Studio {
   void LogPanel(const Layout& l) {
     for (auto& e : Log::Get().Since(last_log_seq_)) {
       last_log_seq_ = e.seq;
+      if (quit_when_next_ < quit_when_logged_.size() && std::regex_search(e.message, quit_when_logged_[quit_when_next_].second) &&
+          ++quit_when_next_ == quit_when_logged_.size()) {
+        quit_when_frame_ = frames_drawn_;
+      }
       log_.push_back(std::move(e));
       scroll_log_ = true;
     }
@@ -769,6 +794,12 @@ class Studio {
   std::uint64_t last_log_seq_ = 0;
   bool scroll_log_ = false;
   bool quit_ = false;
+  static constexpr int kFramesAfterQuitWhen = 20;
+  int frames_drawn_ = 0;
+  std::vector<std::pair<std::string, std::regex>> quit_when_logged_;
+  std::size_t quit_when_next_ = 0;  // the first of them not logged yet
+  bool replay_compared_logged_ = false;
+  int quit_when_frame_ = -1;  // the frame that saw the --quit-when-logged line
 };
 
 namespace {
@@ -796,7 +827,7 @@ int RunWindowed(const StudioOptions& o) {
   glfwSetKeyCallback(window.get(), QueueKey);  // ImGui's callback (installed next) calls it too
   ImGui_ImplGlfw_InitForOpenGL(window.get(), true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
-  int frame = 0;
+  int frame = 0, exit_code = 0;
   const auto t0 = std::chrono::steady_clock::now();
   {
     Studio studio(o, "GLFW window: " + CurrentGlDescription());
@@ -816,7 +847,12 @@ int RunWindowed(const StudioOptions& o) {
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       ++frame;
-      const bool last = (o.frames > 0 && frame >= o.frames) || (o.quit_after_s > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(o.quit_after_s));
+      const bool out_of_time = o.quit_after_s > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(o.quit_after_s);
+      if (out_of_time && !o.quit_when_logged.empty() && !studio.quit_when_ready()) {
+        std::fprintf(stderr, "pacstudio: error: gui: '%s' was not logged within --quit-after %g s\n", studio.quit_when_awaited().c_str(), o.quit_after_s);
+        exit_code = 1;
+      }
+      const bool last = (o.frames > 0 && frame >= o.frames) || out_of_time || studio.quit_when_ready();
       if (last && !o.screenshot.empty()) {
         glReadBuffer(GL_BACK);
         SaveFramebufferPng(fb_w, fb_h, o.screenshot);
@@ -828,7 +864,7 @@ int RunWindowed(const StudioOptions& o) {
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
-  return 0;
+  return exit_code;
 }
 
 // The same frames drawn into an offscreen framebuffer of an EGL context,

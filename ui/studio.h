@@ -3,6 +3,7 @@
 // With --gfx egl it draws the same frames offscreen (for screenshots in CI).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/render/gl_context.h"
 #include "core/tasks/task.h"
@@ -24,6 +25,11 @@ struct StudioOptions {
   TaskOptions task_options;  // task mode: --objects, --object-scale, --task-config
   GraphicsMode gfx = GraphicsMode::kWindow;
   double quit_after_s = 0.0; // > 0: quit (after the screenshot) once this much wall time has passed
+  // Non-empty: quit (after the screenshot) a few frames after log lines that
+  // match these regular expressions (ECMAScript, searched), in this order, so that the screen shows what they
+  // report; quit_after_s is then the limit, past which the studio gives up
+  // with exit 1. Tests wait for the work they check this way, not for a time.
+  std::vector<std::string> quit_when_logged;
   // Teleoperation and recording (task mode).
   std::string spacemouse_config;  // SpaceMouse settings JSON (devices/spacemouse.h)
   std::string key_script;         // scripted keys, as 'teleop --keys' reads them (tests, demos)

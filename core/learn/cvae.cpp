@@ -61,11 +61,12 @@ struct ImageNetImpl : nn::Module {
     for (std::string layer; std::getline(layers, layer, ',');) {
       int w = 0, k = 0, st = 1;
       if (std::sscanf(layer.c_str(), "%dx%d/%d", &w, &k, &st) < 2 || w <= 0 || k <= 0 || st <= 0) throw bad();
+      if (w > 1024 || k > 64 || st > 64) throw PriorError("image branch '" + spec + "': a layer beyond 1024 channels, kernel 64 or stride 64");
       widths.push_back(w);
       kernels.push_back(k);
       strides.push_back(st);
     }
-    if (channels <= 0 || widths.empty()) throw bad();
+    if (channels <= 0 || channels > 16 || widths.empty() || widths.size() > 16) throw bad();
     AddBranch(first_channel, channels, widths, kernels, strides);
     return channels;
   }
@@ -452,6 +453,25 @@ PriorArch PriorArch::FromJson(const nlohmann::json& j) {
   a.loss = j.at("loss").get<std::string>();
   a.image_branches = j.at("image_branches").get<std::vector<std::string>>();
   a.decoder_hidden = j.at("decoder_hidden").get<std::vector<int>>();
+  // The numbers size the networks before any weight is read: a file that
+  // claims a latent of 10^7 would allocate gigabytes. Our architectures use a
+  // small fraction of each limit.
+  const auto within = [](const char* name, long long v, long long lo, long long hi) {
+    if (v < lo || v > hi) {
+      throw PriorError(std::string("arch.") + name + " = " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+  };
+  within("latent_dim", a.latent_dim, 1, 1024);
+  within("image_size", a.image_size, 0, 1024);
+  within("image_channels", a.image_channels, 0, 16);
+  within("state_dim", a.state_dim, 0, 4096);
+  within("action_dim", a.action_dim, 1, 64);
+  within("net_action_dim", a.net_action_dim, 1, 64);
+  within("window", a.window, 0, 64);
+  within("image_branches (count)", static_cast<long long>(a.image_branches.size()), 0, 8);
+  for (const auto& b : a.image_branches) within("image_branches (characters)", static_cast<long long>(b.size()), 1, 256);
+  within("decoder_hidden (layers)", static_cast<long long>(a.decoder_hidden.size()), 0, 16);
+  for (const int w : a.decoder_hidden) within("decoder_hidden (width)", w, 1, 8192);
   return a;
 }
 
@@ -645,10 +665,10 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
     }
     if (meta.value("format", std::string()) != kFormat) throw PriorError("checkpoint " + meta_file.string() + " is not a pacstudio prior");
     if (meta.value("arch", nlohmann::json()) != m.arch.ToJson()) {
-      throw PriorError("checkpoint " + meta_file.string() + " is of another architecture (" + meta["arch"].dump() + ")");
+      throw UsageError("checkpoint " + meta_file.string() + " is of another architecture (" + meta["arch"].dump() + ")");
     }
     if (meta.at("dataset").at("hash") != m.dataset_info["hash"]) {
-      throw PriorError("checkpoint " + meta_file.string() + " was trained on another dataset (" +
+      throw UsageError("checkpoint " + meta_file.string() + " was trained on another dataset (" +
                        meta["dataset"]["path"].get<std::string>() + " as it was then): use another --out folder");
     }
     m.norm = Normalisation::FromJson(meta.at("normalisation"));

@@ -46,7 +46,7 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   const auto& meta = p.file.at("metadata");
   p.task = meta.at("task").get<std::string>();
   p.prior = meta.at("prior").get<std::string>();
-  if (!task.empty() && task != p.task) throw NesError("posterior " + dir.string() + " is a " + p.task + " posterior, not " + task);
+  if (!task.empty() && task != p.task) throw UsageError("posterior " + dir.string() + " is a " + p.task + " posterior, not " + task);
   if (HashFile(std::filesystem::path(p.prior) / "prior.pt") != meta.at("prior_hash").get<std::uint64_t>()) {
     throw NesError("posterior " + dir.string() + ": its prior " + p.prior + " has changed since fine-tuning (prior.pt's hash differs)");
   }

@@ -95,9 +95,9 @@ NesTrainer::NesTrainer(int dim, const NesConfig& config, const std::filesystem::
   nlohmann::json a = saved.ToJson(), b = config.ToJson();
   a.erase("epochs");
   b.erase("epochs");
-  if (a != b) throw NesError("posterior " + file.string() + " was trained with other settings (" + saved.ToJson().dump() + "): use another folder");
+  if (a != b) throw UsageError("posterior " + file.string() + " was trained with other settings (" + saved.ToJson().dump() + "): use another folder");
   if (!metadata_.is_null() && j.at("metadata") != metadata_) {
-    throw NesError("posterior " + file.string() + " belongs to another prior or task (" + j.at("metadata").dump() + ")");
+    throw UsageError("posterior " + file.string() + " belongs to another prior or task (" + j.at("metadata").dump() + ")");
   }
   metadata_ = j.at("metadata");
   if (static_cast<int>(j.at("mu").size()) != dim) throw NesError("posterior " + file.string() + " has another latent dimension");
@@ -128,7 +128,39 @@ nlohmann::json NesTrainer::Read(const std::filesystem::path& out_dir) {
   } catch (const std::exception& e) {
     throw NesError("posterior " + file.string() + ": not JSON (" + e.what() + ")");
   }
-  if (j.value("format", std::string()) != kFormat) throw NesError("posterior " + file.string() + " is not a pacstudio posterior");
+  if (!j.is_object() || j.value("format", std::string()) != kFormat) throw NesError("posterior " + file.string() + " is not a pacstudio posterior");
+  // Every field a reader of the file takes, checked here once, so that a
+  // damaged or hand-edited file is refused naming itself, never half-read.
+  const auto bad = [&](const std::string& what) { return NesError("posterior " + file.string() + ": " + what); };
+  try {
+    (void)NesConfig::FromJson(j.at("config"));
+    (void)j.at("metadata");
+    const auto vector = [&](const nlohmann::json& v, const std::string& name, Eigen::Index dim) {
+      const Eigen::VectorXd x = FromVec(v);
+      if (x.size() == 0 || x.size() > 1'000'000) throw bad(name + " has " + std::to_string(x.size()) + " dimensions");
+      if (dim >= 0 && x.size() != dim) throw bad(name + " has " + std::to_string(x.size()) + " dimensions, not " + std::to_string(dim));
+      if (!x.allFinite()) throw bad(name + " holds a number that is not finite");
+    };
+    const Eigen::Index dim = static_cast<Eigen::Index>(j.at("mu").size());
+    vector(j.at("mu"), "mu", -1);
+    vector(j.at("log_var"), "log_var", dim);
+    for (const char* k : {"m_mu", "v_mu", "m_log_var", "v_log_var"}) vector(j.at("adam").at(k), std::string("adam.") + k, dim);
+    const auto history = History(j);
+    for (const auto& e : history) {
+      if (e.mu.size() != dim || e.log_var.size() != dim) throw bad("epoch " + std::to_string(e.epoch) + " of its history has another dimension");
+    }
+    const int epoch = j.at("epoch").get<int>(), best = j.at("best_epoch").get<int>();
+    if (epoch < 0 || static_cast<std::size_t>(epoch) != history.size()) {
+      throw bad("epoch " + std::to_string(epoch) + " but " + std::to_string(history.size()) + " epochs in its history");
+    }
+    if (best < 0 || best > epoch) throw bad("best_epoch " + std::to_string(best) + " is not one of its " + std::to_string(epoch) + " epochs");
+    if (best > 0) {
+      vector(j.at("best").at("mu"), "best.mu", dim);
+      vector(j.at("best").at("log_var"), "best.log_var", dim);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(std::string("malformed (") + e.what() + ")");
+  }
   return j;
 }
 

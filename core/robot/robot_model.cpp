@@ -2,6 +2,7 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <functional>
 #include <map>
 
@@ -20,6 +21,35 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
   return X;
 }
 
+// Limits a URDF is checked against before urdfdom sees it.
+constexpr std::size_t kMaxUrdfBytes = std::size_t{64} << 20;  // 64 MiB
+constexpr int kMaxXmlDepth = 200;
+constexpr std::size_t kMaxLinks = 10000;
+
+// The deepest nesting of elements in `xml` (comments, declarations and
+// processing instructions skipped). urdfdom's XML parser recurses once per
+// level, so a file nested a million deep would overflow the stack.
+int MaxElementDepth(const std::string& xml) {
+  int depth = 0, deepest = 0;
+  for (std::size_t i = xml.find('<'); i != std::string::npos; i = xml.find('<', i + 1)) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = xml.find("-->", i + 4);
+      if (i == std::string::npos) break;
+      continue;
+    }
+    const std::size_t close = xml.find('>', i + 1);
+    if (close == std::string::npos) break;
+    const char next = i + 1 < xml.size() ? xml[i + 1] : '\0';
+    if (next == '/') {
+      --depth;
+    } else if (next != '!' && next != '?' && xml[close - 1] != '/') {
+      deepest = std::max(deepest, ++depth);
+    }
+    i = close;
+  }
+  return deepest;
+}
+
 class UrdfReader {
  public:
   UrdfReader(std::filesystem::path urdf, std::vector<std::filesystem::path> search)
@@ -27,7 +57,15 @@ class UrdfReader {
 
   RobotModel Read() {
     if (!std::filesystem::exists(urdf_)) throw InputError("URDF file " + urdf_.string() + " does not exist");
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(urdf_, ec) && std::filesystem::file_size(urdf_, ec) > kMaxUrdfBytes) {
+      throw InputError("URDF file " + urdf_.string() + " is larger than " + std::to_string(kMaxUrdfBytes >> 20) + " MiB");
+    }
     const std::string xml = ReadTextFile(urdf_);
+    if (const int depth = MaxElementDepth(xml); depth > kMaxXmlDepth) {
+      throw InputError("URDF file " + urdf_.string() + " nests its elements " + std::to_string(depth) + " deep (at most " +
+                       std::to_string(kMaxXmlDepth) + ")");
+    }
     urdf::ModelInterfaceSharedPtr model;
     try {
       model = urdf::parseURDF(xml);
@@ -37,6 +75,10 @@ class UrdfReader {
     if (!model || !model->getRoot()) {
       throw InputError("URDF file " + urdf_.string() +
                        " is malformed (not XML, no <robot>, a joint naming a missing link, or more than one root)");
+    }
+    if (model->links_.size() > kMaxLinks) {
+      throw InputError("URDF file " + urdf_.string() + " has " + std::to_string(model->links_.size()) + " links (at most " +
+                       std::to_string(kMaxLinks) + ")");
     }
     RobotModel out;
     out.name = model->getName();

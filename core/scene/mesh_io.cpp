@@ -6,75 +6,258 @@
 
 #include <LinearMath/btConvexHullComputer.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "core/util/error.h"
 
 namespace pac {
 namespace {
 
-const aiScene* Import(Assimp::Importer& importer, const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw InputError("mesh file " + path.string() + " does not exist");
+// What the importer made of a file, unscaled: every triangle sub-mesh with
+// node transforms applied, and the mean colour of its materials.
+struct Imported {
+  std::vector<float> positions, normals;  // 3 per vertex
+  std::vector<std::uint32_t> indices;     // 3 per triangle, into the vertices
+  bool has_color = false;
+  float color[3] = {0.0f, 0.0f, 0.0f};
+};
+
+// Limits a file is checked against before its data is used.
+constexpr std::size_t kMaxMeshFileBytes = std::size_t{1} << 30;  // 1 GiB
+constexpr std::size_t kMaxVertices = 20'000'000, kMaxTriangles = 20'000'000;
+
+double ImportTimeLimitSeconds() {
+  if (const char* e = std::getenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S"); e != nullptr && *e != '\0') {
+    char* end = nullptr;
+    const double v = std::strtod(e, &end);
+    if (end != e && *end == '\0' && v > 0.0 && std::isfinite(v)) return v;
+    throw UsageError(std::string("PACSTUDIO_MESH_IMPORT_TIMEOUT_S must be a positive number of seconds, not '") + e + "'");
+  }
+  return 120.0;
+}
+
+// In the importer's process: the file's triangles, or an error message.
+std::string ImportHere(const std::filesystem::path& path, Imported& out) {
+  Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                         aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (scene == nullptr) {
-    throw InputError("mesh file " + path.string() + " cannot be read: " + importer.GetErrorString());
+                         aiProcess_PreTransformVertices | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  if (scene == nullptr) return std::string("cannot be read: ") + importer.GetErrorString();
+  float sum[3] = {0.0f, 0.0f, 0.0f};
+  int colours = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    if (mesh->mMaterialIndex < scene->mNumMaterials) {
+      aiColor4D c;
+      if (aiGetMaterialColor(scene->mMaterials[mesh->mMaterialIndex], AI_MATKEY_COLOR_DIFFUSE, &c) == AI_SUCCESS) {
+        sum[0] += c.r;
+        sum[1] += c.g;
+        sum[2] += c.b;
+        ++colours;
+      }
+    }
+    if ((mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
+    const std::size_t base = out.positions.size() / 3;
+    if (base + mesh->mNumVertices > kMaxVertices) return "has more than " + std::to_string(kMaxVertices) + " vertices";
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D& q = mesh->mVertices[v];
+      out.positions.insert(out.positions.end(), {q.x, q.y, q.z});
+      const aiVector3D n = mesh->HasNormals() ? mesh->mNormals[v] : aiVector3D(0.0f, 0.0f, 0.0f);
+      out.normals.insert(out.normals.end(), {n.x, n.y, n.z});
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      if (out.indices.size() / 3 >= kMaxTriangles) return "has more than " + std::to_string(kMaxTriangles) + " triangles";
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) return "has a face naming vertex " + std::to_string(face.mIndices[k]) + " of " + std::to_string(mesh->mNumVertices);
+        out.indices.push_back(static_cast<std::uint32_t>(base + face.mIndices[k]));
+      }
+    }
   }
-  return scene;
+  if (colours > 0) {
+    out.has_color = true;
+    for (int k = 0; k < 3; ++k) out.color[k] = sum[k] / static_cast<float>(colours);
+  }
+  return {};
+}
+
+// Writes all of `data` to `fd` (the child's end of the pipe).
+bool WriteAll(int fd, const void* data, std::size_t n) {
+  const auto* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+template <class T>
+bool WriteVector(int fd, const std::vector<T>& v) {
+  const std::uint64_t n = v.size();
+  return WriteAll(fd, &n, sizeof n) && WriteAll(fd, v.data(), v.size() * sizeof(T));
+}
+
+// Reads a vector the child wrote, from `bytes` at `at`; false if it is cut short.
+template <class T>
+bool ReadVector(const std::string& bytes, std::size_t& at, std::vector<T>& v) {
+  std::uint64_t n = 0;
+  if (bytes.size() - at < sizeof n) return false;
+  std::memcpy(&n, bytes.data() + at, sizeof n);
+  at += sizeof n;
+  if (n > (bytes.size() - at) / sizeof(T)) return false;
+  v.resize(static_cast<std::size_t>(n));
+  std::memcpy(v.data(), bytes.data() + at, v.size() * sizeof(T));
+  at += v.size() * sizeof(T);
+  return true;
+}
+
+// Assimp's parsers can loop forever or crash on a malformed file (the
+// fuzzer found both), so they run in a child process with a time limit: a
+// file that hangs or crashes the importer is an error naming the file, and
+// the studio or a long job that read it lives on.
+Imported Import(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError("mesh file " + path.string() + " does not exist");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError("mesh file " + path.string() + " is not a regular file");
+  if (std::filesystem::file_size(path, ec) > kMaxMeshFileBytes) {
+    throw InputError("mesh file " + path.string() + " is larger than " + std::to_string(kMaxMeshFileBytes >> 20) + " MiB");
+  }
+  const double limit_s = ImportTimeLimitSeconds();
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw ResourceError("mesh file " + path.string() + ": cannot make a pipe for the importer");
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw ResourceError("mesh file " + path.string() + ": cannot start the importer process");
+  }
+  if (child == 0) {
+    ::close(fds[0]);
+    Imported m;
+    std::string error;
+    try {
+      error = ImportHere(path, m);
+    } catch (const std::exception& e) {
+      error = std::string("cannot be read: ") + e.what();
+    }
+    const std::uint8_t ok = error.empty() ? 1 : 0;
+    bool written = WriteAll(fds[1], &ok, 1);
+    if (ok == 0) {
+      written = written && WriteVector(fds[1], std::vector<char>(error.begin(), error.end()));
+    } else {
+      const std::uint8_t has_color = m.has_color ? 1 : 0;
+      written = written && WriteVector(fds[1], m.positions) && WriteVector(fds[1], m.normals) && WriteVector(fds[1], m.indices) &&
+                WriteAll(fds[1], &has_color, 1) && WriteAll(fds[1], m.color, sizeof m.color);
+    }
+    ::_exit(written ? 0 : 1);
+  }
+  ::close(fds[1]);
+  std::string bytes;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
+  bool timed_out = false;
+  char buffer[1 << 16];
+  while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) continue;
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(child, SIGKILL);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  const std::string file = "mesh file " + path.string();
+  if (timed_out) {
+    throw InputError(file + ": the importer did not finish within " + std::to_string(static_cast<int>(limit_s)) +
+                     " s (PACSTUDIO_MESH_IMPORT_TIMEOUT_S sets the limit)");
+  }
+  if (WIFSIGNALED(status)) throw InputError(file + ": the importer crashed on it (signal " + std::to_string(WTERMSIG(status)) + ")");
+  Imported m;
+  std::size_t at = 1;
+  if (bytes.empty()) throw InputError(file + ": the importer ended without an answer");
+  if (bytes[0] == 0) {
+    std::vector<char> message;
+    if (!ReadVector(bytes, at, message)) throw InputError(file + ": the importer ended without an answer");
+    throw InputError(file + " " + std::string(message.begin(), message.end()));
+  }
+  std::uint8_t has_color = 0;
+  if (!ReadVector(bytes, at, m.positions) || !ReadVector(bytes, at, m.normals) || !ReadVector(bytes, at, m.indices) ||
+      bytes.size() - at != 1 + sizeof m.color) {
+    throw InputError(file + ": the importer's answer is cut short");
+  }
+  std::memcpy(&has_color, bytes.data() + at, 1);
+  std::memcpy(m.color, bytes.data() + at + 1, sizeof m.color);
+  m.has_color = has_color != 0;
+  if (m.normals.size() != m.positions.size() || m.positions.size() % 3 != 0 || m.indices.size() % 3 != 0) {
+    throw InputError(file + ": the importer's answer is inconsistent");
+  }
+  return m;
 }
 
 }  // namespace
 
 std::shared_ptr<TriangleMesh> LoadMesh(const std::filesystem::path& path, const Eigen::Vector3d& scale) {
-  Assimp::Importer importer;
-  const aiScene* scene = Import(importer, path);
+  if (!scale.allFinite() || (scale.array() == 0.0).any()) {
+    throw InputError("mesh file " + path.string() + ": the scale (" + std::to_string(scale.x()) + ", " + std::to_string(scale.y()) + ", " +
+                     std::to_string(scale.z()) + ") must be finite and non-zero");
+  }
+  const Imported m = Import(path);
   auto out = std::make_shared<TriangleMesh>();
   const Eigen::Vector3f s = scale.cast<float>();
   // Mirroring scales flip the winding; the normals follow the scaled geometry.
   const Eigen::Vector3f normal_scale(1.0f / s.x(), 1.0f / s.y(), 1.0f / s.z());
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    if ((mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
-    const auto base = static_cast<std::uint32_t>(out->vertices.size());
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D& p = mesh->mVertices[v];
-      out->vertices.push_back(Eigen::Vector3f(p.x, p.y, p.z).cwiseProduct(s));
-      Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
-      if (mesh->HasNormals()) {
-        const aiVector3D& an = mesh->mNormals[v];
-        n = Eigen::Vector3f(an.x, an.y, an.z).cwiseProduct(normal_scale);
-        n = n.norm() > 0 ? n.normalized() : Eigen::Vector3f::UnitZ();
-      }
-      out->normals.push_back(n);
-    }
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      out->indices.insert(out->indices.end(), {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
-    }
+  const std::size_t nv = m.positions.size() / 3;
+  out->vertices.reserve(nv);
+  out->normals.reserve(nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const Eigen::Vector3f p(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+    if (!p.allFinite()) throw InputError("mesh file " + path.string() + ": vertex " + std::to_string(v) + " is not finite");
+    out->vertices.push_back(p.cwiseProduct(s));
+    Eigen::Vector3f n = Eigen::Vector3f(m.normals[3 * v], m.normals[3 * v + 1], m.normals[3 * v + 2]).cwiseProduct(normal_scale);
+    n = n.allFinite() && n.norm() > 0 ? n.normalized() : Eigen::Vector3f::UnitZ();
+    out->normals.push_back(n);
   }
+  for (const std::uint32_t i : m.indices) {
+    if (i >= nv) throw InputError("mesh file " + path.string() + ": a face names vertex " + std::to_string(i) + " of " + std::to_string(nv));
+  }
+  out->indices = m.indices;
   if (out->indices.empty()) throw InputError("mesh file " + path.string() + " has no triangles");
   return out;
 }
 
 bool MeshFileColor(const std::filesystem::path& path, Eigen::Vector3f& color) {
-  Assimp::Importer importer;
-  const aiScene* scene = Import(importer, path);
-  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-  int n = 0;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    aiColor4D c;
-    const aiMaterial* mat = scene->mMaterials[scene->mMeshes[m]->mMaterialIndex];
-    if (aiGetMaterialColor(mat, AI_MATKEY_COLOR_DIFFUSE, &c) == AI_SUCCESS) {
-      sum += Eigen::Vector3f(c.r, c.g, c.b);
-      ++n;
-    }
-  }
-  if (n == 0) return false;
-  color = sum / static_cast<float>(n);
-  return true;
+  const Imported m = Import(path);
+  if (!m.has_color) return false;
+  color = Eigen::Vector3f(m.color[0], m.color[1], m.color[2]);
+  return color.allFinite();
 }
 
 void WriteObj(const std::filesystem::path& path, const TriangleMesh& mesh) {
@@ -97,6 +280,10 @@ void WriteObj(const std::filesystem::path& path, const TriangleMesh& mesh) {
 TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3f>& points) {
   TriangleMesh out;
   if (points.size() < 4) return out;
+  // Bullet's hull computer loops forever on a NaN or infinite point.
+  for (const auto& p : points) {
+    if (!p.allFinite()) return out;
+  }
   btConvexHullComputer hull;
   hull.compute(points.front().data(), static_cast<int>(sizeof(Eigen::Vector3f)), static_cast<int>(points.size()), 0, 0);
   auto vertex = [&](int i) {

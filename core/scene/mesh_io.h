@@ -13,8 +13,12 @@ namespace pac {
 
 // A mesh file's triangles in metres: every sub-mesh, with node transforms
 // applied, scaled per axis by `scale`, with per-vertex normals. DAE files'
-// <unit> is honoured (assimp converts to metres). Throws UsageError naming the
-// file when it is missing, unreadable or has no triangles.
+// <unit> is honoured (assimp converts to metres). The importer runs in a child
+// process with a time limit (PACSTUDIO_MESH_IMPORT_TIMEOUT_S, default 120 s),
+// so that a file that hangs or crashes it is refused. Throws InputError naming
+// the file when it is missing, not a regular file, over 1 GiB, unreadable,
+// over 20 million vertices or triangles, with a vertex that is not finite or a
+// face naming a vertex it does not have, or without triangles.
 std::shared_ptr<TriangleMesh> LoadMesh(const std::filesystem::path& path,
                                        const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
@@ -26,7 +30,8 @@ bool MeshFileColor(const std::filesystem::path& path, Eigen::Vector3f& color);
 void WriteObj(const std::filesystem::path& path, const TriangleMesh& mesh);
 
 // The convex hull of a point set as a closed triangle mesh (flat normals,
-// counter-clockwise seen from outside); empty for degenerate sets.
+// counter-clockwise seen from outside); empty for degenerate sets and for
+// sets with a point that is not finite.
 TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3f>& points);
 
 // Uniform-density mass properties of a closed mesh (divergence theorem).

@@ -45,6 +45,7 @@ double Wrap(double a) {
 std::array<double, 2> Range(const nlohmann::json& j, const std::string& what) {
   if (!j.is_array() || j.size() != 2) throw UsageError(what + " must be [lo, hi]");
   const double lo = j[0].get<double>(), hi = j[1].get<double>();
+  if (!std::isfinite(lo) || !std::isfinite(hi)) throw UsageError(what + " must be finite");
   if (!(lo < hi)) throw UsageError(what + " must have lo < hi");
   return {lo, hi};
 }
@@ -304,6 +305,13 @@ NavRoom NavRoom::Load(const std::filesystem::path& file) {
     r.robot_radius = n.value("robot_radius", r.robot_radius);
     r.robot_height = n.value("robot_height", r.robot_height);
     r.max_steps = n.value("max_steps", r.max_steps);
+    // Sizes that the planner's grid and the episodes are made from: a room of
+    // 10^6 m would ask for 10^15 cells.
+    if (!Eigen::Vector3d(r.start.x, r.start.y, r.start.yaw).allFinite()) throw UsageError("the start must be finite");
+    if (r.room[1] - r.room[0] > 100.0 || r.room[3] - r.room[2] > 100.0) throw UsageError("the room is larger than 100 m x 100 m");
+    if (!(r.robot_radius > 0.0 && r.robot_radius <= 5.0)) throw UsageError("robot_radius must lie in (0, 5] m");
+    if (!(r.robot_height > 0.0 && r.robot_height <= 10.0)) throw UsageError("robot_height must lie in (0, 10] m");
+    if (r.max_steps < 1 || r.max_steps > 100000) throw UsageError("max_steps must lie in [1, 100000]");
   } catch (const nlohmann::json::exception& e) {
     throw InputError("nav room " + file.string() + ": " + e.what());
   } catch (const UsageError& e) {

@@ -168,8 +168,57 @@ TEST(DatasetTest, ReplayAndDeleteAsAUserRunsThem) {
     EXPECT_EQ(d["replayed_success"], d["stored_success"]) << d;
     EXPECT_EQ(d["max_depth_difference_m"].get<double>(), 0.0) << d;  // the same renderer, the same simulation
   }
+  // What another tool put there, which pacstudio does not know: an attribute
+  // of the root and of data (a string and an array), a group at the root.
+  {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hsize_t three = 3;
+    const double values[3] = {1.5, 2.5, 3.5};
+    const hid_t space = H5Screate_simple(1, &three, nullptr);
+    const hid_t data = H5Gopen2(f, "data", H5P_DEFAULT);
+    const hid_t a = H5Acreate2(data, "their_weights", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(H5Awrite(a, H5T_NATIVE_DOUBLE, values), 0);
+    H5Aclose(a);
+    const hid_t str = H5Tcopy(H5T_C_S1);
+    H5Tset_size(str, H5T_VARIABLE);
+    const hid_t scalar = H5Screate(H5S_SCALAR);
+    const char* note = "annotated by hand";
+    const hid_t b = H5Acreate2(f, "their_note", str, scalar, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(H5Awrite(b, str, &note), 0);
+    H5Aclose(b);
+    const hid_t g = H5Gcreate2(f, "their_group", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Gclose(g);
+    H5Sclose(scalar);
+    H5Tclose(str);
+    H5Gclose(data);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
   const auto del = test::RunPacstudio("dataset delete " + file.string() + " --demo 1");
   ASSERT_EQ(del.exit_code, 0) << del.err;
+  {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    double values[3] = {0, 0, 0};
+    const hid_t a = H5Aopen_by_name(f, "data", "their_weights", H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(a, 0) << "data's foreign attribute was dropped";
+    ASSERT_GE(H5Aread(a, H5T_NATIVE_DOUBLE, values), 0);
+    EXPECT_EQ(values[2], 3.5);
+    H5Aclose(a);
+    const hid_t str = H5Tcopy(H5T_C_S1);
+    H5Tset_size(str, H5T_VARIABLE);
+    char* note = nullptr;
+    const hid_t b = H5Aopen(f, "their_note", H5P_DEFAULT);
+    ASSERT_GE(b, 0) << "the root's foreign attribute was dropped";
+    ASSERT_GE(H5Aread(b, str, &note), 0);
+    EXPECT_STREQ(note, "annotated by hand");
+    H5free_memory(note);
+    H5Aclose(b);
+    H5Tclose(str);
+    EXPECT_GT(H5Lexists(f, "their_group", H5P_DEFAULT), 0) << "the foreign group was dropped";
+    H5Fclose(f);
+  }
   const Dataset d = Dataset::Open(file);
   ASSERT_EQ(d.demos().size(), 2u);
   EXPECT_EQ(d.demos()[1].name, "demo_1");

@@ -222,13 +222,13 @@ TEST(PosteriorTest, DemonstrationsFromTheTrainingOrTestStreamAreRefused) {
         "rollout --task push-easy --policy prior --checkpoint '" + prior + "' --envs 0:1"}) {
     SCOPED_TRACE(verb);
     r = RunPacstudio(verb, "env -u DISPLAY");
-    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.exit_code, 1);  // an input file refused
     EXPECT_NE(r.err.find("demonstrations from the test stream (stream 2"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("demos.hdf5"), std::string::npos) << r.err;
   }
   Edit(dir / "prior" / "prior.json", [](nlohmann::json& j) { j["dataset"]["env_seeds"] = {1}; });
   r = RunPacstudio("eval --posterior '" + post.string() + "' --envs 0:1", "env -u DISPLAY");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);  // an input file refused
   EXPECT_NE(r.err.find("from the training stream (stream 1"), std::string::npos) << r.err;
 }
 
@@ -285,7 +285,7 @@ TEST(PosteriorTest, BadInputsAreNamed) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("N = 0"), std::string::npos) << r.err;
   r = RunPacstudio("train-posterior --checkpoint '" + (dir / "no-prior").string() + "' --n-envs 4 --out '" + d.string() + "'", "env -u DISPLAY");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);  // an input file refused
   EXPECT_NE(r.err.find("no-prior/prior.json"), std::string::npos) << r.err;
   ASSERT_EQ(RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 2 --epochs 1 --out '" + d.string() + "'", "env -u DISPLAY").exit_code, 0);
   r = RunPacstudio("bound --posterior '" + d.string() + "' --samples 0", "env -u DISPLAY");

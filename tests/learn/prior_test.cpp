@@ -171,7 +171,7 @@ TEST(PriorTest, BadInputsAreNamed) {
   const auto dir = test::OutputDir("prior_bad");
   Dataset::Create(dir / "empty.hdf5", {{"task", "grasp"}});
   auto r = test::RunPacstudio("train-prior --task grasp --dataset '" + (dir / "empty.hdf5").string() + "' --out '" + (dir / "p").string() + "'");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);  // an input file refused
   EXPECT_NE(r.err.find("empty.hdf5 has no demos"), std::string::npos) << r.err;
   // A dataset of another task.
   const auto push = Demos("push_bad", "--task push-easy --envs 0:1 --per-env 1");
@@ -214,7 +214,7 @@ TEST(PriorTest, BadInputsAreNamed) {
   }
   const std::string old_camera = "its demos were seen through a camera of 128 x 128 px, 90 degrees; the grasp task's has 128 x 128 px, 45 degrees";
   r = test::RunPacstudio("train-prior --dataset '" + (dir / "old_camera.hdf5").string() + "' --out '" + (dir / "p_old").string() + "'");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);  // an input file refused
   EXPECT_NE(r.err.find("old_camera.hdf5: " + old_camera + ": record them again"), std::string::npos) << r.err;
   r = test::RunPacstudio("collect --expert --task grasp --envs 0:2 --per-env 1 --resume --out '" + (dir / "old_camera.hdf5").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
@@ -226,7 +226,7 @@ TEST(PriorTest, BadInputsAreNamed) {
   meta.at("dataset").erase("observation_camera");
   std::ofstream(dir / "grasp_prior" / "prior.json") << meta.dump();
   r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + (dir / "grasp_prior").string() + "' --envs 0:1");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);  // an input file refused
   EXPECT_NE(r.err.find("grasp_prior/prior.json: " + old_camera + ": train it again on demos recorded now"), std::string::npos) << r.err;
 }
 

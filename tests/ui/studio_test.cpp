@@ -147,20 +147,22 @@ TEST(StudioTest, NavModeShowsTheRobotsViewAndTheMapWithTheTrajectory) {
 TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysThem) {
   const auto dir = test::OutputDir("studio_record");
   const auto file = dir / "push.hdf5";
-  const auto record = [&](const std::string& envs, double seconds) {
+  // The puck is held pushed away from the user until the studio has recorded
+  // every environment of the range (however long that takes on this machine).
+  const auto record = [&](const std::string& envs) {
     const auto socket = test::FakeSpacenavd::SocketPath("studio_record");
     test::FakeSpacenavd daemon(socket);
-    daemon.AddMotion(1.0, seconds - 0.5, {0, 0, -350, 0, 0, 0});  // the puck pushed away from the user
+    daemon.AddMotion(1.0, 900.0, {0, 0, -350, 0, 0, 0});
     daemon.Start();
     const auto r = test::RunPacstudio("gui --task push-easy --record '" + file.string() + "' --record-envs " + envs +
-                                          " --per-env 1 --start-recording --quit-after " + std::to_string(seconds),
+                                          " --per-env 1 --start-recording --quit-when-logged 'recording: every environment has its' --quit-after 900",
                                       "env SPNAV_SOCKET='" + socket.string() + "'");
     daemon.Stop();
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("SpaceMouse: spacenavd at"), std::string::npos) << r.err;
     return r;
   };
-  record("0:2", 11.0);
+  record("0:2");
   {
     const Dataset d = Dataset::Open(file);
     ASSERT_EQ(d.demos().size(), 2u);
@@ -177,7 +179,7 @@ TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysTh
     }
   }
   // Reopened on the same file with one more environment: only that one is recorded.
-  const auto again = record("0:3", 7.0);
+  const auto again = record("0:3");
   EXPECT_NE(again.err.find("resuming: 2 demos there"), std::string::npos) << again.err;
   const Dataset d = Dataset::Open(file);
   ASSERT_EQ(d.demos().size(), 3u);
@@ -185,7 +187,7 @@ TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysTh
   EXPECT_TRUE(ValidateDataset(file).empty());
   // Browse and replay: the panel lists the file and re-simulates demo 2 beside its stored observations.
   const auto shot = (dir / "replay.png").string();
-  const auto r = test::RunPacstudio("gui --task push-easy --dataset '" + file.string() + "' --replay 2 --quit-after 2.5 --screenshot '" + shot + "'");
+  const auto r = test::RunPacstudio("gui --task push-easy --dataset '" + file.string() + "' --replay 2 --quit-when-logged 'replay: step' --quit-after 600 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("replaying demo_2 of"), std::string::npos) << r.err;
   const cv::Mat img = cv::imread(shot);
@@ -222,7 +224,7 @@ TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
   std::string error;
   ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
   const auto shot = (dir / "explorer.png").string();
-  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --prior '" + (dir / "prior").string() + "' --quit-after 8 --screenshot '" + shot + "'");
+  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --prior '" + (dir / "prior").string() + "' --quit-when-logged 'latent explorer: push-easy environment 0 of seed 2, rollout: ' --quit-after 600 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string line = "latent explorer: push-easy environment 0 of seed 2, rollout: ";
   const auto logged = r.err.find(line);
@@ -248,7 +250,7 @@ TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
   ASSERT_NO_FATAL_FAILURE(SmallPushPosteriorIn(dir));
   ASSERT_EQ(test::RunPacstudio("bound --posterior '" + (dir / "post").string() + "' --samples 1", "env -u DISPLAY").exit_code, 0);
   const auto shot = (dir / "samples.png").string();
-  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --quit-after 12 --screenshot '" + shot + "'");
+  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --quit-when-logged 'samples view: environment 0 of seed 2' --quit-after 600 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The Posterior section shows the guarantee of its certificate, both statements of push's.
   EXPECT_NE(r.err.find("posterior: certificate verifies: guaranteed success "), std::string::npos) << r.err;
@@ -291,7 +293,7 @@ TEST(StudioTest, HardEnvironmentFinderOpensTheHardestWithTheSameCounts) {
   const auto dir = test::OutputDir("studio_hard_envs");
   ASSERT_NO_FATAL_FAILURE(SmallPushPosteriorIn(dir));
   const auto shot = (dir / "finder.png").string();
-  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --find-hard 1:4 --quit-after 60 --screenshot '" + shot + "'");
+  const auto r = test::RunPacstudio("gui --task push-easy --seed 2 --posterior '" + (dir / "post").string() + "' --find-hard 1:4 --quit-when-logged 'hard environments: test environments' --quit-when-logged 'samples view: environment [1-9]' --quit-after 900 --screenshot '" + shot + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string line = "hard environments: test environments 1..3: prior ";
   const auto found = r.err.find(line);

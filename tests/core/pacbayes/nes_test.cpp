@@ -119,12 +119,53 @@ TEST(NesTest, RefusesBadSettingsAndAnotherRunsFolder) {
   try {
     NesTrainer(2, c, dir, {{"prior", "b"}});
     ADD_FAILURE() << "another prior's folder was accepted";
-  } catch (const NesError& e) {
+  } catch (const UsageError& e) {  // the command asks for another run than the folder's
     EXPECT_NE(std::string(e.what()).find("another prior"), std::string::npos) << e.what();
   }
   c.lr_mu = 0.5;
-  EXPECT_THROW(NesTrainer(2, c, dir, {{"prior", "a"}}), NesError);
+  EXPECT_THROW(NesTrainer(2, c, dir, {{"prior", "a"}}), UsageError);
 }
 
 }  // namespace
+// A damaged or hand-edited posterior.json is refused naming the file and the
+// field, never half-read (fuzz_posterior found a missing key escaping as a
+// JSON exception, and a best epoch beyond the history indexes past its end).
+TEST(NesTest, DamagedPosteriorFilesAreRefusedNamingTheField) {
+  NesConfig c;
+  c.n_envs = 4;
+  c.epochs = 2;
+  const auto dir = test::OutputDir("nes_damaged");
+  {
+    NesTrainer t(2, c, dir);
+    while (!t.done()) t.RunEpoch(Quadratic);
+  }
+  const auto file = dir / "posterior.json";
+  const nlohmann::json good = NesTrainer::Read(dir);
+  const auto refused = [&](nlohmann::json j, const std::string& needle) {
+    std::ofstream(file) << j.dump();
+    try {
+      NesTrainer::Read(dir);
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const NesError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(NesTrainer(2, c, dir), NesError);
+  };
+  nlohmann::json j = good;
+  j["history"][0].erase("maurer");
+  refused(j, "malformed");
+  j = good;
+  j["best_epoch"] = 99;
+  refused(j, "best_epoch 99 is not one of its 2 epochs");
+  j = good;
+  j["log_var"] = {0.0, 0.0, 0.0};
+  refused(j, "log_var has 3 dimensions, not 2");
+  j = good;
+  j["epoch"] = 7;
+  refused(j, "epoch 7 but 2 epochs in its history");
+  std::ofstream(file) << good.dump();
+  EXPECT_NO_THROW(NesTrainer::Read(dir));
+}
+
 }  // namespace pac

@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cmath>
+#include <chrono>
+#include <cstdlib>
 #include <fstream>
 
 #include "core/robot/kinematics.h"
@@ -282,4 +284,63 @@ TEST(MeshTest, MassPropertiesOfABoxAreAnalytic) {
 }
 
 }  // namespace
+// Crafted URDFs are refused before they cost: nesting that would overflow the
+// XML parser's stack, more links than a robot has.
+TEST(UrdfTest, CraftedFilesAreRefusedBeforeTheyCost) {
+  const auto dir = test::OutputDir("urdf_crafted");
+  const auto refused = [&](const std::string& name, const std::string& xml, const std::string& needle) {
+    std::ofstream(dir / name) << xml;
+    try {
+      LoadUrdf(dir / name);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find((dir / name).string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  std::string deep = "<robot name='deep'><link name='a'/>";
+  for (int i = 0; i < 200000; ++i) deep += "<x>";
+  for (int i = 0; i < 200000; ++i) deep += "</x>";
+  refused("deep.urdf", deep + "</robot>", "nests its elements 200001 deep");
+  std::string many = "<robot name='many'><link name='l0'/>";
+  for (int i = 1; i <= 10000; ++i) {
+    many += "<link name='l" + std::to_string(i) + "'/><joint name='j" + std::to_string(i) + "' type='fixed'><parent link='l" +
+            std::to_string(i - 1) + "'/><child link='l" + std::to_string(i) + "'/></joint>";
+  }
+  refused("many.urdf", many + "</robot>", "10001 links (at most 10000)");
+}
+
+// The importer runs in its own process: a file that sends assimp's PLY parser
+// into an endless loop (found by fuzz_mesh) is refused when its time is up,
+// and a mesh with a vertex that is not finite is refused naming the vertex.
+TEST(MeshTest, AFileThatHangsTheImporterOrHoldsNaNIsRefused) {
+  ::setenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S", "2", 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    LoadMesh(std::filesystem::path(PACSTUDIO_TEST_SOURCE_DIR) / "core/scene/files/importer_hangs.ply");
+    ADD_FAILURE() << "the file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("importer_hangs.ply: the importer did not finish within 2 s"), std::string::npos) << e.what();
+  }
+  ::unsetenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(60)) << "the limit did not stop the import";
+  const auto dir = test::OutputDir("mesh_crafted");
+  std::ofstream(dir / "inf.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1e999\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  try {
+    LoadMesh(dir / "inf.obj");
+    ADD_FAILURE() << "an infinite vertex was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("inf.obj: vertex"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is not finite"), std::string::npos) << e.what();
+  }
+  try {
+    LoadMesh("/dev/zero");
+    ADD_FAILURE() << "/dev/zero was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  // Points that are not finite have no hull (Bullet's loops forever on them).
+  EXPECT_EQ(ConvexHullMesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, std::nanf("")}}).num_triangles(), 0u);
+}
+
 }  // namespace pac

@@ -208,7 +208,7 @@ TEST(GraspTaskTest, BadObjectFoldersAreNamed) {
   try {
     GraspTask task(options);
     FAIL();
-  } catch (const UsageError& e) {
+  } catch (const InputError& e) {  // a file the user brought
     EXPECT_NE(std::string(e.what()).find("broken.stl"), std::string::npos) << e.what();
   }
 }

@@ -243,12 +243,12 @@ TEST(NavTaskTest, BadRoomsAndFurnitureFilesAreNamed) {
   try {
     NavTask task(options);
     FAIL();
-  } catch (const UsageError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("start_in_shelf.json"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'shelf'"), std::string::npos) << e.what();
   }
   options.config_file = (test::OutputDir("nav_rooms") / "absent.json").string();
-  EXPECT_THROW(NavTask{options}, UsageError);
+  EXPECT_THROW(NavTask{options}, InputError);
   const auto dir = test::OutputDir("nav_bad_furniture");
   std::ofstream(dir / "sofa.stl") << "solid nothing\nendsolid\n";
   TaskOptions bad;
@@ -256,7 +256,7 @@ TEST(NavTaskTest, BadRoomsAndFurnitureFilesAreNamed) {
   try {
     NavTask task(bad);
     FAIL();
-  } catch (const UsageError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("sofa.stl"), std::string::npos) << e.what();
   }
 }
@@ -288,6 +288,34 @@ TEST(NavTaskTest, FurnitureMeshesReplaceTheProceduralTableAndChair) {
   EXPECT_TRUE(nav.collided());
   EXPECT_EQ(nav.collision_with(), "table");
   EXPECT_NEAR(nav.pose().x, -2.0 + 0.3 + 0.25, 0.21);  // stopped within a step of the stool's or crate's edge
+}
+
+// Sizes a room file claims are checked before the planner's grid is made of
+// them: a room of a million metres, a NaN start, an endless episode.
+TEST(NavTaskTest, RoomsOfCraftedSizesAreRefusedNamingTheFile) {
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(AssetDir() / "tasks" / "nav_room.json"));
+  const auto refused = [&](const std::string& name, nlohmann::json room, const std::string& needle) {
+    const auto file = test::OutputDir("nav_rooms") / (name + ".json");
+    std::ofstream(file) << room.dump();
+    TaskOptions options;
+    options.config_file = file.string();
+    try {
+      NavTask task(options);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  nlohmann::json huge = j;
+  huge["nav"]["room"]["x"] = {-1e6, 1e6};
+  refused("huge", huge, "larger than 100 m");
+  nlohmann::json endless = j;
+  endless["nav"]["max_steps"] = 1000000000;
+  refused("endless", endless, "max_steps");
+  nlohmann::json wide = j;
+  wide["nav"]["robot_radius"] = 1e9;
+  refused("wide", wide, "robot_radius");
 }
 
 }  // namespace
