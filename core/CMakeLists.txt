@@ -7,6 +7,7 @@ add_library(pacstudio_core
   util/atomic_file.cpp
   util/progress_line.cpp
   util/version.cpp
+  util/isolated.cpp
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
   pacbayes/estimator.cpp

@@ -1,6 +1,7 @@
 #include "datasets/hdf5_dataset.h"
 
 #include "core/util/atomic_file.h"
+#include "core/util/isolated.h"
 
 #include <fcntl.h>
 #include <hdf5.h>
@@ -557,6 +558,19 @@ DemoRecord Dataset::Read(const std::string& name) const {
 }
 
 std::vector<std::string> ValidateDataset(const std::filesystem::path& file, bool contents) {
+  const double limit_s = ReadTimeLimitSeconds();
+  const IsolatedResult r = RunIsolated([&] { return nlohmann::json(ValidateDatasetInProcess(file, contents)).dump(); }, limit_s);
+  if (r.status == IsolatedResult::Status::kOk) {
+    try {
+      return nlohmann::json::parse(r.bytes).get<std::vector<std::string>>();
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+  if (r.status == IsolatedResult::Status::kError) return {"dataset " + file.string() + ": " + r.bytes};
+  return {"dataset " + file.string() + ": reading it with the HDF5 library " + DescribeFailure(r, limit_s) + ": the file is damaged"};
+}
+
+std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& file, bool contents) {
   std::vector<std::string> problems;
   const auto problem = [&](const std::string& p) { problems.push_back("dataset " + file.string() + ": " + p); };
   try {

@@ -104,7 +104,11 @@ class Dataset {
 // every demo is also read as Read reads it: each array of the rank and
 // widths its reader needs (actions N x A with A > 0, depth N x H x W x 1
 // with H, W > 0, ...), none claiming more than 4 GiB, every float finite,
-// every chunk readable.
+// every chunk readable. The reading runs isolated (core/util/isolated.h):
+// HDF5 1.10 can loop forever or crash on a damaged file (fuzz_dataset found
+// both), which then reads as one more problem naming the file.
 std::vector<std::string> ValidateDataset(const std::filesystem::path& file, bool contents = false);
+// The same checks in this process, for the fuzzer, which must see them.
+std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& file, bool contents = false);
 
 }  // namespace pac

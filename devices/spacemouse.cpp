@@ -156,8 +156,11 @@ TeleopCommand SpaceMouse::Poll() {
       return cmd;
     }
   }
+  // A daemon that floods the socket must not hold the frame: at most this
+  // many events a poll (a second of a 1 kHz device); the rest wait a frame.
+  constexpr int kMaxEventsPerPoll = 1000;
   spnav_event ev{};
-  while (spnav_poll_event(&ev) != 0) {
+  while (events_last_poll_ < kMaxEventsPerPoll && spnav_poll_event(&ev) != 0) {
     ++events_last_poll_;
     if (ev.type == SPNAV_EVENT_MOTION) {
       raw_ = {ev.motion.x, ev.motion.y, ev.motion.z, ev.motion.rx, ev.motion.ry, ev.motion.rz};

@@ -59,3 +59,14 @@ build() {
   fi
   cmake --build "$BUILD_DIR" -j"$(nproc)" "$@"
 }
+
+# The sanitizer build (scripts/test --sanitize, scripts/fuzz share it):
+# Debian's clang, AddressSanitizer, LeakSanitizer, UndefinedBehaviorSanitizer
+# and libFuzzer's coverage, -O1 -g with assertions on, in build-sanitize/.
+# Sets BUILD_DIR and adds clang to the packages.
+use_sanitizer_build() {
+  BUILD_DIR="${PACSTUDIO_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}"
+  PACKAGES+=(clang libclang-rt-14-dev)
+  CMAKE_ARGS=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g"
+              -DPACSTUDIO_SANITIZE=address,undefined -DPACSTUDIO_FUZZ=ON)
+}

@@ -608,13 +608,14 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
   m.config = config;
   m.dataset = dataset;
   m.out = out_dir;
-  Dataset data = [&] {
-    try {
-      return Dataset::Open(dataset);
-    } catch (const DatasetError& e) {
-      throw PriorError(e.what());
-    }
-  }();
+  // Read once isolated first: a damaged file that would send HDF5 into an
+  // endless loop or a crash is refused here, naming itself and the demo.
+  if (const auto problems = ValidateDataset(dataset, /*contents=*/true); !problems.empty()) {
+    throw PriorError(problems.front() + (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) +
+                                                                 " more problems: 'pacstudio dataset validate' lists them)"
+                                                           : ""));
+  }
+  Dataset data = Dataset::Open(dataset);
   const std::string task = data.env_args().value("task", std::string());
   if (data.demos().empty()) throw PriorError("dataset " + dataset.string() + " has no demos to train on");
   m.arch = PriorArchFor(task);

@@ -6,16 +6,8 @@
 
 #include <LinearMath/btConvexHullComputer.h>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <chrono>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -23,6 +15,7 @@
 #include <vector>
 
 #include "core/util/error.h"
+#include "core/util/isolated.h"
 
 namespace pac {
 namespace {
@@ -39,16 +32,6 @@ struct Imported {
 // Limits a file is checked against before its data is used.
 constexpr std::size_t kMaxMeshFileBytes = std::size_t{1} << 30;  // 1 GiB
 constexpr std::size_t kMaxVertices = 20'000'000, kMaxTriangles = 20'000'000;
-
-double ImportTimeLimitSeconds() {
-  if (const char* e = std::getenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S"); e != nullptr && *e != '\0') {
-    char* end = nullptr;
-    const double v = std::strtod(e, &end);
-    if (end != e && *end == '\0' && v > 0.0 && std::isfinite(v)) return v;
-    throw UsageError(std::string("PACSTUDIO_MESH_IMPORT_TIMEOUT_S must be a positive number of seconds, not '") + e + "'");
-  }
-  return 120.0;
-}
 
 // In the importer's process: the file's triangles, or an error message.
 std::string ImportHere(const std::filesystem::path& path, Imported& out) {
@@ -96,26 +79,14 @@ std::string ImportHere(const std::filesystem::path& path, Imported& out) {
   return {};
 }
 
-// Writes all of `data` to `fd` (the child's end of the pipe).
-bool WriteAll(int fd, const void* data, std::size_t n) {
-  const auto* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  return true;
-}
-
 template <class T>
-bool WriteVector(int fd, const std::vector<T>& v) {
+void AppendVector(std::string& out, const std::vector<T>& v) {
   const std::uint64_t n = v.size();
-  return WriteAll(fd, &n, sizeof n) && WriteAll(fd, v.data(), v.size() * sizeof(T));
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
 }
 
-// Reads a vector the child wrote, from `bytes` at `at`; false if it is cut short.
+// Reads a vector AppendVector wrote, from `bytes` at `at`; false if it is cut short.
 template <class T>
 bool ReadVector(const std::string& bytes, std::size_t& at, std::vector<T>& v) {
   std::uint64_t n = 0;
@@ -129,93 +100,40 @@ bool ReadVector(const std::string& bytes, std::size_t& at, std::vector<T>& v) {
   return true;
 }
 
-// Assimp's parsers can loop forever or crash on a malformed file (the
-// fuzzer found both), so they run in a child process with a time limit: a
-// file that hangs or crashes the importer is an error naming the file, and
-// the studio or a long job that read it lives on.
+// Assimp's parsers can loop forever or crash on a malformed file (fuzz_mesh
+// found an endless loop in its PLY reader), so the import runs isolated
+// (core/util/isolated.h).
 Imported Import(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError("mesh file " + path.string() + " does not exist");
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError("mesh file " + path.string() + " is not a regular file");
-  if (std::filesystem::file_size(path, ec) > kMaxMeshFileBytes) {
-    throw InputError("mesh file " + path.string() + " is larger than " + std::to_string(kMaxMeshFileBytes >> 20) + " MiB");
-  }
-  const double limit_s = ImportTimeLimitSeconds();
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw ResourceError("mesh file " + path.string() + ": cannot make a pipe for the importer");
-  const pid_t child = ::fork();
-  if (child < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw ResourceError("mesh file " + path.string() + ": cannot start the importer process");
-  }
-  if (child == 0) {
-    ::close(fds[0]);
-    Imported m;
-    std::string error;
-    try {
-      error = ImportHere(path, m);
-    } catch (const std::exception& e) {
-      error = std::string("cannot be read: ") + e.what();
-    }
-    const std::uint8_t ok = error.empty() ? 1 : 0;
-    bool written = WriteAll(fds[1], &ok, 1);
-    if (ok == 0) {
-      written = written && WriteVector(fds[1], std::vector<char>(error.begin(), error.end()));
-    } else {
-      const std::uint8_t has_color = m.has_color ? 1 : 0;
-      written = written && WriteVector(fds[1], m.positions) && WriteVector(fds[1], m.normals) && WriteVector(fds[1], m.indices) &&
-                WriteAll(fds[1], &has_color, 1) && WriteAll(fds[1], m.color, sizeof m.color);
-    }
-    ::_exit(written ? 0 : 1);
-  }
-  ::close(fds[1]);
-  std::string bytes;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
-  bool timed_out = false;
-  char buffer[1 << 16];
-  while (true) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
-    if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) continue;
-    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    bytes.append(buffer, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
-  if (timed_out) ::kill(child, SIGKILL);
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
   const std::string file = "mesh file " + path.string();
-  if (timed_out) {
-    throw InputError(file + ": the importer did not finish within " + std::to_string(static_cast<int>(limit_s)) +
-                     " s (PACSTUDIO_MESH_IMPORT_TIMEOUT_S sets the limit)");
-  }
-  if (WIFSIGNALED(status)) throw InputError(file + ": the importer crashed on it (signal " + std::to_string(WTERMSIG(status)) + ")");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(file + " does not exist");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(file + " is not a regular file");
+  if (std::filesystem::file_size(path, ec) > kMaxMeshFileBytes) throw InputError(file + " is larger than " + std::to_string(kMaxMeshFileBytes >> 20) + " MiB");
+  const double limit_s = ReadTimeLimitSeconds();
+  const IsolatedResult r = RunIsolated(
+      [&] {
+        Imported m;
+        const std::string error = ImportHere(path, m);
+        if (!error.empty()) throw InputError(error);
+        std::string out;
+        AppendVector(out, m.positions);
+        AppendVector(out, m.normals);
+        AppendVector(out, m.indices);
+        out.push_back(m.has_color ? 1 : 0);
+        out.append(reinterpret_cast<const char*>(m.color), sizeof m.color);
+        return out;
+      },
+      limit_s);
+  if (r.status == IsolatedResult::Status::kError) throw InputError(file + " " + r.bytes);
+  if (r.status != IsolatedResult::Status::kOk) throw InputError(file + ": the importer " + DescribeFailure(r, limit_s));
   Imported m;
-  std::size_t at = 1;
-  if (bytes.empty()) throw InputError(file + ": the importer ended without an answer");
-  if (bytes[0] == 0) {
-    std::vector<char> message;
-    if (!ReadVector(bytes, at, message)) throw InputError(file + ": the importer ended without an answer");
-    throw InputError(file + " " + std::string(message.begin(), message.end()));
-  }
-  std::uint8_t has_color = 0;
-  if (!ReadVector(bytes, at, m.positions) || !ReadVector(bytes, at, m.normals) || !ReadVector(bytes, at, m.indices) ||
-      bytes.size() - at != 1 + sizeof m.color) {
+  std::size_t at = 0;
+  if (!ReadVector(r.bytes, at, m.positions) || !ReadVector(r.bytes, at, m.normals) || !ReadVector(r.bytes, at, m.indices) ||
+      r.bytes.size() - at != 1 + sizeof m.color) {
     throw InputError(file + ": the importer's answer is cut short");
   }
-  std::memcpy(&has_color, bytes.data() + at, 1);
-  std::memcpy(m.color, bytes.data() + at + 1, sizeof m.color);
-  m.has_color = has_color != 0;
+  m.has_color = r.bytes[at] != 0;
+  std::memcpy(m.color, r.bytes.data() + at + 1, sizeof m.color);
   if (m.normals.size() != m.positions.size() || m.positions.size() % 3 != 0 || m.indices.size() % 3 != 0) {
     throw InputError(file + ": the importer's answer is inconsistent");
   }

@@ -14,7 +14,7 @@ namespace pac {
 // A mesh file's triangles in metres: every sub-mesh, with node transforms
 // applied, scaled per axis by `scale`, with per-vertex normals. DAE files'
 // <unit> is honoured (assimp converts to metres). The importer runs in a child
-// process with a time limit (PACSTUDIO_MESH_IMPORT_TIMEOUT_S, default 120 s),
+// process with a time limit (PACSTUDIO_READ_TIMEOUT_S, default 300 s),
 // so that a file that hangs or crashes it is refused. Throws InputError naming
 // the file when it is missing, not a regular file, over 1 GiB, unreadable,
 // over 20 million vertices or triangles, with a vertex that is not finite or a

@@ -6,6 +6,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -349,4 +351,21 @@ TEST(DatasetTest, NonFiniteValuesAndWrongShapesAreNamedByValidateAndTraining) {
 }
 
 }  // namespace
+// A file that sends HDF5 1.10's global-heap reader into an endless loop
+// (found by fuzz_dataset): validation reads it isolated, so it comes back as
+// a problem when the time limit passes, and train-prior refuses it the same way.
+TEST(DatasetTest, AFileThatHangsHdf5IsAProblemNotAHang) {
+  const std::filesystem::path file = std::filesystem::path(PACSTUDIO_TEST_SOURCE_DIR) / "datasets/files/hdf5_hangs.hdf5";
+  ::setenv("PACSTUDIO_READ_TIMEOUT_S", "3", 1);
+  const auto problems = ValidateDataset(file, true);
+  ::unsetenv("PACSTUDIO_READ_TIMEOUT_S");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("hdf5_hangs.hdf5: reading it with the HDF5 library did not finish within 3 s"), std::string::npos) << problems[0];
+  const auto out = test::OutputDir("dataset_hangs");
+  const auto r = test::RunPacstudio("train-prior --dataset '" + file.string() + "' --out '" + (out / "p").string() + "'", "env PACSTUDIO_READ_TIMEOUT_S=3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("hdf5_hangs.hdf5: reading it with the HDF5 library did not finish"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "p" / "prior.pt"));
+}
+
 }  // namespace pac

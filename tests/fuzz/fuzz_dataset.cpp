@@ -5,6 +5,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = pac::fuzz::WriteInput("demos.hdf5", data, size);
-  pac::fuzz::Try([&] { (void)pac::ValidateDataset(file, true); });
+  pac::fuzz::Try([&] { (void)pac::ValidateDatasetInProcess(file, true); });
   return 0;
 }

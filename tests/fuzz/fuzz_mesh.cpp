@@ -10,7 +10,7 @@
 
 // A hanging import ends as an error well within libFuzzer's -timeout.
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  ::setenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S", "3", 1);
+  ::setenv("PACSTUDIO_READ_TIMEOUT_S", "3", 1);
   return 0;
 }
 

@@ -10,7 +10,7 @@
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   static const char kBox[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
   (void)pac::fuzz::WriteInput("box.obj", reinterpret_cast<const std::uint8_t*>(kBox), sizeof kBox - 1);
-  ::setenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S", "3", 1);
+  ::setenv("PACSTUDIO_READ_TIMEOUT_S", "3", 1);
   return 0;
 }
 

@@ -314,7 +314,7 @@ TEST(UrdfTest, CraftedFilesAreRefusedBeforeTheyCost) {
 // into an endless loop (found by fuzz_mesh) is refused when its time is up,
 // and a mesh with a vertex that is not finite is refused naming the vertex.
 TEST(MeshTest, AFileThatHangsTheImporterOrHoldsNaNIsRefused) {
-  ::setenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S", "2", 1);
+  ::setenv("PACSTUDIO_READ_TIMEOUT_S", "2", 1);
   const auto t0 = std::chrono::steady_clock::now();
   try {
     LoadMesh(std::filesystem::path(PACSTUDIO_TEST_SOURCE_DIR) / "core/scene/files/importer_hangs.ply");
@@ -322,7 +322,7 @@ TEST(MeshTest, AFileThatHangsTheImporterOrHoldsNaNIsRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("importer_hangs.ply: the importer did not finish within 2 s"), std::string::npos) << e.what();
   }
-  ::unsetenv("PACSTUDIO_MESH_IMPORT_TIMEOUT_S");
+  ::unsetenv("PACSTUDIO_READ_TIMEOUT_S");
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(60)) << "the limit did not stop the import";
   const auto dir = test::OutputDir("mesh_crafted");
   std::ofstream(dir / "inf.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1e999\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
