@@ -11,7 +11,7 @@ namespace pac {
 
 class VideoWriter {
  public:
-  // Opens `file` for frames of width x height at `fps`. Throws UsageError
+  // Opens `file` for frames of width x height at `fps`. Throws ResourceError
   // naming the file if its folder cannot be written or no encoder opens it.
   VideoWriter(const std::filesystem::path& file, int width, int height, double fps);
   ~VideoWriter();

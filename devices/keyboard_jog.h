@@ -46,7 +46,7 @@ struct KeyTaps {
 // are down for START <= t < END; taps fire once, at START.
 class KeyScript {
  public:
-  // Throws UsageError naming the file, the line and what is wrong.
+  // Throws InputError naming the file, the line and what is wrong.
   static KeyScript Load(const std::string& file);
   static KeyScript Parse(const std::string& text, const std::string& name);
   JogKeyState HeldAt(double t) const;

@@ -31,7 +31,7 @@ struct SpaceMouseConfig {
   int record_button = 1;              // right button: start or stop recording
 
   // Keys as above ("full_scale", "dead_zone", "axis_map", ...), any subset;
-  // throws UsageError naming the file and the key that is wrong.
+  // throws InputError naming the file and the key that is wrong.
   static SpaceMouseConfig Load(const std::filesystem::path& file);
 };
 

@@ -8,6 +8,7 @@
 
 #include "core/pacbayes/estimator.h"
 #include "core/util/error.h"
+#include "core/util/json_read.h"
 #include "core/util/rng.h"
 
 namespace pac {
@@ -57,18 +58,18 @@ nlohmann::json BoundAttempt::ToJson() const {
 BoundAttempt BoundAttempt::FromJson(const nlohmann::json& j) {
   BoundAttempt a;
   a.estimator = j.at("estimator").get<std::string>();
-  a.samples = j.at("samples").get<long long>();
-  a.seed = j.at("seed").get<std::uint64_t>();
-  a.rollouts = j.at("rollouts").get<long long>();
-  a.failures = j.at("failures").get<long long>();
+  a.samples = IntegerAt<long long>(j, "samples");
+  a.seed = IntegerAt<std::uint64_t>(j, "seed");
+  a.rollouts = IntegerAt<long long>(j, "rollouts");
+  a.failures = IntegerAt<long long>(j, "failures");
   a.cost_sum = j.at("cost_sum").get<double>();
   a.finished = j.at("finished").get<std::string>();
   const auto& r = j.at("result");
   Guarantees& g = a.guarantees;
   g.costs_binary = r.at("costs_binary").get<bool>();
   g.kl = r.at("kl").get<double>();
-  g.n_envs = r.at("n_envs").get<long long>();
-  g.samples = r.at("bound_samples").get<long long>();
+  g.n_envs = IntegerAt<long long>(r, "n_envs");
+  g.samples = IntegerAt<long long>(r, "bound_samples");
   g.delta = r.at("delta").get<double>();
   g.delta_prime = r.at("delta_prime").get<double>();
   g.delta_each = r.at("split").at("delta_each").get<double>();
@@ -140,7 +141,9 @@ nlohmann::json Certificate::ToJson() const {
 
 Certificate Certificate::FromJson(const nlohmann::json& j) {
   try {
-    if (j.value("format", std::string()) != kFormat) throw BoundError("not a pacstudio certificate (format " + j.value("format", std::string("none")) + ")");
+    if (!j.is_object() || !j.contains("format") || j["format"] != kFormat) {
+      throw BoundError("not a pacstudio certificate (format " + (j.is_object() && j.contains("format") ? j["format"].dump() : std::string("none")) + ")");
+    }
     Certificate c;
     c.software_version = j.at("software").at("version").get<std::string>();
     c.created = j.at("created").get<std::string>();
@@ -150,10 +153,10 @@ Certificate Certificate::FromJson(const nlohmann::json& j) {
     c.prior_path = j.at("prior").at("path").get<std::string>();
     c.prior_hash = j.at("prior").at("hash").get<std::string>();
     c.posterior_path = j.at("posterior").at("path").get<std::string>();
-    c.posterior_epoch = j.at("posterior").at("epoch").get<int>();
+    c.posterior_epoch = IntegerAt<int>(j.at("posterior"), "epoch");
     c.posterior_hash = j.at("posterior").at("hash").get<std::string>();
-    c.train_stream = j.at("training_environments").at("stream").get<std::uint64_t>();
-    c.n_envs = j.at("training_environments").at("n_envs").get<long long>();
+    c.train_stream = IntegerAt<std::uint64_t>(j.at("training_environments"), "stream");
+    c.n_envs = IntegerAt<long long>(j.at("training_environments"), "n_envs");
     c.kl = j.at("kl").get<double>();
     c.costs_binary = j.at("costs_binary").get<bool>();
     for (const auto& a : j.at("attempts")) c.attempts.push_back(BoundAttempt::FromJson(a));

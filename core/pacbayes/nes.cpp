@@ -8,6 +8,7 @@
 
 #include "core/pacbayes/bounds.h"
 #include "core/util/atomic_file.h"
+#include "core/util/json_read.h"
 #include "core/util/rng.h"
 
 namespace pac {
@@ -29,7 +30,7 @@ nlohmann::json StatsToJson(const NesEpochStats& e) {
 }
 NesEpochStats StatsFromJson(const nlohmann::json& j) {
   NesEpochStats e;
-  e.epoch = j.at("epoch").get<int>();
+  e.epoch = IntegerAt<int>(j, "epoch");
   e.empirical_cost = j.at("empirical_cost").get<double>();
   e.kl = j.at("kl").get<double>();
   e.R = j.at("R").get<double>();
@@ -68,13 +69,13 @@ nlohmann::json NesConfig::ToJson() const {
 
 NesConfig NesConfig::FromJson(const nlohmann::json& j) {
   NesConfig c;
-  c.n_envs = j.at("n_envs").get<long long>();
-  c.epochs = j.at("epochs").get<int>();
+  c.n_envs = IntegerAt<long long>(j, "n_envs");
+  c.epochs = IntegerAt<int>(j, "epochs");
   c.lr_mu = j.at("lr_mu").get<double>();
   c.lr_log_var = j.at("lr_log_var").get<double>();
   c.delta = j.at("delta").get<double>();
   c.fitness_shaping = j.at("fitness_shaping").get<bool>();
-  c.seed = j.at("seed").get<std::uint64_t>();
+  c.seed = IntegerAt<std::uint64_t>(j, "seed");
   return c;
 }
 
@@ -101,8 +102,8 @@ NesTrainer::NesTrainer(int dim, const NesConfig& config, const std::filesystem::
   }
   metadata_ = j.at("metadata");
   if (static_cast<int>(j.at("mu").size()) != dim) throw NesError("posterior " + file.string() + " has another latent dimension");
-  epoch_ = j.at("epoch").get<int>();
-  best_ = j.at("best_epoch").get<int>();
+  epoch_ = IntegerAt<int>(j, "epoch");
+  best_ = IntegerAt<int>(j, "best_epoch");
   mu_ = FromVec(j.at("mu"));
   log_var_ = FromVec(j.at("log_var"));
   m_mu_ = FromVec(j.at("adam").at("m_mu"));
@@ -128,7 +129,7 @@ nlohmann::json NesTrainer::Read(const std::filesystem::path& out_dir) {
   } catch (const std::exception& e) {
     throw NesError("posterior " + file.string() + ": not JSON (" + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", std::string()) != kFormat) throw NesError("posterior " + file.string() + " is not a pacstudio posterior");
+  if (!j.is_object() || !j.contains("format") || j["format"] != kFormat) throw NesError("posterior " + file.string() + " is not a pacstudio posterior");
   // Every field a reader of the file takes, checked here once, so that a
   // damaged or hand-edited file is refused naming itself, never half-read.
   const auto bad = [&](const std::string& what) { return NesError("posterior " + file.string() + ": " + what); };
@@ -149,7 +150,7 @@ nlohmann::json NesTrainer::Read(const std::filesystem::path& out_dir) {
     for (const auto& e : history) {
       if (e.mu.size() != dim || e.log_var.size() != dim) throw bad("epoch " + std::to_string(e.epoch) + " of its history has another dimension");
     }
-    const int epoch = j.at("epoch").get<int>(), best = j.at("best_epoch").get<int>();
+    const int epoch = IntegerAt<int>(j, "epoch"), best = IntegerAt<int>(j, "best_epoch");
     if (epoch < 0 || static_cast<std::size_t>(epoch) != history.size()) {
       throw bad("epoch " + std::to_string(epoch) + " but " + std::to_string(history.size()) + " epochs in its history");
     }

@@ -70,8 +70,9 @@ const char* JointTypeName(JointType type);
 // Reads a URDF file. Mesh filenames resolve as: package://NAME/rest against
 // each search folder (as NAME/rest, then rest) and the URDF's folder and its
 // ancestors; relative paths against the URDF's folder, then the search folders.
-// Throws UsageError naming the file and the problem (malformed XML, a missing
-// mesh, a loop, an unsupported joint type).
+// Throws InputError naming the file and the problem (malformed XML, a missing
+// mesh, a loop, an unsupported joint type, over 64 MiB, nested over 200 deep, over
+// 10000 links).
 RobotModel LoadUrdf(const std::filesystem::path& urdf,
                     const std::vector<std::filesystem::path>& search_paths = {});
 

@@ -49,7 +49,7 @@ MugModel BuildMug(const MugParams& p);
 // the top, its centre, mean radius and thickness; the handle is the direction
 // of the vertices furthest from the rim's axis. Collision: a bottom puck, the
 // wall as convex hulls of 20 angular sectors, the handle as hulls of height
-// bands. Throws UsageError naming the file if it is unreadable or not mug-like
+// bands. Throws InputError naming the file if it is unreadable or not mug-like
 // (no open top ring).
 MugModel ImportMug(const std::filesystem::path& file, double scale, double mass_kg);
 

@@ -37,7 +37,7 @@ struct NavRoom {
   std::array<double, 4> room{};    // x0, x1, y0, y1 (inside the walls)
   double robot_radius = 0.25, robot_height = 1.15;
   int max_steps = 100;
-  // Throws UsageError naming the file on a bad file, and when the start lies
+  // Throws InputError naming the file on a bad file (or sizes beyond its limits), and when the start lies
   // inside one of its bodies or outside the room.
   static NavRoom Load(const std::filesystem::path& file);
   bool InTarget(double x, double y) const { return x >= target[0] && x <= target[1] && y >= target[2] && y <= target[3]; }

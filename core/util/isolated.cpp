@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -43,6 +44,10 @@ IsolatedResult RunIsolated(const std::function<std::string()>& work, double limi
   }
   if (child == 0) {
     ::close(fds[0]);
+    // A crash here is the library's on a damaged file: the child dies of its
+    // signal and the parent says so. Handlers inherited from the parent (a
+    // sanitizer's, libFuzzer's) would instead report it as the parent's crash.
+    for (const int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGSYS}) std::signal(sig, SIG_DFL);
     char status = 1;
     std::string bytes;
     try {

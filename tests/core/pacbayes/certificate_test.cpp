@@ -74,6 +74,16 @@ TEST(CertificateTest, AnEditedNumberIsNamed) {
   j["attempts"][0].erase("cost_sum");
   EXPECT_THROW(Certificate::FromJson(j), BoundError);
   EXPECT_THROW(Certificate::FromJson(nlohmann::json{{"format", "something-else"}}), BoundError);
+  // What fuzz_certificate found: a format that is not a string, and a float
+  // where an integer belongs (converted with undefined behaviour before).
+  EXPECT_THROW(Certificate::FromJson(nlohmann::json{{"format", 7}}), BoundError);
+  j = PushCertificate().ToJson();
+  j["attempts"][0]["seed"] = 1.83142e22;
+  EXPECT_THROW(Certificate::FromJson(j), BoundError);
+  j["attempts"][0]["seed"] = -3;
+  EXPECT_THROW(Certificate::FromJson(j), BoundError);
+  j["attempts"][0]["seed"] = 3;
+  EXPECT_EQ(Certificate::FromJson(j).attempts[0].seed, 3u);
 }
 
 TEST(CertificateTest, StatesTheMostConservativeOfItsAttempts) {
