@@ -123,6 +123,12 @@ int main(int argc, char** argv) {
   gui->add_option("--posterior", studio.posterior_folder, "task mode: a train-posterior folder for the Posterior section, Samples view on");
   std::string find_hard;
   gui->add_option("--find-hard", find_hard, "task mode, with --posterior: scan test environments A:B for the hardest (the Samples view's K) and open it");
+  gui->add_option("--train-prior", studio.train_prior_folder, "task mode: start the Prior section's training into DIR at once, on the Dataset section's file (as its button)");
+  gui->add_option("--prior-epochs", studio.prior_epochs, "task mode, with --train-prior: train to this many epochs")->check(CLI::Range(1, 100000));
+  gui->add_option("--fine-tune", studio.fine_tune_folder, "task mode: start the Posterior section's fine-tuning of the Prior section's checkpoint into DIR at once (as its button)");
+  gui->add_option("--nes-envs", studio.nes_envs, "task mode, with --fine-tune: N, the training environments")->check(CLI::Range(1, 100000));
+  gui->add_option("--nes-epochs", studio.nes_epochs, "task mode, with --fine-tune: NES epochs")->check(CLI::Range(1, 100000));
+  gui->add_option("--stats-every", studio.stats_every_s, "log the frame rate and resident memory every S seconds")->check(CLI::Range(0.1, 1e6));
   gui->add_option("--quit-after", studio.quit_after_s, "quit after this many seconds (tests; with --screenshot)")->check(CLI::Range(0.1, 1e6));
   gui->add_option("--quit-when-logged", studio.quit_when_logged,
                   "quit a few frames after a log line matching the regular expression RE (repeatable: lines in this order; tests; --quit-after is then the limit, exit 1 past it)");

@@ -384,6 +384,11 @@ void Dataset::Append(const DemoRecord& r) {
   const auto n = static_cast<hsize_t>(r.num_samples());
   if (r.rewards.size() != n || r.states.size() != n) Fail(file_, name + ": actions, rewards and states differ in length");
   {
+    // A kill between Create's link and its removal of FILE.tmp left the
+    // same file under both names: the second name goes (only if it is the same file).
+    std::error_code ec;
+    const std::filesystem::path tmp = file_.string() + ".tmp";
+    if (std::filesystem::exists(tmp, ec) && std::filesystem::equivalent(tmp, file_, ec)) std::filesystem::remove(tmp, ec);
     H f = OpenFile(file_, H5F_ACC_RDWR);
     H data(H5Gopen2(f, "data", H5P_DEFAULT), H5Gclose);
     H g(H5Gcreate2(data, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
@@ -506,6 +511,7 @@ int Dataset::Delete(const std::vector<std::string>& names) {
     Check(H5Fflush(dst, H5F_SCOPE_GLOBAL), tmp, "cannot flush");
   }
   FsyncPath(tmp);
+  MaybeKillBeforeRename(file_);
   std::filesystem::rename(tmp, file_);
   FsyncPath(file_.has_parent_path() ? file_.parent_path() : std::filesystem::path("."));
   demos_ = keep;

@@ -20,6 +20,7 @@ namespace pac {
 class DatasetPanel {
  public:
   explicit DatasetPanel(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }  // empty: the recording file
 
   // `file_in_use`: the recording panel writes this file now (no edits then);
   // `version`: bumped by whoever changed the file (it is read again).

@@ -7,6 +7,7 @@
 
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
+#include "core/util/atomic_file.h"
 #include "datasets/image_io.h"
 
 namespace pac {
@@ -87,8 +88,7 @@ void FigureCanvas::Save(const std::filesystem::path& png, int width, int height,
   // Whole or not at all (NAME.tmp.png, renamed): the pipeline rewrites its
   // report while a run goes on, and a reader or a kill may come mid-write.
   const auto tmp = png.parent_path() / (png.stem().string() + ".tmp" + png.extension().string());
-  WritePng(tmp, image);
-  std::filesystem::rename(tmp, png);
+  WriteFileAtomically(png, tmp, [&](const std::filesystem::path& p) { WritePng(p, image); });
   ImGui::SetCurrentContext(previous);
 }
 

@@ -18,8 +18,10 @@
 
 namespace pac {
 
-PosteriorPanel::PosteriorPanel(const std::string& folder, TaskOptions options, std::int64_t find_hard_begin, std::int64_t find_hard_end)
-    : folder_(folder), options_(std::move(options)), samples_on_(!folder.empty()) {
+PosteriorPanel::PosteriorPanel(const std::string& folder, TaskOptions options, std::int64_t find_hard_begin, std::int64_t find_hard_end,
+                               std::string fine_tune_folder, int n_envs, int epochs)
+    : folder_(folder), fine_tune_at_start_(std::move(fine_tune_folder)), fine_tune_n_envs_(n_envs), fine_tune_epochs_(epochs),
+      options_(std::move(options)), samples_on_(!folder.empty()) {
   if (find_hard_begin < find_hard_end) {
     scan_begin_ = static_cast<int>(find_hard_begin);
     scan_end_ = static_cast<int>(find_hard_end);
@@ -60,8 +62,10 @@ void PosteriorPanel::StartTraining(const std::string& prior) {
         rollouts_total_ = q.size();
         return pool.Costs(q, cancel, [&](std::size_t done, std::size_t) { rollouts_done_ = done; });
       };
+      LogInfo("posterior: fine-tuning " + prior + " into " + out + (t.epoch() > 0 ? ", resumed after epoch " + std::to_string(t.epoch()) : ""));
       while (!t.done() && !cancel_) {
         if (!t.RunEpoch(cost, &cancel_)) break;
+        LogInfo("posterior: epoch " + std::to_string(t.epoch()) + " of " + std::to_string(t.epochs()) + " saved in " + out);
         std::lock_guard lock(mu_);
         history_ = t.history();
         epoch_ = t.epoch();
@@ -239,6 +243,13 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     hard_.clear();
     scan_status_.clear();
     env_request_.reset();
+  }
+  if (!fine_tune_at_start_.empty()) {
+    std::snprintf(out_, sizeof out_, "%s", fine_tune_at_start_.c_str());
+    if (fine_tune_n_envs_ > 0) n_envs_ = std::clamp(fine_tune_n_envs_, 1, 100000);
+    if (fine_tune_epochs_ > 0) epochs_ = std::clamp(fine_tune_epochs_, 1, 100000);
+    fine_tune_at_start_.clear();
+    StartTraining(prior_folder);
   }
   const bool busy = training_;
   if (busy) ImGui::BeginDisabled();

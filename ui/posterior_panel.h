@@ -30,10 +30,11 @@ class PosteriorPanel {
   // `folder`: a train-posterior folder to open with the Samples view on (empty: posterior_<task>).
   // `options`: the studio's task options (the rollouts build the same environments).
   // `find_hard_begin` < `find_hard_end`: scan those test environments at once and open the hardest.
+  // `fine_tune_folder`: start fine-tuning into it at the first Draw (N and epochs > 0: those), as the button would.
   explicit PosteriorPanel(const std::string& folder = "", TaskOptions options = {}, std::int64_t find_hard_begin = 0,
-                          std::int64_t find_hard_end = 0);
+                          std::int64_t find_hard_end = 0, std::string fine_tune_folder = "", int n_envs = 0, int epochs = 0);
   ~PosteriorPanel();
-  bool open_at_start() const { return !folder_.empty(); }
+  bool open_at_start() const { return !folder_.empty() || !fine_tune_at_start_.empty(); }
   // `prior_folder`: the Prior section's checkpoint folder.
   void Draw(const TaskRunner& runner, const std::string& prior_folder);
   // The Samples view's episodes for the environment on screen (empty when off).
@@ -51,6 +52,8 @@ class PosteriorPanel {
   void DrawFinder();
 
   std::string folder_, task_, prior_folder_;
+  std::string fine_tune_at_start_;  // cleared once started
+  int fine_tune_n_envs_ = 0, fine_tune_epochs_ = 0;
   TaskOptions options_;
   char out_[512] = {};
   int n_envs_ = 100, epochs_ = 20;

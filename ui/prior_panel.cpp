@@ -14,8 +14,9 @@
 #include "core/util/rng.h"
 
 namespace pac {
-PriorPanel::PriorPanel(const std::string& folder, TaskOptions options)
-    : folder_(folder), options_(std::move(options)), explore_(!folder.empty()) {}
+PriorPanel::PriorPanel(const std::string& folder, TaskOptions options, std::string train_folder, int train_epochs)
+    : folder_(folder), options_(std::move(options)), train_at_start_(std::move(train_folder)), train_at_start_epochs_(train_epochs),
+      explore_(!folder.empty()) {}
 
 PriorPanel::~PriorPanel() {
   // Stop and join the jobs here, while the members they use still exist.
@@ -51,8 +52,10 @@ void PriorPanel::StartTraining(const std::string& task) {
         target_epochs_ = t.epochs();
         status_ = t.epoch() > 0 ? "resumed after epoch " + std::to_string(t.epoch()) : "training";
       }
+      LogInfo("prior: training " + out + " on " + dataset + (t.epoch() > 0 ? ", resumed after epoch " + std::to_string(t.epoch()) : ""));
       while (!t.done() && !cancel_) {
         if (!t.RunEpoch(&cancel_)) break;
+        LogInfo("prior: epoch " + std::to_string(t.epoch()) + " of " + std::to_string(t.epochs()) + " saved in " + out);
         std::lock_guard lock(mu_);
         history_ = t.history();
         epoch_ = t.epoch();
@@ -119,6 +122,12 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
     task_ = task;
     policy_.reset();
     loaded_epoch_ = ~0ull;
+  }
+  if (!train_at_start_.empty()) {
+    std::snprintf(out_, sizeof out_, "%s", train_at_start_.c_str());
+    if (train_at_start_epochs_ > 0) epochs_ = std::clamp(train_at_start_epochs_, 1, 100000);
+    train_at_start_.clear();
+    StartTraining(task);
   }
   const bool busy = training_;
   if (busy) ImGui::BeginDisabled();

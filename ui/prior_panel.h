@@ -36,9 +36,10 @@ class PriorPanel {
  public:
   // `folder`: a checkpoint folder to start from, its explorer on (empty: prior_<task>).
   // `options`: the studio's task options (the explorer's rollouts build the same environments).
-  explicit PriorPanel(const std::string& folder = "", TaskOptions options = {});
+  // `train_folder`: start training into it at the first Draw (to `train_epochs` if > 0), as the button would.
+  explicit PriorPanel(const std::string& folder = "", TaskOptions options = {}, std::string train_folder = "", int train_epochs = 0);
   ~PriorPanel();
-  bool open_at_start() const { return !folder_.empty(); }
+  bool open_at_start() const { return !folder_.empty() || !train_at_start_.empty(); }
 
   void Draw(const TaskRunner& runner, const std::string& dataset_default);
   // The explorer's view for the environment on screen: `observation` is the
@@ -57,6 +58,8 @@ class PriorPanel {
 
   std::string folder_;
   TaskOptions options_;
+  std::string train_at_start_;  // cleared once started
+  int train_at_start_epochs_ = 0;
   char dataset_[512] = {}, out_[512] = {};
   int epochs_ = PriorTrainingConfig{}.epochs, seed_ = 0;
   float kl_weight_ = static_cast<float>(PriorTrainingConfig{}.kl_weight);

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <regex>
@@ -18,6 +19,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include "core/render/colormap.h"
 #include "core/render/renderer.h"
@@ -104,7 +107,7 @@ void QueueKey(GLFWwindow* /*window*/, int key, int /*scancode*/, int action, int
 class Studio {
  public:
   Studio(const StudioOptions& options, std::string gl_description)
-      : gl_description_(std::move(gl_description)), seed_(static_cast<int>(options.seed)),
+      : gl_description_(std::move(gl_description)), stats_every_s_(options.stats_every_s), seed_(static_cast<int>(options.seed)),
         env_index_(static_cast<int>(options.env)) {
     for (const auto& p : options.quit_when_logged) {
       try {
@@ -129,8 +132,9 @@ class Studio {
           options.gfx == GraphicsMode::kWindow, options.key_script);
       recording_ = std::make_unique<RecordingPanel>(options.record);
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
-      prior_ = std::make_unique<PriorPanel>(options.prior_folder, task_options_);
-      posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_, options.find_hard_begin, options.find_hard_end);
+      prior_ = std::make_unique<PriorPanel>(options.prior_folder, task_options_, options.train_prior_folder, options.prior_epochs);
+      posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_, options.find_hard_begin, options.find_hard_end,
+                                                    options.fine_tune_folder, options.nes_envs, options.nes_epochs);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
         demo_ = options.run_expert_demo;
@@ -175,6 +179,7 @@ class Studio {
     LogPanel(l);
     StatusBar(l);
     ++frames_drawn_;
+    LogStats();
     Shortcuts();
     if (task_runner_) Teleoperate();
   }
@@ -428,7 +433,7 @@ class Studio {
       if (ImGui::CollapsingHeader("Dataset", ImGuiTreeNodeFlags_DefaultOpen)) {
         dataset_->Draw(*task_runner_, task_snap_, recording_->file(), recording_->active(), recording_->file_version());
       }
-      if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, recording_->file());
+      if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, dataset_->file().empty() ? recording_->file() : dataset_->file());
       if (ImGui::CollapsingHeader("Posterior", posterior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) posterior_->Draw(*task_runner_, prior_->folder());
       if (const auto env = posterior_->TakeEnvironmentRequest()) {  // a row of the hard-environment finder
         seed_ = static_cast<int>(kTestStream);
@@ -739,6 +744,28 @@ class Studio {
     ImGui::End();
   }
 
+  // --stats-every: the frame rate over the last period and the resident
+  // memory, as a log line (the soak reads them; docs/PERFORMANCE.md).
+  void LogStats() {
+    if (stats_every_s_ <= 0.0) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - stats_since_).count();
+    if (elapsed < stats_every_s_) return;
+    const long long frames = frames_drawn_ - stats_frames_;
+    stats_since_ = now;
+    stats_frames_ = frames_drawn_;
+    long long pages_total = 0, pages_resident = 0;
+    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(f, "%lld %lld", &pages_total, &pages_resident) != 2) pages_resident = 0;
+      std::fclose(f);
+    }
+    const double resident_mb = static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+    char line[160];
+    std::snprintf(line, sizeof line, "studio: %.1f frames/s over the last %.0f s, resident memory %.1f MB", static_cast<double>(frames) / elapsed,
+                  elapsed, resident_mb);
+    LogInfo(line);
+  }
+
   void StatusBar(const Layout& l) {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
     BeginPanel("##status", l.status_pos, l.status_size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
@@ -751,6 +778,9 @@ class Studio {
 
   std::string gl_description_;
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
+  double stats_every_s_ = 0.0;
+  std::chrono::steady_clock::time_point stats_since_ = std::chrono::steady_clock::now();
+  long long stats_frames_ = 0;
   // Teleoperation, recording and datasets (task mode).
   std::unique_ptr<TeleopInput> teleop_;
   std::unique_ptr<RecordingPanel> recording_;

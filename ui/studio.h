@@ -39,6 +39,12 @@ struct StudioOptions {
   std::string prior_folder;       // the Prior section's checkpoint folder, opened with the latent explorer on
   std::string posterior_folder;   // the Posterior section's folder, opened with the Samples view on
   std::int64_t find_hard_begin = 0, find_hard_end = 0;  // begin < end: its finder scans these test environments at once and opens the hardest
+  // Jobs started at once, as their buttons would start them (tests, the soak).
+  std::string train_prior_folder;  // the Prior section trains (or resumes) into it, on the Dataset section's file
+  int prior_epochs = 0;            // > 0: to this many epochs (else the section's default)
+  std::string fine_tune_folder;    // the Posterior section fine-tunes the Prior section's checkpoint into it
+  int nes_envs = 0, nes_epochs = 0;  // > 0: its N and epochs (else the section's defaults)
+  double stats_every_s = 0.0;      // > 0: log the frame rate and the resident memory this often
 };
 
 // Runs until the window closes (or `frames` frames); returns the exit code.

@@ -558,7 +558,10 @@ struct PriorTrainer::Impl {
                                            {"optimizer.pt", HashHex(HashFile(out / "optimizer.pt.next"))}}}};
     // The metadata last: a checkpoint counts once its JSON says so.
     WriteJsonAtomically(out / "prior.json.next", meta);
-    for (const char* f : {"prior.pt", "optimizer.pt", "prior.json"}) std::filesystem::rename(out / (std::string(f) + ".next"), out / f);
+    for (const char* f : {"prior.pt", "optimizer.pt", "prior.json"}) {
+      MaybeKillBeforeRename(out / f);  // the kill tests' fault between the renames
+      std::filesystem::rename(out / (std::string(f) + ".next"), out / f);
+    }
     FsyncPath(out);
   }
 };

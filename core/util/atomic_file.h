@@ -17,6 +17,18 @@ void FsyncPath(const std::filesystem::path& path);
 // the rename and its folder after it, so a power cut leaves the old file or
 // the new one, whole.
 void WriteFileAtomically(const std::filesystem::path& file, const std::function<void(const std::filesystem::path& tmp)>& write);
+// The same with the temporary path chosen by the caller (a figure's
+// NAME.tmp.png, whose writer picks the format by the extension).
+void WriteFileAtomically(const std::filesystem::path& file, const std::filesystem::path& tmp,
+                         const std::function<void(const std::filesystem::path& tmp)>& write);
+
+// The kill tests' fault: with PACSTUDIO_FAULT_KILL_BEFORE_RENAME=RE[#K] set,
+// the K-th (default first) atomic write whose file's path matches the
+// regular expression RE (ECMAScript, searched) ends the process with
+// SIGKILL once its temporary file is whole and flushed, before the rename:
+// a kill at the worst moment of a commit, made deterministic. Unset, it
+// costs one check of a static. docs/TESTING.md.
+void MaybeKillBeforeRename(const std::filesystem::path& file);
 void WriteJsonAtomically(const std::filesystem::path& file, const nlohmann::json& j, int indent = 2);
 void WriteTextAtomically(const std::filesystem::path& file, const std::string& text);
 

@@ -1,7 +1,7 @@
 // The headless pipeline as a user runs it: the real binary, the smoke preset
 // on all three tasks under EGL with no display, then the files it leaves
 // (results, the paper's table, figures, index.html) read back and checked;
-// and a run killed at several stages that resumes to the same numbers.
+// and a run killed in every stage that resumes to the same numbers.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -19,9 +19,8 @@
 #include <functional>
 #include <thread>
 
+#include "tests/support/kill.h"
 #include "tests/support/test_paths.h"
-
-extern char** environ;
 
 namespace pac {
 namespace {
@@ -235,45 +234,74 @@ bool BoundProgressFile(const std::filesystem::path& dir) {
   return false;
 }
 
-// Starts the binary, waits until `ready` says so (checked every 20 ms), and SIGKILLs it.
-// Returns true if it was killed, false if it finished first.
-bool KillWhen(const std::vector<std::string>& args, const std::function<bool()>& ready) {
-  std::vector<char*> argv{const_cast<char*>(PACSTUDIO_BINARY)};
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, PACSTUDIO_BINARY, &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  int status = 0;
-  while (true) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return false;
-    if (ready()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return true;
-}
-
-TEST(PipelineTest, RunKilledInSeveralStagesResumesToTheUninterruptedNumbers) {
+// The kill matrix of one task's pipeline: a kill -9 mid-collection, then one
+// at the worst moment of each stage's commits (between the files of a prior
+// checkpoint and between their renames, before a stage's marker, between
+// NES epochs, between bound chunks, between the certificate and the bound's
+// progress, between eval's two files, between two figures of the report).
+// After each, what was complete is still there and opens; the last run
+// resumes to the uninterrupted run's numbers, to the bit.
+TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
   const auto base = test::OutputDir("pipeline_kill");
   const auto whole = base / "whole", killed = base / "killed";
+  const auto log = base / "killed.log";
   auto r = test::RunPacstudio("pipeline --task grasp --preset smoke --out '" + whole.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> args{"--gfx", "egl", "pipeline", "--task", "grasp", "--preset", "smoke", "--out", killed.string()};
   const auto g = killed / "grasp";
-  // Mid-collection, mid-fine-tuning (an epoch saved, not all), mid-bound (a chunk saved, not all).
-  int kills = 0;
-  kills += KillWhen(args, [&] { return std::filesystem::exists(g / "demos.hdf5"); });
-  kills += KillWhen(args, [&] { return std::filesystem::exists(g / "posterior" / "posterior.json") && !std::filesystem::exists(g / "posterior.done"); });
-  kills += KillWhen(args, [&] { return BoundProgressFile(g / "posterior") && !std::filesystem::exists(g / "bound.done"); });
-  EXPECT_GE(kills, 2) << "the runs finished before they could be killed";
+  const auto prior = g / "prior", post = g / "posterior";
+  const auto log_text = [&] { return Slurp(log); };
+
+  // Mid-collection, whatever is in flight (the dataset's own kill test covers more).
+  test::KillWhen(args, log, [&] { return std::filesystem::exists(g / "demos.hdf5"); });
+
+  // The prior: epoch 3's weights written, its optimizer's not yet renamed. Epochs 1 and 2 stand.
+  ASSERT_TRUE(test::KilledAt(args, log, "grasp/prior/optimizer\\.pt\\.next$#3")) << log_text();
+  EXPECT_EQ(ReadJson(prior / "prior.json")["epochs_done"], 2);
+  // Resumed at epoch 2; epoch 4's commit cut between its renames (prior.pt and
+  // optimizer.pt in place, prior.json still epoch 3's): the next run finishes it.
+  ASSERT_TRUE(test::KilledAt(args, log, "grasp/prior/prior\\.json$#2")) << log_text();
+  EXPECT_EQ(ReadJson(prior / "prior.json")["epochs_done"], 3);
+  EXPECT_TRUE(std::filesystem::exists(prior / "prior.json.next"));
+  // The prior trained to the end, killed before the stage's marker.
+  ASSERT_TRUE(test::KilledAt(args, log, "grasp/prior\\.done$")) << log_text();
+  EXPECT_NE(log_text().find("its commit is finished now"), std::string::npos) << log_text();
+  EXPECT_FALSE(std::filesystem::exists(g / "prior.done"));
+
+  // Fine-tuning: killed as its third epoch's posterior.json was to replace the second's.
+  ASSERT_TRUE(test::KilledAt(args, log, "grasp/posterior/posterior\\.json$#3")) << log_text();
+  const auto nes = ReadJson(post / "posterior.json");
+  EXPECT_GT(nes["history"].size(), 0u);
+  EXPECT_LT(nes["history"].size(), 5u) << "the smoke preset's 5 epochs were all done before the kill";
+
+  // The bound: one chunk saved, the next cut; then the certificate written, its progress not.
+  ASSERT_TRUE(test::KilledAt(args, log, "grasp/posterior/bound-independent-4-seed-[0-9]+\\.json$#2")) << log_text();
+  ASSERT_TRUE(BoundProgressFile(post));
+  for (const auto& e : std::filesystem::directory_iterator(post)) {
+    if (e.path().filename().string().rfind("bound-independent-4-seed-", 0) != 0 || e.path().extension() != ".json") continue;
+    const auto progress = ReadJson(e.path());
+    EXPECT_GT(progress["rollouts_done"].get<long long>(), 0);
+    EXPECT_LT(progress["rollouts_done"].get<long long>(), progress["rollouts"].get<long long>());
+  }
+  ASSERT_TRUE(test::KilledAt(args, log, "grasp/posterior/certificate\\.json$")) << log_text();
+  EXPECT_FALSE(std::filesystem::exists(post / "certificate.json"));
+
+  // The evaluation: results.json written, results.md not (the stage is redone).
+  ASSERT_TRUE(test::KilledAt(args, log, "grasp/posterior/results\\.md$")) << log_text();
+  EXPECT_TRUE(std::filesystem::exists(post / "results.json"));
+  EXPECT_FALSE(std::filesystem::exists(g / "eval.done"));
+
+  // The report: the prior's figure drawn, the posterior's cut before its rename.
+  ASSERT_TRUE(test::KilledAt(args, log, "figures/grasp_posterior\\.png$")) << log_text();
+  EXPECT_FALSE(cv::imread((killed / "figures" / "grasp_prior.png").string()).empty());
+  EXPECT_FALSE(std::filesystem::exists(killed / "figures" / "grasp_posterior.png"));
+
+  // Every file a kill left opens cleanly.
+  r = test::RunPacstudio("dataset validate '" + (g / "demos.hdf5").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+
   r = test::RunPacstudio("pipeline --task grasp --preset smoke --out '" + killed.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err << "\n" << log_text();
   const auto a = ReadJson(whole / "results.json")["tasks"][0], b = ReadJson(killed / "results.json")["tasks"][0];
   for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "cost_bound", "kl", "best_epoch", "posterior_hash"}) {
     EXPECT_EQ(a[key], b[key]) << key;
@@ -283,8 +311,17 @@ TEST(PipelineTest, RunKilledInSeveralStagesResumesToTheUninterruptedNumbers) {
   for (const char* key : {"seed", "rollouts", "failures", "cost_sum", "result"}) {
     EXPECT_EQ(a["certificate"]["attempts"][0][key], b["certificate"]["attempts"][0][key]) << key;
   }
-  // The same posterior, to the bit.
-  EXPECT_EQ(ReadJson(whole / "grasp" / "posterior" / "posterior.json")["best"], ReadJson(g / "posterior" / "posterior.json")["best"]);
+  // The same prior and posterior, to the bit.
+  // (The weights' file; optimizer.pt's bytes name each parameter by its
+  // address in memory, as libtorch 1.13 saves an optimizer, so they differ
+  // between two uninterrupted runs too.)
+  EXPECT_EQ(ReadJson(whole / "grasp" / "prior" / "prior.json")["weights"]["prior.pt"], ReadJson(prior / "prior.json")["weights"]["prior.pt"]);
+  EXPECT_EQ(ReadJson(whole / "grasp" / "posterior" / "posterior.json")["best"], ReadJson(post / "posterior.json")["best"]);
+  EXPECT_FALSE(cv::imread((killed / "figures" / "grasp_posterior.png").string()).empty());
+  for (const auto& e : std::filesystem::recursive_directory_iterator(killed)) {
+    const auto name = e.path().filename().string();
+    EXPECT_TRUE(name.find(".tmp") == std::string::npos && name.find(".next") == std::string::npos) << "left behind: " << e.path();
+  }
 }
 
 TEST(PipelineTest, RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt) {

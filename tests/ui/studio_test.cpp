@@ -3,11 +3,13 @@
 
 #include <cstdio>
 #include <fstream>
+#include <regex>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "datasets/hdf5_dataset.h"
 #include "tests/support/fake_spacenavd.h"
+#include "tests/support/kill.h"
 #include "tests/support/test_paths.h"
 
 namespace pac {
@@ -195,6 +197,72 @@ TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysTh
   // The Camera panel's lower part holds the stored and the drawn depth images (the colour map's near yellow).
   const int w = img.cols;
   EXPECT_GT(Count(img, cv::Rect(w - 330, img.rows / 2, 330, img.rows / 2 - 190)).depth_map, 400);
+}
+
+// Counts the lines of `text` that match `re`.
+int CountMatches(const std::string& text, const std::string& re) {
+  const std::regex r(re);
+  return static_cast<int>(std::distance(std::sregex_iterator(text.begin(), text.end(), r), std::sregex_iterator()));
+}
+
+// Kill -9 while the studio records demos (the key script pushes), trains the
+// prior and fine-tunes a posterior at once; then a kill injected between the
+// renames of a prior checkpoint the studio commits. After each, every demo it
+// reported saved is in a dataset that validates, the checkpoint and the
+// posterior hold the epochs reported, and a reopened studio resumes all three.
+TEST(StudioTest, AStudioKilledWhileItRecordsTrainsAndFineTunesLosesNothingItSaved) {
+  const auto dir = test::OutputDir("studio_kill");
+  std::string error;
+  const auto prior = test::TrainSmallPrior(dir, "push-easy", 1, &error);
+  ASSERT_FALSE(prior.empty()) << error;
+  const auto demos = dir / "demos.hdf5", hand = dir / "hand.hdf5", post = dir / "posterior", keys = dir / "keys.txt";
+  std::ofstream(keys) << "# push forward all the time\n0 100000 w\n";
+  const std::vector<std::string> args{"gui", "--task", "push-easy", "--keys", keys.string(), "--record", hand.string(), "--record-envs", "0:1000",
+                                      "--per-env", "1", "--keep-failed", "--start-recording", "--dataset", demos.string(),
+                                      "--train-prior", prior.string(), "--prior-epochs", "100000", "--quit-after", "1800"};
+  auto with_posterior = args;
+  for (const std::string& a : std::vector<std::string>{"--fine-tune", post.string(), "--nes-envs", "4", "--nes-epochs", "100000"}) with_posterior.push_back(a);
+  const auto log = dir / "studio.log";
+  // Killed once it has saved two demos, two prior epochs and a posterior epoch, whatever is in flight.
+  ASSERT_TRUE(test::KillWhen(with_posterior, log, [&] {
+    const std::string t = test::SlurpFile(log);
+    return CountMatches(t, "recording: environment [0-9]+: .*saved") >= 2 && CountMatches(t, "prior: epoch [0-9]+ of 100000 saved") >= 2 &&
+           CountMatches(t, "posterior: epoch [0-9]+ of 100000 saved") >= 1;
+  }, std::chrono::seconds(1200))) << test::SlurpFile(log);
+  const std::string first = test::SlurpFile(log);
+  const int saved = CountMatches(first, "recording: environment [0-9]+: .*saved");
+  EXPECT_EQ(ValidateDataset(hand), std::vector<std::string>{});
+  const Dataset d = Dataset::Open(hand);
+  EXPECT_GE(static_cast<int>(d.demos().size()), saved);  // one more if a demo was saved between the last line read and the kill
+  EXPECT_LE(static_cast<int>(d.demos().size()), saved + 1);
+  EXPECT_GE(test::ReadJson(prior / "prior.json")["epochs_done"].get<int>(), CountMatches(first, "prior: epoch [0-9]+ of 100000 saved"));
+  EXPECT_GE(test::ReadJson(post / "posterior.json")["history"].size(), 1u);
+
+  // Reopened with the fault: killed as the studio's third checkpoint is between its renames.
+  ASSERT_TRUE(test::KilledAt(args, log, "prior/prior\\.json$#3")) << test::SlurpFile(log);
+  EXPECT_TRUE(std::filesystem::exists(prior / "prior.json.next"));
+  // Reopened again: the recording resumes on the demos there, the checkpoint's commit is finished, training goes on.
+  const auto before = Dataset::Open(hand).demos().size();
+  auto again = args;
+  again.back() = "600";
+  // Both repeat: an epoch saved, then a demo saved after it (the commit's repair and the recording's resume come before either).
+  for (const char* re : {"prior: epoch [0-9]+ of 100000 saved", "recording: environment [0-9]+: .*saved"}) {
+    again.push_back("--quit-when-logged");
+    again.push_back(re);
+  }
+  std::ofstream(log, std::ios::app) << "=== reopened\n";
+  const pid_t pid = test::Spawn(again, log);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string all = test::SlurpFile(log), reopened = all.substr(all.rfind("=== reopened"));
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << reopened;
+  EXPECT_NE(reopened.find("resuming: " + std::to_string(before) + " demos there"), std::string::npos) << reopened;
+  EXPECT_NE(reopened.find("its commit is finished now"), std::string::npos) << reopened;
+  EXPECT_NE(reopened.find("resumed after epoch"), std::string::npos) << reopened;
+  EXPECT_EQ(CountMatches(reopened, "\\] error "), 0) << reopened;
+  EXPECT_EQ(ValidateDataset(hand), std::vector<std::string>{});
+  EXPECT_GT(Dataset::Open(hand).demos().size(), before);
+  EXPECT_FALSE(std::filesystem::exists(prior / "prior.json.next"));
 }
 
 // The latent explorer draws the decoder's grasp (magenta) on the mug in the viewport.
