@@ -8,6 +8,7 @@ add_library(pacstudio_core
   util/progress_line.cpp
   util/version.cpp
   util/isolated.cpp
+  util/thread_priority.cpp
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
   pacbayes/estimator.cpp

@@ -15,6 +15,7 @@
 #include "core/util/log.h"
 #include "core/util/progress_line.h"
 #include "core/util/rng.h"
+#include "core/util/thread_priority.h"
 
 namespace pac {
 
@@ -48,6 +49,7 @@ void PosteriorPanel::StartTraining(const std::string& prior) {
   training_ = true;
   if (train_thread_.joinable()) train_thread_.join();
   train_thread_ = std::jthread([this, config, prior, out] {
+    LowerThisThreadsPriority();  // and so do its pool's worker, created from here
     try {
       RolloutPool pool(prior, kTrainStream, 1, options_);  // one worker: a core stays with the GUI
       NesTrainer t(pool.latent_dim(), config, out, PosteriorMetadata(pool, prior));
@@ -129,6 +131,7 @@ void PosteriorPanel::StartScan() {
   const bool open_hardest = open_hardest_;
   open_hardest_ = false;
   scan_thread_ = std::jthread([this, out, task, k, begin, end, open_hardest] {
+    LowerThisThreadsPriority();
     std::vector<EnvComparison> envs;
     std::string status;
     try {

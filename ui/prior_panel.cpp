@@ -12,6 +12,7 @@
 #include "core/render/renderer.h"
 #include "core/util/log.h"
 #include "core/util/rng.h"
+#include "core/util/thread_priority.h"
 
 namespace pac {
 PriorPanel::PriorPanel(const std::string& folder, TaskOptions options, std::string train_folder, int train_epochs)
@@ -42,6 +43,7 @@ void PriorPanel::StartTraining(const std::string& task) {
   training_ = true;
   if (train_thread_.joinable()) train_thread_.join();
   train_thread_ = std::jthread([this, config, dataset, out, task] {
+    LowerThisThreadsPriority();  // the GUI keeps its frame rate while it trains
     try {
       PriorTrainer t(dataset, out, config);
       if (t.arch().task != task) throw PriorError("dataset " + dataset + " holds " + t.arch().task + " demos, not " + task);
@@ -91,6 +93,7 @@ void PriorPanel::StartEvaluation(const std::string& task) {
   eval_success_ = 0;
   if (eval_thread_.joinable()) eval_thread_.join();
   eval_thread_ = std::jthread([this, out, count, task] {
+    LowerThisThreadsPriority();
     try {
       const PriorPolicy prior = PriorPolicy::Load(out);
       const auto t = MakeTask(task, options_);
