@@ -1,7 +1,8 @@
 // Linked into every executable of a sanitizer build (PACSTUDIO_SANITIZE), so
 // that a binary run by hand behaves as it does under ctest: a finding ends the
-// process with its own exit code (86 for AddressSanitizer and LeakSanitizer,
-// 87 for UndefinedBehaviorSanitizer), never 1, which the tests expect from a
+// process with its own exit code, 86 (one code for all three sanitizers: the
+// exit code is a flag they share in one process, so the last to set it would
+// win; a UBSan-only 87 was measured to relabel leaks), never 1, which the tests expect from a
 // refused input; and the leaks of the uninstrumented Debian libraries are
 // suppressed, each named in lsan.supp (CMake makes lsan_supp.inc from it).
 // Environment variables still override.
@@ -13,7 +14,7 @@ const char* __asan_default_options() {
          "check_initialization_order=1:allocator_may_return_null=0";
 }
 
-const char* __ubsan_default_options() { return "print_stacktrace=1:halt_on_error=1:exitcode=87"; }
+const char* __ubsan_default_options() { return "print_stacktrace=1:halt_on_error=1"; }
 
 const char* __lsan_default_suppressions() {
   return
