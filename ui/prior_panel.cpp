@@ -54,7 +54,7 @@ void PriorPanel::StartTraining(const std::string& task) {
         target_epochs_ = t.epochs();
         status_ = t.epoch() > 0 ? "resumed after epoch " + std::to_string(t.epoch()) : "training";
       }
-      LogInfo("prior: training " + out + " on " + dataset + (t.epoch() > 0 ? ", resumed after epoch " + std::to_string(t.epoch()) : ""));
+      LogInfo("prior: training " + out + " on " + dataset);  // (the trainer logs a resume itself)
       while (!t.done() && !cancel_) {
         if (!t.RunEpoch(&cancel_)) break;
         LogInfo("prior: epoch " + std::to_string(t.epoch()) + " of " + std::to_string(t.epochs()) + " saved in " + out);

@@ -258,7 +258,7 @@ TEST(StudioTest, AStudioKilledWhileItRecordsTrainsAndFineTunesLosesNothingItSave
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << reopened;
   EXPECT_NE(reopened.find("resuming: " + std::to_string(before) + " demos there"), std::string::npos) << reopened;
   EXPECT_NE(reopened.find("its commit is finished now"), std::string::npos) << reopened;
-  EXPECT_NE(reopened.find("resumed after epoch"), std::string::npos) << reopened;
+  EXPECT_NE(reopened.find("prior: resuming " + prior.string() + " after epoch"), std::string::npos) << reopened;
   EXPECT_EQ(CountMatches(reopened, "\\] error "), 0) << reopened;
   EXPECT_EQ(ValidateDataset(hand), std::vector<std::string>{});
   EXPECT_GT(Dataset::Open(hand).demos().size(), before);
