@@ -14,8 +14,6 @@
 #include <csignal>
 #include <fstream>
 #include <regex>
-#include <fcntl.h>
-#include <spawn.h>
 #include <functional>
 #include <thread>
 
@@ -26,11 +24,6 @@ namespace pac {
 namespace {
 
 using test::ReadJson;
-
-std::string Slurp(const std::filesystem::path& f) {
-  std::ifstream in(f);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Pixels of a colour within a tolerance.
 int CountColour(const cv::Mat& bgr, int r, int g, int b, int tol) {
@@ -58,8 +51,8 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   std::thread watcher([&] {
     for (; !stop; std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
       if (!std::filesystem::exists(out / "index.html")) continue;
-      first_html = Slurp(out / "index.html");
-      first_json = Slurp(out / "results.json");
+      first_html = test::SlurpFile(out / "index.html");
+      first_json = test::SlurpFile(out / "results.json");
       return;
     }
   });
@@ -82,7 +75,7 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   EXPECT_EQ(results["format"], "pacstudio-results-1");
   EXPECT_EQ(results["preset"], "smoke");
   ASSERT_EQ(results["tasks"].size(), 3u);
-  const std::string md = Slurp(out / "results.md"), html = Slurp(out / "index.html");
+  const std::string md = test::SlurpFile(out / "results.md"), html = test::SlurpFile(out / "index.html");
   EXPECT_NE(md.find("| task | N | guaranteed success | cost bound | prior success | posterior success | prior mean cost | posterior mean cost | test environments |"),
             std::string::npos)
       << md;
@@ -250,7 +243,7 @@ TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
   const std::vector<std::string> args{"--gfx", "egl", "pipeline", "--task", "grasp", "--preset", "smoke", "--out", killed.string()};
   const auto g = killed / "grasp";
   const auto prior = g / "prior", post = g / "posterior";
-  const auto log_text = [&] { return Slurp(log); };
+  const auto log_text = [&] { return test::SlurpFile(log); };
 
   // Mid-collection, whatever is in flight (the dataset's own kill test covers more).
   test::KillWhen(args, log, [&] { return std::filesystem::exists(g / "demos.hdf5"); });
@@ -359,8 +352,8 @@ TEST(PipelineTest, RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt) {
   EXPECT_FALSE(edited["certificate_verified"].get<bool>());
   EXPECT_FALSE(edited.contains("guaranteed_success"));
   EXPECT_NE(edited["certificate_problems"].dump().find("does not recompute"), std::string::npos) << edited.dump();
-  EXPECT_NE(Slurp(out / "results.md").find("| push-easy | 32 | - | - |"), std::string::npos) << Slurp(out / "results.md");
-  EXPECT_NE(Slurp(out / "index.html").find("not shown (does not recompute"), std::string::npos);
+  EXPECT_NE(test::SlurpFile(out / "results.md").find("| push-easy | 32 | - | - |"), std::string::npos) << test::SlurpFile(out / "results.md");
+  EXPECT_NE(test::SlurpFile(out / "index.html").find("not shown (does not recompute"), std::string::npos);
   // The posterior edited after its evaluation: the report refuses to pass the old numbers off as this posterior's.
   const auto post_file = out / "push-easy" / "posterior" / "posterior.json";
   nlohmann::json post = ReadJson(post_file);
