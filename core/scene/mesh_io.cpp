@@ -95,7 +95,7 @@ bool ReadVector(const std::string& bytes, std::size_t& at, std::vector<T>& v) {
   at += sizeof n;
   if (n > (bytes.size() - at) / sizeof(T)) return false;
   v.resize(static_cast<std::size_t>(n));
-  std::memcpy(v.data(), bytes.data() + at, v.size() * sizeof(T));
+  if (n > 0) std::memcpy(v.data(), bytes.data() + at, v.size() * sizeof(T));  // an empty vector's data() may be null
   at += v.size() * sizeof(T);
   return true;
 }

@@ -309,6 +309,12 @@ NavRoom NavRoom::Load(const std::filesystem::path& file) {
     // 10^6 m would ask for 10^15 cells.
     if (!Eigen::Vector3d(r.start.x, r.start.y, r.start.yaw).allFinite()) throw UsageError("the start must be finite");
     if (r.room[1] - r.room[0] > 100.0 || r.room[3] - r.room[2] > 100.0) throw UsageError("the room is larger than 100 m x 100 m");
+    // The furniture is placed at a centre drawn from this range: inside the
+    // room, or the planner's grid would not hold it.
+    if (r.furniture_range[0] < r.room[0] || r.furniture_range[1] > r.room[1] || r.furniture_range[2] < r.room[2] ||
+        r.furniture_range[3] > r.room[3]) {
+      throw UsageError("furniture_range's x and y must lie inside the room's");
+    }
     if (!(r.robot_radius > 0.0 && r.robot_radius <= 5.0)) throw UsageError("robot_radius must lie in (0, 5] m");
     if (!(r.robot_height > 0.0 && r.robot_height <= 10.0)) throw UsageError("robot_height must lie in (0, 10] m");
     if (r.max_steps < 1 || r.max_steps > 100000) throw UsageError("max_steps must lie in [1, 100000]");

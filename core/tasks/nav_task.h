@@ -52,8 +52,12 @@ struct OccupancyGrid {
   bool Occupied(int ix, int iy) const {
     return ix < 0 || iy < 0 || ix >= nx || iy >= ny || cells[static_cast<std::size_t>(iy * nx + ix)] != 0;
   }
-  int Ix(double x) const { return static_cast<int>(std::floor((x - x0) / resolution)); }
-  int Iy(double y) const { return static_cast<int>(std::floor((y - y0) / resolution)); }
+  // The cell of a coordinate; one outside the grid (or not a number) is the
+  // nearest index just outside it, -1 or n, so a body far away (a room file
+  // may place one at 1e100 m) converts without overflow.
+  int Ix(double x) const { return Index(std::floor((x - x0) / resolution), nx); }
+  int Iy(double y) const { return Index(std::floor((y - y0) / resolution), ny); }
+  static int Index(double c, int n) { return !(c >= 0.0) ? -1 : c >= n ? n : static_cast<int>(c); }
   Eigen::Vector2d Centre(int ix, int iy) const { return {x0 + (ix + 0.5) * resolution, y0 + (iy + 0.5) * resolution}; }
 };
 

@@ -291,7 +291,8 @@ TEST(NavTaskTest, FurnitureMeshesReplaceTheProceduralTableAndChair) {
 }
 
 // Sizes a room file claims are checked before the planner's grid is made of
-// them: a room of a million metres, a NaN start, an endless episode.
+// them: a room of a million metres, a NaN start, an endless episode,
+// furniture outside the room.
 TEST(NavTaskTest, RoomsOfCraftedSizesAreRefusedNamingTheFile) {
   nlohmann::json j = nlohmann::json::parse(std::ifstream(AssetDir() / "tasks" / "nav_room.json"));
   const auto refused = [&](const std::string& name, nlohmann::json room, const std::string& needle) {
@@ -316,6 +317,10 @@ TEST(NavTaskTest, RoomsOfCraftedSizesAreRefusedNamingTheFile) {
   nlohmann::json wide = j;
   wide["nav"]["robot_radius"] = 1e9;
   refused("wide", wide, "robot_radius");
+  // fuzz_nav_room: furniture placed 1e116 m away overflowed the grid's index.
+  nlohmann::json far = j;
+  far["nav"]["furniture_range"]["x"] = {-4e116, -1.0};
+  refused("far", far, "furniture_range");
 }
 
 }  // namespace
