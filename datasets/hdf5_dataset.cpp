@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <pthread.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -36,6 +37,40 @@ class H {
  private:
   hid_t id_;
   herr_t (*close_)(hid_t);
+};
+
+// Debian's HDF5 is thread-safe through one global lock of its own. A fork
+// (RunIsolated: ValidateDataset, a mesh import) while another thread is
+// inside HDF5 (the studio's recorder writing a demo) gave a child in which
+// that lock stays held by a thread that does not exist there: its first
+// HDF5 call waited forever, and a valid file was "did not finish". So every
+// HDF5 call of this file is made under one lock of ours, and a fork takes it
+// first (pthread_atfork): at the moment of a fork no thread is inside HDF5.
+// Recursive: a public function may call another one. A pthread mutex, not
+// std::recursive_mutex: the child cannot unlock what the parent's thread
+// locked (a recursive mutex is owned by a thread id, and the child's differs),
+// so the child makes it anew, unlocked.
+pthread_mutex_t hdf5_mutex = PTHREAD_RECURSIVE_MUTEX_INITIALIZER_NP;
+
+void MakeHdf5MutexAnew() {
+  pthread_mutexattr_t recursive;
+  ::pthread_mutexattr_init(&recursive);
+  ::pthread_mutexattr_settype(&recursive, PTHREAD_MUTEX_RECURSIVE);
+  ::pthread_mutex_init(&hdf5_mutex, &recursive);
+  ::pthread_mutexattr_destroy(&recursive);
+}
+
+class Hdf5Lock {
+ public:
+  Hdf5Lock() {
+    static const int registered = ::pthread_atfork([] { ::pthread_mutex_lock(&hdf5_mutex); },
+                                                   [] { ::pthread_mutex_unlock(&hdf5_mutex); }, MakeHdf5MutexAnew);
+    (void)registered;
+    ::pthread_mutex_lock(&hdf5_mutex);
+  }
+  ~Hdf5Lock() { ::pthread_mutex_unlock(&hdf5_mutex); }
+  Hdf5Lock(const Hdf5Lock&) = delete;
+  Hdf5Lock& operator=(const Hdf5Lock&) = delete;
 };
 
 void QuietHdf5() {
@@ -309,6 +344,7 @@ std::vector<std::string> ReadNames(hid_t group, const std::string& name, const s
 }  // namespace
 
 Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json& env_args) {
+  const Hdf5Lock lock;
   QuietHdf5();
   if (std::filesystem::exists(file)) Fail(file, "exists already (resume it, or remove it first)");
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
@@ -341,8 +377,9 @@ Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json&
 }
 
 Dataset Dataset::Open(const std::filesystem::path& file) {
-  const auto problems = ValidateDataset(file);
+  const auto problems = ValidateDataset(file);  // not under the lock: it waits for a child
   if (!problems.empty()) throw DatasetError(problems.front());
+  const Hdf5Lock lock;
   H f = OpenFile(file, H5F_ACC_RDONLY);
   H data(H5Gopen2(f, "data", H5P_DEFAULT), H5Gclose);
   Dataset d;
@@ -380,6 +417,7 @@ int Dataset::total_samples() const {
 }
 
 void Dataset::Append(const DemoRecord& r) {
+  const Hdf5Lock lock;
   const std::string name = "demo_" + std::to_string(next_index_);
   const auto n = static_cast<hsize_t>(r.num_samples());
   if (r.rewards.size() != n || r.states.size() != n) Fail(file_, name + ": actions, rewards and states differ in length");
@@ -435,6 +473,7 @@ void Dataset::Append(const DemoRecord& r) {
 }
 
 std::vector<std::string> Dataset::Mask(const std::string& name) const {
+  const Hdf5Lock lock;
   H f = OpenFile(file_, H5F_ACC_RDONLY);
   if (H5Lexists(f, "mask", H5P_DEFAULT) <= 0) return {};
   H mask(H5Gopen2(f, "mask", H5P_DEFAULT), H5Gclose);
@@ -442,6 +481,7 @@ std::vector<std::string> Dataset::Mask(const std::string& name) const {
 }
 
 void Dataset::SetMask(const std::string& name, const std::vector<std::string>& demos) {
+  const Hdf5Lock lock;
   for (const auto& d : demos) {
     if (std::none_of(demos_.begin(), demos_.end(), [&](const DemoSummary& s) { return s.name == d; })) {
       Fail(file_, "mask " + name + " names '" + d + "', which is not a demo of the file");
@@ -459,6 +499,7 @@ void Dataset::SetMask(const std::string& name, const std::vector<std::string>& d
 }
 
 int Dataset::Delete(const std::vector<std::string>& names) {
+  const Hdf5Lock lock;
   std::vector<DemoSummary> keep;
   for (const auto& d : demos_) {
     if (std::find(names.begin(), names.end(), d.name) == names.end()) keep.push_back(d);
@@ -520,6 +561,7 @@ int Dataset::Delete(const std::vector<std::string>& names) {
 }
 
 DemoRecord Dataset::Read(const std::string& name) const {
+  const Hdf5Lock lock;
   H f = OpenFile(file_, H5F_ACC_RDONLY);
   H g(H5Gopen2(f, ("data/" + name).c_str(), H5P_DEFAULT), H5Gclose);
   if (!g.ok()) Fail(file_, "has no demo '" + name + "'");
@@ -577,6 +619,7 @@ std::vector<std::string> ValidateDataset(const std::filesystem::path& file, bool
 }
 
 std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& file, bool contents) {
+  const Hdf5Lock lock;
   std::vector<std::string> problems;
   const auto problem = [&](const std::string& p) { problems.push_back("dataset " + file.string() + ": " + p); };
   try {

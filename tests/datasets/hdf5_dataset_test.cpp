@@ -6,11 +6,13 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <thread>
 
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
@@ -134,7 +136,7 @@ TEST(DatasetTest, AKilledCollectLeavesAValidFileWithEveryCompletedDemo) {
   std::filesystem::remove(file);
   // Kill -9 once at least 5 demos are reported written, whatever is in flight.
   const auto script = dir / "kill.sh";
-  std::ofstream(script) << "env -u DISPLAY " PACSTUDIO_BINARY " collect --expert --task push-easy --envs 0:1000 --out '"
+  std::ofstream(script) << "env -u DISPLAY '" << test::PacstudioBinary() << "' collect --expert --task push-easy --envs 0:1000 --out '"
                         << file.string() << "' 2> '" << log.string() << "' &\n"
                         << "P=$!\n"
                         << "while [ \"$(tr '\\r' '\\n' < '" << log.string() << "' | grep -c 'demos in the file')\" -lt 5 ]; do\n"
@@ -366,6 +368,38 @@ TEST(DatasetTest, AFileThatHangsHdf5IsAProblemNotAHang) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("hdf5_hangs.hdf5: reading it with the HDF5 library did not finish"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out / "p" / "prior.pt"));
+}
+
+// The studio validates a dataset (a fork, then HDF5 in the child) while its
+// recorder writes another one. HDF5 (thread-safe in Debian) holds one global
+// lock; a fork while the recorder held it left the child waiting for it
+// forever, and a valid file came back as "did not finish". Every
+// validation here runs while another thread writes demo after demo.
+TEST(DatasetTest, ValidatingWhileAnotherThreadWritesNeverWaitsForItsLock) {
+  const auto file = Collect("validated.hdf5", "--task grasp --envs 0:1 --per-env 1");
+  const DemoRecord demo = Dataset::Open(file).Read("demo_0");
+  const auto written = test::OutputDir("dataset_written") / "written.hdf5";
+  std::atomic<bool> stop{false};
+  std::atomic<int> appended{0};
+  std::thread writer([&] {
+    Dataset d = Dataset::Create(written, nlohmann::json{{"task", "grasp"}});
+    while (!stop) {
+      d.Append(demo);
+      ++appended;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));  // inside HDF5 most of the time, not all
+    }
+  });
+  while (appended == 0) std::this_thread::yield();
+  ::setenv("PACSTUDIO_READ_TIMEOUT_S", "30", 1);  // far above a read's few milliseconds
+  for (int i = 0; i < 20; ++i) {
+    const auto problems = ValidateDataset(file, true);
+    EXPECT_TRUE(problems.empty()) << "validation " << i << " while " << appended << " demos were written: " << problems.front();
+    if (!problems.empty()) break;
+  }
+  ::unsetenv("PACSTUDIO_READ_TIMEOUT_S");
+  stop = true;
+  writer.join();
+  EXPECT_EQ(Dataset::Open(written).demos().size(), static_cast<std::size_t>(appended.load()));
 }
 
 }  // namespace pac
