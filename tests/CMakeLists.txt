@@ -15,6 +15,21 @@ endif()
 math(EXPR PACSTUDIO_TEST_TIMEOUT "600 * ${PACSTUDIO_TEST_TIMEOUT_SCALE}")
 math(EXPR PACSTUDIO_PIPELINE_TEST_TIMEOUT "1800 * ${PACSTUDIO_TEST_TIMEOUT_SCALE}")
 
+# Under the sanitizers, the tests in a window keep Mesa's GLX driver loaded
+# until exit. libGLX_mesa unloads swrast_dri.so when the window's display
+# closes, and 112 bytes that the driver keeps through its own globals are
+# then unreachable: LeakSanitizer reports them as a leak of "<unknown
+# module>", which no suppression can name. Loaded to the end, they are
+# reachable, as in every other run.
+set(PACSTUDIO_XVFB_ENVIRONMENT "")
+if(PACSTUDIO_SANITIZE)
+  find_file(PACSTUDIO_MESA_DRI_DRIVER swrast_dri.so
+            PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib/x86_64-linux-gnu/dri NO_DEFAULT_PATH)
+  if(PACSTUDIO_MESA_DRI_DRIVER)
+    set(PACSTUDIO_XVFB_ENVIRONMENT "PACSTUDIO_XVFB_PRELOAD=${PACSTUDIO_MESA_DRI_DRIVER}")
+  endif()
+endif()
+
 # pacstudio_test(NAME SOURCES... [XVFB] [LIBS libs...]); its tests are labelled
 # with NAME less "_tests" (core, datasets, devices, ...), for ctest -L.
 function(pacstudio_test name)
@@ -31,7 +46,13 @@ function(pacstudio_test name)
   pacstudio_target_warnings(${name})
   if(T_XVFB)
     set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${PACSTUDIO_XVFB_RUN}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK xvfb LABELS "${label};gui" TIMEOUT ${PACSTUDIO_TEST_TIMEOUT})
+    # One label only: gtest_discover_tests flattens a list value ("ui;gui"
+    # made LABELS ui and swallowed the TIMEOUT after it).
+    set(props RESOURCE_LOCK xvfb LABELS ${label} TIMEOUT ${PACSTUDIO_TEST_TIMEOUT})
+    if(PACSTUDIO_XVFB_ENVIRONMENT)
+      list(APPEND props ENVIRONMENT "${PACSTUDIO_XVFB_ENVIRONMENT}")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${label}" TIMEOUT ${PACSTUDIO_TEST_TIMEOUT})
   endif()

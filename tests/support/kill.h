@@ -4,6 +4,8 @@
 // PACSTUDIO_FAULT_KILL_BEFORE_RENAME (docs/TESTING.md).
 #include <gtest/gtest.h>
 
+#include "tests/support/test_paths.h"
+
 #include <chrono>
 #include <csignal>
 #include <fcntl.h>
@@ -24,7 +26,7 @@ namespace pac::test {
 // ("NAME=VALUE" each, replacing a variable of that name), stdout to
 // /dev/null and stderr appended to `log`. Returns its pid.
 inline pid_t Spawn(const std::vector<std::string>& args, const std::filesystem::path& log, const std::vector<std::string>& env = {}) {
-  std::vector<char*> argv{const_cast<char*>(PACSTUDIO_BINARY)};
+  std::vector<char*> argv{const_cast<char*>(PacstudioBinary().c_str())};
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   std::vector<std::string> env_strings;
@@ -44,7 +46,7 @@ inline pid_t Spawn(const std::vector<std::string>& args, const std::filesystem::
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, PACSTUDIO_BINARY, &actions, nullptr, argv.data(), envp.data()), 0);
+  EXPECT_EQ(posix_spawn(&pid, PacstudioBinary().c_str(), &actions, nullptr, argv.data(), envp.data()), 0);
   posix_spawn_file_actions_destroy(&actions);
   return pid;
 }

@@ -19,6 +19,18 @@ inline std::filesystem::path OutputDir(const std::string& name) {
   return dir;
 }
 
+// The pacstudio binary the tests start: this build's, or the one that
+// PACSTUDIO_TEST_BINARY names (scripts/test --sanitize --only runs a layer's
+// tests under the sanitizers with the regular build's binary for the verbs
+// they start, when the sanitizer build's is not built).
+inline const std::string& PacstudioBinary() {
+  static const std::string binary = [] {
+    const char* e = std::getenv("PACSTUDIO_TEST_BINARY");
+    return std::string(e != nullptr && *e != '\0' ? e : PACSTUDIO_BINARY);
+  }();
+  return binary;
+}
+
 struct CommandResult {
   int exit_code = -1;
   std::string out;
@@ -32,7 +44,7 @@ inline CommandResult RunPacstudio(const std::string& args, const std::string& en
   const auto tag = std::to_string(::getpid()) + "-" + std::to_string(counter++);
   const auto out = dir / ("pacstudio-test-" + tag + ".out");
   const auto err = dir / ("pacstudio-test-" + tag + ".err");
-  const std::string cmd = env + " '" + std::string(PACSTUDIO_BINARY) + "' " + args + " >'" + out.string() + "' 2>'" +
+  const std::string cmd = env + " '" + PacstudioBinary() + "' " + args + " >'" + out.string() + "' 2>'" +
                           err.string() + "' </dev/null";
   const int status = std::system(cmd.c_str());
   auto slurp = [](const std::filesystem::path& p) {
