@@ -1,7 +1,5 @@
 #include "core/util/thread_priority.h"
 
-#include <pthread.h>
-#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -9,13 +7,12 @@
 namespace pac {
 
 void LowerThisThreadsPriority() {
-  // SCHED_IDLE: the scheduler's weight of such a thread is 3 against 1024 for
-  // a normal one (nice 10's is 110, which still took a third of the cores
-  // from the GUI with a job's six threads; the soak of docs/PERFORMANCE.md).
-  // Any thread may lower itself to it. Where it is refused, nice 19.
-  sched_param none{};
-  none.sched_priority = 0;
-  if (::pthread_setschedparam(::pthread_self(), SCHED_IDLE, &none) == 0) return;
+  // Nice 19: the scheduler weighs such a thread 15 against 1024 for a normal
+  // one. Nice 10 (110) still let a job's several threads take a third of the
+  // cores from the GUI, and the soak's frame rate fell under 30. SCHED_IDLE
+  // (3) held the frame rate too, but starved the jobs outright on a machine
+  // busy with other work (a studio test under the sanitizers never trained
+  // its epoch); at nice 19 they still get a share there. docs/PERFORMANCE.md.
   // PRIO_PROCESS with a thread id sets that thread's niceness alone (Linux).
   const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
   (void)::setpriority(PRIO_PROCESS, tid, 19);

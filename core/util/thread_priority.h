@@ -6,11 +6,11 @@
 
 namespace pac {
 
-// Lowers the calling thread to Linux's SCHED_IDLE policy, or nice 19 where
-// that is refused (both are per thread; threads it creates from now on
-// inherit them, torch's and the worker pool's). The job still takes every
-// idle cycle; only when the GUI wants a core does it wait. Best effort: a
-// failure changes nothing and is not an error.
+// Lowers the calling thread's scheduling priority to nice 19 (Linux's
+// niceness is per thread; threads it creates from now on inherit it, torch's
+// and the worker pool's). The job still takes every idle cycle; when the GUI
+// wants a core it mostly waits. Best effort: a failure changes nothing and is
+// not an error.
 void LowerThisThreadsPriority();
 
 }  // namespace pac

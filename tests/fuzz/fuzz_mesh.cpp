@@ -8,9 +8,12 @@
 #include "core/scene/mesh_io.h"
 #include "tests/fuzz/fuzz_support.h"
 
-// A hanging import ends as an error well within libFuzzer's -timeout.
+// A hanging import ends as an error well within libFuzzer's -timeout of
+// 10 s, which an input may spend twice (libFuzzer reruns one whose mallocs
+// and frees differ, to look for a leak): 3 s each, on a loaded machine, once
+// passed it.
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  ::setenv("PACSTUDIO_READ_TIMEOUT_S", "3", 1);
+  ::setenv("PACSTUDIO_READ_TIMEOUT_S", "2", 1);
   return 0;
 }
 

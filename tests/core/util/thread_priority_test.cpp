@@ -28,8 +28,7 @@ Priority Mine() {
   return p;
 }
 
-// SCHED_IDLE, or nice 19 where a system refuses it.
-bool Lowered(const Priority& p) { return p.policy == SCHED_IDLE || p.nice == 19; }
+bool Lowered(const Priority& p) { return p.nice == 19; }
 
 TEST(ThreadPriorityTest, AJobsThreadAndTheThreadsItStartsYieldAndTheCallerDoesNot) {
   const Priority before = Mine();
