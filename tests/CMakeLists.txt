@@ -65,7 +65,13 @@ pacstudio_test(core_tests
   LIBS pacstudio::core)
 pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp datasets/hdf5_dataset_test.cpp datasets/recording_test.cpp
   LIBS pacstudio::datasets PkgConfig::HDF5)
-add_dependencies(datasets_tests pacstudio)
+# The sanitizer build's datasets tests may start the regular build's binary
+# (scripts/test --sanitize --only datasets, CI's case), so building them
+# does not build the whole program with clang; scripts/test names pacstudio
+# among its targets when the sanitizer build's binary is the one to use.
+if(NOT PACSTUDIO_SANITIZE)
+  add_dependencies(datasets_tests pacstudio)
+endif()
 pacstudio_test(task_tests SOURCES core/tasks/grasp_task_test.cpp core/tasks/push_task_test.cpp core/tasks/nav_task_test.cpp LIBS pacstudio::core pacstudio::datasets)
 pacstudio_test(devices_tests SOURCES devices/keyboard_jog_test.cpp devices/spacemouse_test.cpp LIBS pacstudio::devices pacstudio::core)
 pacstudio_test(app_tests SOURCES app/cli_test.cpp app/teleop_test.cpp LIBS pacstudio::datasets opencv_core opencv_videoio)
