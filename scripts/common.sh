@@ -43,9 +43,15 @@ ensure_packages() {
 }
 
 # Configures (once) and builds with all cores: everything, or what the
-# arguments name (--target T...). CMAKE_ARGS (an array, optional) adds
-# configuration options: scripts/test --sanitize's.
+# arguments name (--target T...), holding BUILD_DIR.lock meanwhile.
+# CMAKE_ARGS (an array, optional) adds configuration options: scripts/test
+# --sanitize's.
 build() {
+  # One build of a folder at a time: two scripts/fuzz runs side by side (one
+  # per core) each bring their target up to date first.
+  local lock
+  exec {lock}>"$BUILD_DIR.lock"
+  flock "$lock"
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     echo "pacstudio: configuring $BUILD_DIR"
     local log="$BUILD_DIR.configure.log"
@@ -58,6 +64,7 @@ build() {
     fi
   fi
   cmake --build "$BUILD_DIR" -j"$(nproc)" "$@"
+  exec {lock}>&-
 }
 
 # The sanitizer build (scripts/test --sanitize, scripts/fuzz share it):
