@@ -201,7 +201,7 @@ nlohmann::json BenchTrainPrior(const std::string& task_name, int demos, double s
     config.threads = threads;
     config.epochs = 100000;
     const auto folder = dir / ("prior-" + std::to_string(threads));
-    PriorTrainer trainer(dir / "demos.hdf5", folder, config);
+    PriorTrainer trainer(ReadDemoSet(dir / "demos.hdf5", config.seed, config.valid_fraction), folder, config);
     const auto end = Clock::now() + std::chrono::duration<double>(seconds);
     while (Clock::now() < end || trainer.epoch() < 3) trainer.RunEpoch();
     std::vector<double> rates;
@@ -311,7 +311,7 @@ std::filesystem::path SuitePrior(const std::string& task_name, const std::string
   }
   PriorTrainingConfig config;
   config.epochs = 2;
-  PriorTrainer trainer(dir / "demos.hdf5", dir / "prior", config);
+  PriorTrainer trainer(ReadDemoSet(dir / "demos.hdf5", config.seed, config.valid_fraction), dir / "prior", config);
   while (!trainer.done()) trainer.RunEpoch();
   source[task_name] = "scratch: 2 epochs on 4 expert demos";
   return dir / "prior";

@@ -10,6 +10,7 @@
 #include "core/util/error.h"
 #include "core/util/progress_line.h"
 #include "core/util/rng.h"
+#include "datasets/hdf5_dataset.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +25,7 @@ void OnInterrupt(int) { g_cancel = true; }
 
 int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
   std::unique_ptr<PriorTrainer> trainer;
-  trainer = std::make_unique<PriorTrainer>(o.dataset, o.out, o.config);
+  trainer = std::make_unique<PriorTrainer>(ReadDemoSet(o.dataset, o.config.seed, o.config.valid_fraction), o.out, o.config);
   if (!o.task.empty() && trainer->arch().task != o.task) {
     throw UsageError("dataset " + o.dataset + " holds " + trainer->arch().task + " demos, not " + o.task);
   }

@@ -2,6 +2,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/isolated.h"
+#include "core/util/rng.h"
 
 #include <fcntl.h>
 #include <hdf5.h>
@@ -15,6 +16,7 @@
 #include <cerrno>
 #include <cstring>
 #include <mutex>
+#include <set>
 #include <string>
 
 namespace pac {
@@ -693,6 +695,44 @@ std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& f
     problems.push_back(e.what());
   }
   return problems;
+}
+
+DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed, double valid_fraction) {
+  // Read once isolated first: a damaged file that would send HDF5 into an
+  // endless loop or a crash is refused here, naming itself and the demo.
+  if (const auto problems = ValidateDataset(file, /*contents=*/true); !problems.empty()) {
+    throw DatasetError(problems.front() + (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) +
+                                                                   " more problems: 'pacstudio dataset validate' lists them)"
+                                                             : ""));
+  }
+  Dataset data = Dataset::Open(file);
+  DemoSet set;
+  set.name = file.string();
+  set.env_args = data.env_args();
+  // Train and validation demos: the file's masks, else a seeded split.
+  std::vector<std::string> names, valid_names = data.Mask("valid"), train_names = data.Mask("train");
+  for (const auto& d : data.demos()) names.push_back(d.name);
+  if (valid_names.empty() && names.size() >= 2) {
+    Rng rng(DeriveSeed(split_seed, 0, HashString("prior-split")));
+    std::vector<std::string> shuffled = names;
+    for (std::size_t i = shuffled.size(); i > 1; --i) std::swap(shuffled[i - 1], shuffled[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(i) - 1))]);
+    const auto n_valid = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(valid_fraction * static_cast<double>(names.size()))));
+    valid_names.assign(shuffled.begin(), shuffled.begin() + static_cast<std::ptrdiff_t>(n_valid));
+  }
+  if (train_names.empty()) {
+    for (const auto& n : names) {
+      if (std::find(valid_names.begin(), valid_names.end(), n) == valid_names.end()) train_names.push_back(n);
+    }
+  }
+  if (train_names.empty()) train_names = names;  // one demo: it trains and validates
+  if (valid_names.empty()) valid_names = train_names;
+  for (const auto& n : train_names) set.train.push_back(data.Read(n));
+  for (const auto& n : valid_names) set.valid.push_back(data.Read(n));
+  std::set<std::uint64_t> seeds;
+  for (const auto& d : data.demos()) seeds.insert(d.env.seed);
+  set.source = {{"path", std::filesystem::absolute(file).string()}, {"hash", HashFile(file)}, {"demos", names.size()},
+                {"env_seeds", seeds}, {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}};
+  return set;
 }
 
 }  // namespace pac

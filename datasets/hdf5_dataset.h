@@ -31,6 +31,7 @@
 #include <Eigen/Core>
 
 #include "core/render/image.h"
+#include "core/tasks/episode.h"
 #include "core/tasks/task.h"
 #include "core/util/error.h"
 
@@ -39,20 +40,6 @@ namespace pac {
 // A bad, foreign or damaged dataset file: the message names it and the problem.
 struct DatasetError : InputError {
   using InputError::InputError;
-};
-
-struct DemoRecord {
-  EnvSpec env;
-  int demo = -1;      // the expert's demo mode, -1 by hand
-  bool success = false;
-  nlohmann::json info = nlohmann::json::object();
-  std::vector<Eigen::VectorXf> actions;  // one per step
-  std::vector<float> rewards;
-  std::vector<Eigen::VectorXf> states;
-  std::vector<DepthImage> depth;         // empty where the task has none
-  std::vector<RgbImage> rgb;
-  std::vector<Eigen::VectorXf> obs_state;
-  int num_samples() const { return static_cast<int>(actions.size()); }
 };
 
 struct DemoSummary {
@@ -110,5 +97,12 @@ class Dataset {
 std::vector<std::string> ValidateDataset(const std::filesystem::path& file, bool contents = false);
 // The same checks in this process, for the fuzzer, which must see them.
 std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& file, bool contents = false);
+
+// A dataset read for training: validated with its contents first (a damaged
+// file is refused, DatasetError naming it and its first problem), then split
+// into training and validation demos by the file's masks, else by a split
+// seeded by `split_seed` (valid_fraction of the demos, at least one, to
+// validation), and every demo read. An empty file gives an empty set.
+DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed, double valid_fraction);
 
 }  // namespace pac

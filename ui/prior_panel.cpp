@@ -13,6 +13,7 @@
 #include "core/util/log.h"
 #include "core/util/rng.h"
 #include "core/util/thread_priority.h"
+#include "datasets/hdf5_dataset.h"
 
 namespace pac {
 PriorPanel::PriorPanel(const std::string& folder, TaskOptions options, std::string train_folder, int train_epochs)
@@ -45,7 +46,7 @@ void PriorPanel::StartTraining(const std::string& task) {
   train_thread_ = std::jthread([this, config, dataset, out, task] {
     LowerThisThreadsPriority();  // the GUI keeps its frame rate while it trains
     try {
-      PriorTrainer t(dataset, out, config);
+      PriorTrainer t(ReadDemoSet(dataset, config.seed, config.valid_fraction), out, config);
       if (t.arch().task != task) throw PriorError("dataset " + dataset + " holds " + t.arch().task + " demos, not " + task);
       {
         std::lock_guard lock(mu_);

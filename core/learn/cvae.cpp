@@ -17,7 +17,6 @@
 #include "core/util/atomic_file.h"
 #include "core/util/log.h"
 #include "core/util/rng.h"
-#include "datasets/hdf5_dataset.h"
 
 namespace pac {
 namespace {
@@ -528,7 +527,7 @@ nlohmann::json PriorTrainingConfig::ToJson() const {
 struct PriorTrainer::Impl {
   PriorArch arch;
   PriorTrainingConfig config;
-  std::filesystem::path dataset, out;
+  std::filesystem::path out;
   Normalisation norm;
   StepData train, valid;
   Cvae model{nullptr};
@@ -602,62 +601,30 @@ std::string WeightsMismatch(const std::filesystem::path& dir, const nlohmann::js
 
 }  // namespace
 
-PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::filesystem::path& out_dir, const PriorTrainingConfig& config)
+PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& out_dir, const PriorTrainingConfig& config)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   CompleteCheckpoint(out_dir);
   // Every core; a fixed count, so that a resumed run adds up as an uninterrupted one did.
   torch::set_num_threads(config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   m.config = config;
-  m.dataset = dataset;
   m.out = out_dir;
-  // Read once isolated first: a damaged file that would send HDF5 into an
-  // endless loop or a crash is refused here, naming itself and the demo.
-  if (const auto problems = ValidateDataset(dataset, /*contents=*/true); !problems.empty()) {
-    throw PriorError(problems.front() + (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) +
-                                                                 " more problems: 'pacstudio dataset validate' lists them)"
-                                                           : ""));
-  }
-  Dataset data = Dataset::Open(dataset);
-  const std::string task = data.env_args().value("task", std::string());
-  if (data.demos().empty()) throw PriorError("dataset " + dataset.string() + " has no demos to train on");
+  const std::string task = demos.task();
+  if (demos.train.empty()) throw PriorError("dataset " + demos.name + " has no demos to train on");
   m.arch = PriorArchFor(task);
-  const std::string camera = ObservationCameraMismatch(*MakeTask(task), data.env_args().value("observation_camera", nlohmann::json()));
-  if (!camera.empty()) throw PriorError("dataset " + dataset.string() + ": its demos were " + camera + ": record them again");
+  const std::string camera = ObservationCameraMismatch(*MakeTask(task), demos.env_args.value("observation_camera", nlohmann::json()));
+  if (!camera.empty()) throw PriorError("dataset " + demos.name + ": its demos were " + camera + ": record them again");
   m.config.rotate_augment = config.rotate_augment && task == "grasp";
-  // Train and validation demos: the file's masks, else a seeded split.
-  std::vector<std::string> names, valid_names = data.Mask("valid"), train_names = data.Mask("train");
-  for (const auto& d : data.demos()) names.push_back(d.name);
-  if (valid_names.empty() && names.size() >= 2) {
-    Rng rng(DeriveSeed(config.seed, 0, HashString("prior-split")));
-    std::vector<std::string> shuffled = names;
-    for (std::size_t i = shuffled.size(); i > 1; --i) std::swap(shuffled[i - 1], shuffled[static_cast<std::size_t>(rng.UniformInt(0, static_cast<int>(i) - 1))]);
-    const auto n_valid = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(config.valid_fraction * static_cast<double>(names.size()))));
-    valid_names.assign(shuffled.begin(), shuffled.begin() + static_cast<std::ptrdiff_t>(n_valid));
-  }
-  if (train_names.empty()) {
-    for (const auto& n : names) {
-      if (std::find(valid_names.begin(), valid_names.end(), n) == valid_names.end()) train_names.push_back(n);
-    }
-  }
-  if (train_names.empty()) train_names = names;  // one demo: it trains and validates
-  if (valid_names.empty()) valid_names = train_names;
-  std::vector<DemoRecord> train_demos, valid_demos;
-  for (const auto& n : train_names) train_demos.push_back(data.Read(n));
-  for (const auto& n : valid_names) valid_demos.push_back(data.Read(n));
-  for (const auto& d : train_demos) {
+  for (const auto& d : demos.train) {
     if ((m.arch.image_channels >= 1 && d.depth.size() != static_cast<std::size_t>(d.num_samples())) ||
         (m.arch.state_dim > 0 && (d.obs_state.empty() || d.obs_state[0].size() != m.arch.state_dim))) {
-      throw PriorError("dataset " + dataset.string() + ": " + d.env.task + " demo without the observations a " + task + " prior needs");
+      throw PriorError("dataset " + demos.name + ": " + d.env.task + " demo without the observations a " + task + " prior needs");
     }
   }
-  std::set<std::uint64_t> seeds;
-  for (const auto& d : data.demos()) seeds.insert(d.env.seed);
-  m.dataset_info = {{"path", std::filesystem::absolute(dataset).string()}, {"hash", HashFile(dataset)}, {"demos", names.size()},
-                    {"env_seeds", seeds},
-                    {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}, {"task", task},
-                    {"observation_camera", ObservationCameraJson(*MakeTask(task))},
-                    {"task_config", TaskOptionsJson(TaskOptionsFromJson(data.env_args().value("task_config", nlohmann::json::object())))}};
+  m.dataset_info = demos.source;
+  m.dataset_info["task"] = task;
+  m.dataset_info["observation_camera"] = ObservationCameraJson(*MakeTask(task));
+  m.dataset_info["task_config"] = TaskOptionsJson(TaskOptionsFromJson(demos.env_args.value("task_config", nlohmann::json::object())));
 
   const auto meta_file = out_dir / "prior.json";
   nlohmann::json meta;
@@ -673,14 +640,15 @@ PriorTrainer::PriorTrainer(const std::filesystem::path& dataset, const std::file
     }
     if (meta.at("dataset").at("hash") != m.dataset_info["hash"]) {
       throw UsageError("checkpoint " + meta_file.string() + " was trained on another dataset (" +
-                       meta["dataset"]["path"].get<std::string>() + " as it was then): use another --out folder");
+                       meta.at("dataset").value("path", std::string("demos given in memory")) +
+                       " as it was then): use another --out folder");
     }
     m.norm = Normalisation::FromJson(meta.at("normalisation"));
   } else {
-    m.norm = Measure(m.arch, train_demos);
+    m.norm = Measure(m.arch, demos.train);
   }
-  m.train = BuildSteps(m.arch, m.norm, train_demos);
-  m.valid = BuildSteps(m.arch, m.norm, valid_demos);
+  m.train = BuildSteps(m.arch, m.norm, demos.train);
+  m.valid = BuildSteps(m.arch, m.norm, demos.valid);
   torch::manual_seed(DeriveSeed(config.seed, 0, HashString("prior-init")));
   m.model = Cvae(m.arch);
   m.optimizer = std::make_unique<torch::optim::AdamW>(

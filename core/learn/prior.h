@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/tasks/episode.h"
 #include "core/tasks/task.h"
 #include "core/util/error.h"
 
@@ -97,10 +98,13 @@ void RotateGraspExample(DepthImage& depth, Eigen::VectorXd& action, double theta
 // the studio's background thread: RunEpoch does one epoch and writes the
 // checkpoint; a job made on a folder with a checkpoint resumes after its last
 // epoch, and (each epoch's randomness being derived from the seed and the
-// epoch) finishes with the weights an uninterrupted run has.
+// epoch) finishes with the weights an uninterrupted run has. The demos come
+// in memory (datasets/' ReadDemoSet reads a file into them, split by the
+// config's seed and valid_fraction); a checkpoint folder holds one set's
+// training: resuming on another (by its source's hash) is refused.
 class PriorTrainer {
  public:
-  PriorTrainer(const std::filesystem::path& dataset, const std::filesystem::path& out_dir, const PriorTrainingConfig& config);
+  PriorTrainer(const DemoSet& demos, const std::filesystem::path& out_dir, const PriorTrainingConfig& config);
   ~PriorTrainer();
   PriorTrainer(const PriorTrainer&) = delete;
   PriorTrainer& operator=(const PriorTrainer&) = delete;

@@ -38,6 +38,9 @@ Observation FirstObservation(const std::filesystem::path& file) {
   return o;
 }
 
+// The file's demos as training takes them, split by the config.
+DemoSet Read(const std::filesystem::path& file, const PriorTrainingConfig& c) { return ReadDemoSet(file, c.seed, c.valid_fraction); }
+
 PriorTrainingConfig Quick(int epochs, int batch_size = 8, double learning_rate = 1e-3) {
   PriorTrainingConfig c;
   c.epochs = epochs;
@@ -52,7 +55,7 @@ void ExpectFits(const std::string& task, const std::string& args, int epochs, in
   const auto file = Demos(task, args);
   PriorTrainingConfig c = Quick(epochs, batch_size, 3e-3);
   c.rotate_augment = false;  // the same samples every epoch, so that they can be fitted
-  PriorTrainer t(file, test::OutputDir("prior_fit_" + task), c);
+  PriorTrainer t(Read(file, c), test::OutputDir("prior_fit_" + task), c);
   while (!t.done()) t.RunEpoch();
   const double first = t.history().front().reconstruction, last = t.history().back().reconstruction;
   EXPECT_LT(last, share * first) << task << ": from " << first << " to " << last;
@@ -69,18 +72,18 @@ TEST(PriorTest, CheckpointsReloadBitForBitAndSeedsFixTheWeights) {
   const auto dir_a = test::OutputDir("prior_ckpt_a"), dir_b = test::OutputDir("prior_ckpt_b");
   Eigen::VectorXd in_memory;
   {
-    PriorTrainer a(file, dir_a, Quick(3));
+    PriorTrainer a(Read(file, Quick(3)), dir_a, Quick(3));
     while (!a.done()) a.RunEpoch();
     in_memory = a.policy().Act(o, z);
   }
   const Eigen::VectorXd loaded = PriorPolicy::Load(dir_a).Act(o, z);
   EXPECT_EQ(loaded, in_memory) << "reloaded: " << loaded.transpose() << "\nin memory: " << in_memory.transpose();
-  PriorTrainer b(file, dir_b, Quick(3));
+  PriorTrainer b(Read(file, Quick(3)), dir_b, Quick(3));
   while (!b.done()) b.RunEpoch();
   EXPECT_EQ(PriorPolicy::Load(dir_b).Act(o, z), loaded) << "the same seed, the same weights (the rotation augmentation's angles included)";
   PriorTrainingConfig other = Quick(3);
   other.seed = 7;
-  PriorTrainer c(file, test::OutputDir("prior_ckpt_c"), other);
+  PriorTrainer c(Read(file, other), test::OutputDir("prior_ckpt_c"), other);
   while (!c.done()) c.RunEpoch();
   EXPECT_NE(c.policy().Act(o, z), loaded) << "another seed, other weights";
   // The decoder depends on z: another latent, another grasp.
@@ -96,22 +99,61 @@ TEST(PriorTest, CancelledAndResumedTrainingEndsWithTheUninterruptedWeights) {
   c.kl_weight = 0.05;         // the sampled latent's noise is part of what must repeat
   c.final_lr_fraction = 0.1;  // and the learning rate's schedule
   {
-    PriorTrainer t(file, whole, c);
+    PriorTrainer t(Read(file, c), whole, c);
     while (!t.done()) t.RunEpoch();
   }
   {
-    PriorTrainer t(file, parts, c);
+    PriorTrainer t(Read(file, c), parts, c);
     t.RunEpoch();
     t.RunEpoch();
     std::atomic<bool> cancel{true};
     EXPECT_FALSE(t.RunEpoch(&cancel)) << "a cancelled epoch is not finished";
     EXPECT_EQ(t.epoch(), 2);
   }  // the process "ends" here
-  PriorTrainer resumed(file, parts, c);
+  PriorTrainer resumed(Read(file, c), parts, c);
   EXPECT_EQ(resumed.epoch(), 2);
   EXPECT_EQ(resumed.history().size(), 2u);
   while (!resumed.done()) resumed.RunEpoch();
   EXPECT_EQ(PriorPolicy::Load(parts).Act(o, z), PriorPolicy::Load(whole).Act(o, z));
+}
+
+// Training takes its demos in memory: a set made by hand (no file behind it)
+// trains on exactly its split, its checkpoint records the source it was
+// given, and a resume on a set of another source is refused.
+TEST(PriorTest, TrainsOnDemosInMemoryAndRecordsTheirSource) {
+  const auto file = Demos("grasp_memory", "--task grasp --envs 0:2 --per-env 2");
+  const Dataset data = Dataset::Open(file);
+  ASSERT_EQ(data.demos().size(), 4u);
+  DemoSet set;
+  set.name = "four grasps in memory";
+  set.env_args = data.env_args();
+  for (const auto& d : data.demos()) (set.train.size() < 3 ? set.train : set.valid).push_back(data.Read(d.name));
+  set.source = {{"hash", "made-by-hand-1"}, {"demos", 4}};
+  const auto dir = test::OutputDir("prior_memory");
+  {
+    PriorTrainer t(set, dir, Quick(1));
+    EXPECT_EQ(t.arch().task, "grasp");
+    std::size_t train = 0;
+    for (const auto& d : set.train) train += static_cast<std::size_t>(d.num_samples());
+    EXPECT_EQ(t.train_samples(), train);
+    EXPECT_EQ(t.valid_samples(), static_cast<std::size_t>(set.valid[0].num_samples()));
+    ASSERT_TRUE(t.RunEpoch());
+  }
+  nlohmann::json meta;
+  std::ifstream(dir / "prior.json") >> meta;
+  EXPECT_EQ(meta.at("dataset").at("hash"), "made-by-hand-1");
+  EXPECT_EQ(meta.at("dataset").at("task"), "grasp");
+  DemoSet other = set;
+  other.source["hash"] = "made-by-hand-2";
+  EXPECT_THROW(PriorTrainer resumed(other, dir, Quick(2)), UsageError) << "a resume on another set of demos";
+  set.train.clear();
+  set.valid.clear();
+  try {
+    PriorTrainer t(set, test::OutputDir("prior_memory_empty"), Quick(1));
+    ADD_FAILURE() << "an empty set trained";
+  } catch (const PriorError& e) {
+    EXPECT_NE(std::string(e.what()).find("four grasps in memory has no demos"), std::string::npos) << e.what();
+  }
 }
 
 // A kill between the three files of one checkpoint: the commit the next run
@@ -122,7 +164,7 @@ TEST(PriorTest, ACheckpointCutBetweenItsFilesIsFinishedOrRefused) {
   const auto two = test::OutputDir("prior_torn_two"), three = test::OutputDir("prior_torn_three"), four = test::OutputDir("prior_torn_four");
   const PriorTrainingConfig c = Quick(4);
   const auto train = [&](const std::filesystem::path& dir, int epochs) {
-    PriorTrainer t(file, dir, c);
+    PriorTrainer t(Read(file, c), dir, c);
     while (t.epoch() < epochs) t.RunEpoch();
   };
   train(two, 2);
@@ -140,7 +182,7 @@ TEST(PriorTest, ACheckpointCutBetweenItsFilesIsFinishedOrRefused) {
   // A reader does not load weights prior.json does not name.
   EXPECT_THROW(PriorPolicy::Load(cut), PriorError);
   {
-    PriorTrainer resumed(file, cut, c);
+    PriorTrainer resumed(Read(file, c), cut, c);
     EXPECT_EQ(resumed.epoch(), 3) << "the cut commit was not finished";
     while (!resumed.done()) resumed.RunEpoch();
   }
@@ -150,7 +192,7 @@ TEST(PriorTest, ACheckpointCutBetweenItsFilesIsFinishedOrRefused) {
   std::filesystem::copy(two, swapped);
   std::filesystem::copy_file(three / "prior.pt", swapped / "prior.pt", std::filesystem::copy_options::overwrite_existing);
   try {
-    PriorTrainer t(file, swapped, c);
+    PriorTrainer t(Read(file, c), swapped, c);
     ADD_FAILURE() << "a resume from weights prior.json does not name";
   } catch (const PriorError& e) {
     EXPECT_NE(std::string(e.what()).find("is not the file prior.json names"), std::string::npos) << e.what();
@@ -160,7 +202,7 @@ TEST(PriorTest, ACheckpointCutBetweenItsFilesIsFinishedOrRefused) {
   std::filesystem::copy(two, early);
   std::filesystem::copy_file(three / "prior.pt", early / "prior.pt.next");
   {
-    PriorTrainer t(file, early, c);
+    PriorTrainer t(Read(file, c), early, c);
     EXPECT_EQ(t.epoch(), 2);
   }
   EXPECT_FALSE(std::filesystem::exists(early / "prior.pt.next"));
