@@ -94,4 +94,14 @@ target_compile_definitions(pipeline_tests PRIVATE PACSTUDIO_BINARY="$<TARGET_FIL
 pacstudio_target_warnings(pipeline_tests)
 add_dependencies(pipeline_tests pacstudio)
 # Each uses both cores (rollout pools, torch): none runs beside another test, which it would starve (a nav training test timed out beside one).
-gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PACSTUDIO_PIPELINE_TEST_TIMEOUT} LABELS pipeline PROCESSORS 2)
+set(pipeline_props TIMEOUT ${PACSTUDIO_PIPELINE_TEST_TIMEOUT} LABELS pipeline PROCESSORS 2)
+if(PACSTUDIO_SANITIZE)
+  # The MPI ranks keep OpenMPI's plugins loaded to the end (the file says why).
+  add_library(pacstudio_keep_loaded SHARED sanitizers/keep_loaded.cpp)
+  # Not instrumented: mpirun, which is not, loads it too.
+  set_target_properties(pacstudio_keep_loaded PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS ""
+                        LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(pipeline_tests pacstudio_keep_loaded)
+  list(APPEND pipeline_props ENVIRONMENT "PACSTUDIO_MPI_PRELOAD=${CMAKE_CURRENT_BINARY_DIR}/libpacstudio_keep_loaded.so")
+endif()
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${pipeline_props})

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "tests/support/test_paths.h"
@@ -15,7 +16,11 @@ namespace {
 using test::ReadJson;
 
 std::string Mpirun(const std::string& before = "") {
-  return "env -u DISPLAY " + before + "mpirun " + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np 2";
+  // The sanitizer build's ranks keep OpenMPI's plugins loaded to the end
+  // (tests/sanitizers/keep_loaded.cpp), so that LeakSanitizer can name them.
+  const char* preload = std::getenv("PACSTUDIO_MPI_PRELOAD");
+  const std::string keep = preload != nullptr && *preload != '\0' ? "LD_PRELOAD='" + std::string(preload) + "' " : "";
+  return "env -u DISPLAY " + keep + before + "mpirun " + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np 2";
 }
 
 TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
