@@ -15,6 +15,7 @@ add_library(pacstudio_core
   pacbayes/paired.cpp
   pacbayes/certificate.cpp
   tasks/task.cpp
+  tasks/episode.cpp
   tasks/mug.cpp
   tasks/tabletop_setup.cpp
   tasks/grasp_task.cpp

@@ -9,30 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "core/tasks/episode.h"
 #include "core/tasks/task.h"
 #include "core/tasks/task_runner.h"
 #include "datasets/hdf5_dataset.h"
 
 namespace pac {
-
-// What restores the simulation's moving parts at a step: each moving or
-// kinematic body's position and quaternion (w, x, y, z), then every robot's
-// joint positions and velocities.
-Eigen::VectorXf SimState(const Environment& env);
-
-// Runs one episode from the environment's current state: before each action
-// the observation and state, the action as stored (float32, which is what is
-// done, so a replay from the file is exact), after it the reward (sparse, 1
-// on the step that succeeds).
-DemoRecord RecordEpisode(Environment& env, const std::function<Eigen::VectorXd(Environment&)>& policy, int demo);
-DemoRecord RecordExpertEpisode(const Task& task, Environment& env, int demo);
-// A hand episode (its environment and actions) re-simulated with observations
-// rendered by `renderer`, in the calling thread's GL context.
-DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Renderer& renderer);
-
-// The source of demos recorded by hand; any other source is the scripted
-// expert's, and its files name the expert's version (Task::expert_version).
-inline constexpr const char* kTeleoperationSource = "teleoperation";
 
 struct RecordingPlan {
   std::string task = "push-easy";

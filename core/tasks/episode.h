@@ -1,6 +1,7 @@
 #pragma once
-// Episodes as plain data: what one demonstration holds in memory, and a set
-// of them as the prior's training takes it. datasets/ writes and reads them
+// Episodes as plain data: what one demonstration holds in memory, the loop
+// that records one from an environment, and a set of them as the prior's
+// training takes it. datasets/ writes and reads them
 // as HDF5 files (hdf5_dataset.h: ReadDemoSet); core/learn trains on them and
 // knows nothing of files.
 #include <filesystem>
@@ -10,8 +11,11 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+
 #include "core/render/image.h"
 #include "core/tasks/task.h"
+#include "core/tasks/task_runner.h"
 
 namespace pac {
 
@@ -40,5 +44,24 @@ struct DemoSet {
   nlohmann::json source = nlohmann::json::object();
   std::string task() const { return env_args.value("task", std::string()); }
 };
+
+// What restores the simulation's moving parts at a step: each moving or
+// kinematic body's position and quaternion (w, x, y, z), then every robot's
+// joint positions and velocities.
+Eigen::VectorXf SimState(const Environment& env);
+
+// Runs one episode from the environment's current state: before each action
+// the observation and state, the action as stored (float32, which is what is
+// done, so a replay from the file is exact), after it the reward (sparse, 1
+// on the step that succeeds).
+DemoRecord RecordEpisode(Environment& env, const std::function<Eigen::VectorXd(Environment&)>& policy, int demo);
+DemoRecord RecordExpertEpisode(const Task& task, Environment& env, int demo);
+// A hand episode (its environment and actions) re-simulated with observations
+// rendered by `renderer`, in the calling thread's GL context.
+DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Renderer& renderer);
+
+// The source of demos recorded by hand; any other source is the scripted
+// expert's, and its files name the expert's version (Task::expert_version).
+inline constexpr const char* kTeleoperationSource = "teleoperation";
 
 }  // namespace pac
