@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <fstream>
 #include <numeric>
-#include <set>
 #include <sstream>
 #include <thread>
 
