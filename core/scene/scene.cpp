@@ -7,6 +7,7 @@
 
 #include "core/util/assets.h"
 #include "core/util/error.h"
+#include "core/util/json_read.h"
 
 namespace pac {
 namespace {
@@ -87,10 +88,24 @@ json ShapeToJson(const Shape& s) {
   return j;
 }
 
+// An integer field, `fallback` when absent: a JSON integer in [lo, hi]. A
+// float would be cast to int (1e75, found by fuzz_scene, is undefined
+// behaviour) and a larger integer would wrap: both refused (AsInteger).
+int IntField(const json& j, const char* key, int fallback, int lo, int hi) {
+  if (!j.contains(key)) return fallback;
+  const json& v = j.at(key);
+  const bool integer = v.is_number_integer();
+  const long long n = integer ? AsInteger<long long>(v, key) : 0;
+  if (!integer || n < lo || n > hi) {
+    throw UsageError(std::string(key) + " = " + v.dump() + " is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<int>(n);
+}
+
 Camera CameraFromJson(const json& j) {
   Camera c;
-  c.width = j.value("width", c.width);
-  c.height = j.value("height", c.height);
+  c.width = IntField(j, "width", c.width, 1, 16384);
+  c.height = IntField(j, "height", c.height, 1, 16384);
   c.fov_y_rad = j.value("fov_y_deg", 90.0) * std::numbers::pi / 180.0;
   c.near_m = j.value("near", c.near_m);
   c.far_m = j.value("far", c.far_m);
@@ -149,7 +164,7 @@ SceneDesc SceneFromJson(const json& j) {
   if (j.contains("world")) {
     const auto& w = j["world"];
     s.world.time_step_s = 1.0 / w.value("rate_hz", 1.0 / s.world.time_step_s);
-    s.world.solver_iterations = w.value("solver_iterations", s.world.solver_iterations);
+    s.world.solver_iterations = IntField(w, "solver_iterations", s.world.solver_iterations, 1, 10000);
     s.world.solver_residual_threshold = w.value("solver_residual_threshold", s.world.solver_residual_threshold);
     s.world.gravity_mps2 = w.value("gravity", s.world.gravity_mps2);
     s.world.lateral_friction = w.value("lateral_friction", s.world.lateral_friction);
@@ -177,6 +192,8 @@ SceneDesc SceneFromJson(const json& j) {
     try {
       s.cameras[k] = CameraFromJson(jc);
     } catch (const json::exception& e) {
+      throw UsageError("camera '" + k + "': " + e.what());
+    } catch (const UsageError& e) {
       throw UsageError("camera '" + k + "': " + e.what());
     }
   }
@@ -269,7 +286,7 @@ SceneDesc LoadScene(const std::string& name_or_path) {
   json j;
   try {
     j = json::parse(ReadTextFile(path));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number beyond a double's range (out_of_range 406)
     throw InputError("scene file " + path.string() + " is not valid JSON: " + e.what());
   }
   try {

@@ -64,6 +64,30 @@ TEST(SceneTest, BadFilesAreNamedInTheError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(broken.string()), std::string::npos) << e.what();
   }
+  // A number beyond a double's range is a JSON error too (fuzz_scene found
+  // it escaping as nlohmann's out_of_range, naming no file).
+  const auto overflow = dir / "overflow.json";
+  std::ofstream(overflow) << " 0.3e538";
+  try {
+    LoadScene(overflow.string());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(overflow.string() + " is not valid JSON"), std::string::npos) << e.what();
+  }
+  // An integer field given a float or a huge integer (a cast to int would be
+  // undefined, or wrap): refused with the field named.
+  for (const auto& [text, needle] : {std::pair<std::string, std::string>{R"({"world": {"solver_iterations": 1.5e75}})", "solver_iterations = 1.5e+75 is not an integer in [1, 10000]"},
+                                     {R"({"cameras": {"task": {"width": 4294967424}}})", "width = 4294967424 is not an integer in [1, 16384]"}}) {
+    const auto bad = dir / "bad_int.json";
+    std::ofstream(bad) << text;
+    try {
+      LoadScene(bad.string());
+      FAIL() << "no error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    }
+  }
   const auto negative = dir / "negative.json";
   std::ofstream(negative) << R"({"bodies": [{"name": "b", "shape": {"type": "box", "size": [1, 1, 1]}, "mass": -1}]})";
   try {
