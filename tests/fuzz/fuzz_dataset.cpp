@@ -10,6 +10,11 @@
 // counted. Every other input (one that reads, one that is refused, one whose
 // child crashed in pacstudio's code) is then read in this process, under the
 // sanitizers and with libFuzzer's coverage, so a fault of ours is a finding.
+// HDF5 also asks for gigabytes it never touches on some files (4 GB for an
+// object header whose size is garbage: regression_hdf5_asks_for_4gb), so
+// scripts/fuzz lets this target's single allocations reach 8 GB; memory in
+// use is still held to 2 GB (-rss_limit_mb), which a claimed size that is
+// filled in would pass.
 #include <dlfcn.h>
 #include <execinfo.h>
 #include <fcntl.h>
