@@ -114,15 +114,17 @@ nlohmann::json BenchRollout(const std::string& task_name, int rollouts) {
   }
   nlohmann::json out{{"task", task_name}, {"rollouts", rollouts}, {"median_core_seconds", Median(cpu)},
                      {"median_wall_seconds", Median(wall)}, {"physics_steps_per_rollout", static_cast<double>(steps) / rollouts}};
-  if (task_name == "nav") {
-    // The figure: a whole 100-step episode with RGB-D every step (the
-    // expert needs about 40): build, then observe and turn in place 100 times.
+  // A task that can turn in place (nav; push and grasp cannot): a whole
+  // 100-step episode with an observation every step (nav's expert needs
+  // about 40): build, then observe and turn 100 times.
+  Twist yaw;
+  yaw.angular.z() = 1.0;
+  const Eigen::VectorXd turn = task->Make(task->Sample(0, 0), nullptr)->TwistAction(yaw);
+  if (turn.size() > 0) {
     std::vector<double> cpu100;
     for (int i = 0; i < rollouts; ++i) {
       const double c0 = CpuSeconds();
       auto env = task->Make(task->Sample(0, i), &renderer);
-      Eigen::VectorXd turn = Eigen::VectorXd::Zero(4);
-      turn[2] = 1.0;
       for (int k = 0; k < 100 && !env->done(); ++k) {
         env->Observe();
         env->Act(turn);
@@ -269,24 +271,42 @@ nlohmann::json BenchNesEpoch(const std::string& checkpoint, long long n_envs) {
 }
 
 // The learned policy's rollouts through a RolloutPool (NES's and the bound's
-// work): rollouts per second with 1 worker and with one per core, and the
-// core-seconds of one.
+// work), one at a time (batch 1, the path before lockstep batches) and in
+// the default lockstep batch, side by side on the same queries: core-seconds
+// per rollout and per decision with 1 worker, where a decision's time goes,
+// and rollouts per second with 1 worker and with one per core. The queries
+// are those of NES: each environment twice (its antithetic pair), so two
+// latents share the first observation, as in training.
 nlohmann::json BenchPolicyRollouts(const std::filesystem::path& prior, int rollouts) {
   nlohmann::json out;
-  std::vector<CostQuery> q;
-  for (int i = 0; i < rollouts; ++i) q.push_back({i, EpisodeLatent(kTrainStream, i, 0)});
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (const int threads : {1, cores}) {
-    RolloutPool pool(prior, kTrainStream, threads);
-    for (auto& query : q) query.z = EpisodeLatent(kTrainStream, query.env, pool.latent_dim());
-    const double c0 = CpuSeconds();
-    const auto w0 = Clock::now();
-    pool.Run(q);
-    const double wall = std::chrono::duration<double>(Clock::now() - w0).count(), cpu = CpuSeconds() - c0;
-    out["task"] = pool.task();
-    out["rollouts_per_second_threads_" + std::to_string(threads)] = rollouts / wall;
-    if (threads == 1) out["core_seconds_per_rollout"] = cpu / rollouts;
+  std::vector<CostQuery> q;
+  for (const int batch : {1, DefaultRolloutBatch()}) {
+    nlohmann::json b;
+    for (const int threads : {1, cores}) {
+      RolloutPool pool(prior, kTrainStream, threads);
+      pool.set_batch(batch);
+      if (q.empty()) {
+        for (int i = 0; i < rollouts; ++i) q.push_back({i / 2, EpisodeLatent(kTrainStream, i, pool.latent_dim())});
+      }
+      const double c0 = CpuSeconds();
+      const auto w0 = Clock::now();
+      pool.Run(q);
+      const double wall = std::chrono::duration<double>(Clock::now() - w0).count(), cpu = CpuSeconds() - c0;
+      out["task"] = pool.task();
+      b["rollouts_per_second_threads_" + std::to_string(threads)] = rollouts / wall;
+      if (threads == 1) {
+        b["core_seconds_per_rollout"] = cpu / rollouts;
+        b["core_seconds_per_decision"] = cpu / static_cast<double>(std::max<long long>(1, pool.times().decisions));
+        b["decisions_per_rollout"] = static_cast<double>(pool.times().decisions) / rollouts;
+        b["time_per_decision"] = pool.times().ToJson().at("per_decision");
+      }
+    }
+    out[batch == 1 ? "unbatched" : "batched"] = b;
+    out[batch == 1 ? "unbatched" : "batched"]["batch"] = batch;
   }
+  const double before = out["unbatched"]["core_seconds_per_decision"].get<double>(), after = out["batched"]["core_seconds_per_decision"].get<double>();
+  out["core_seconds_per_decision_ratio"] = after > 0 ? before / after : 0.0;
   out["rollouts"] = rollouts;
   return out;
 }
@@ -332,7 +352,7 @@ nlohmann::json BenchSuite(const BenchVerbOptions& o) {
   j["render"] = BenchRender(o.seconds);
   step("physics");
   j["physics"] = BenchPhysics(o.seconds);
-  const std::vector<std::string> tasks{"grasp", "push-easy", "nav"};
+  const std::vector<std::string> tasks = PaperTasks();
   nlohmann::json source;
   for (const auto& t : tasks) {
     step("expert rollouts, " + t);
@@ -342,10 +362,10 @@ nlohmann::json BenchSuite(const BenchVerbOptions& o) {
     j["policy_rollouts"][t] = BenchPolicyRollouts(prior, o.rollouts);
     step("decoder, " + t);
     j["decoder"][t] = BenchPrior(prior.string(), o.seconds);
-    if (t == "push-easy") {
+    if (t == o.nes_task) {
       for (const long long n : o.nes_envs) {
-        step("NES epoch, push-easy, N = " + std::to_string(n));
-        j["nes_epoch_push_easy"].push_back(BenchNesEpoch(prior.string(), n));
+        step("NES epoch, " + t + ", N = " + std::to_string(n));
+        j["nes_epoch"].push_back(BenchNesEpoch(prior.string(), n));
       }
     }
     if (o.pipeline.empty()) std::filesystem::remove_all(prior.parent_path());  // the scratch prior, measured

@@ -11,9 +11,12 @@
 namespace pac {
 
 int RunExportVerb(const ExportVerbOptions& o) {
-  if (o.task != "grasp") throw UsageError("export-object: task '" + o.task + "' has no objects to export (grasp)");
   if (o.env < 0) throw UsageError("--env must be a non-negative environment index");
   const auto task = MakeTask(o.task, o.task_options);
+  // The objects are the grasp task's mugs (or its imported meshes).
+  if (dynamic_cast<const GraspTask*>(task.get()) == nullptr) {
+    throw UsageError("export-object: task '" + o.task + "' has no objects to export (grasp)");
+  }
   EnsureWritableDir(o.out_dir);
   const EnvSpec spec = task->Sample(o.seed, o.env);
   double mass = 0.0;

@@ -82,22 +82,7 @@ int RunSamplePriorVerb(const SamplePriorVerbOptions& o) {
   const std::vector<Eigen::VectorXd> actions = prior.ActBatch(std::vector<const Observation*>(zs.size(), &ob), zs);
   nlohmann::json j{{"task", task_name}, {"env", {{"seed", o.seed}, {"index", o.env}}}, {"samples", o.samples}, {"actions", nlohmann::json::array()}};
   for (const auto& a : actions) j["actions"].push_back(std::vector<double>(a.data(), a.data() + a.size()));
-  if (task_name == "grasp") {
-    // Where on the rim: the angle of each grasp about the mug's axis, and how spread the angles are.
-    const auto& pose = spec.params.at("pose");
-    const Eigen::Vector2d c(pose.at(0).get<double>(), pose.at(1).get<double>());
-    double sx = 0, sy = 0;
-    std::vector<int> sectors(8, 0);
-    for (const auto& a : actions) {
-      const double th = std::atan2(a[1] - c.y(), a[0] - c.x());
-      sx += std::cos(th);
-      sy += std::sin(th);
-      ++sectors[static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor((th + M_PI) / (M_PI / 4))), 0, 7))];
-    }
-    const double r = std::hypot(sx, sy) / static_cast<double>(actions.size());
-    j["rim_angle_circular_std_deg"] = std::sqrt(-2.0 * std::log(std::max(r, 1e-12))) * 180.0 / M_PI;
-    j["rim_sectors_of_45_deg_hit"] = std::count_if(sectors.begin(), sectors.end(), [](int n) { return n > 0; });
-  }
+  j.update(task->DescribeSampledActions(spec, actions));
   std::printf("%s\n", j.dump(o.json ? 2 : -1).c_str());
   return 0;
 }

@@ -9,6 +9,7 @@
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
+#include "core/learn/rollout_pool.h"
 #include "core/render/gl_context.h"
 #include "core/util/error.h"
 #include "core/util/log.h"
@@ -36,7 +37,7 @@ constexpr const char* kUsage =
     "  verify DIR   check a posterior's certificate against the files and recompute its bounds\n"
     "  export --posterior DIR --out OUT   the certified policy as TorchScript, for Python or C++ without pacstudio\n"
     "  hard-envs --posterior DIR --envs A:B   the test environments where the prior fails most, and the posterior there\n"
-    "  pipeline --task T|all --preset smoke|paper --out DIR   all of it headless, resumable, with a report (index.html)\n"
+    "  pipeline --task T|all --preset smoke|paper|FILE --out DIR   all of it headless, resumable, with a report (index.html)\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -83,6 +84,14 @@ void AddTaskOptions(CLI::App* cmd, pac::TaskOptions& t) {
                 "with --objects: deal the meshes to three disjoint parts, for the demonstrations' stream 0, training 1 (and validation 3) and test 2");
 }
 
+// --batch B on a verb that rolls out a learned policy: the lockstep batch of
+// every rollout pool it makes (0, the default: RolloutPool's own, 16).
+static int g_batch = 0;
+static void AddBatchOption(CLI::App* cmd) {
+  cmd->add_option("--batch", g_batch, "episodes each rollout worker advances together, one decoder call for all (default 16; 1: one at a time; outcomes do not depend on it)")
+      ->check(CLI::Range(1, 256));
+}
+
 int main(int argc, char** argv) {
   // A peer that closes a socket or pipe (a spacenavd that accepts and hangs
   // up, a reader of our output that quits) makes the write fail with EPIPE,
@@ -125,6 +134,7 @@ int main(int argc, char** argv) {
   gui->add_option("--find-hard", find_hard, "task mode, with --posterior: scan test environments A:B for the hardest (the Samples view's K) and open it");
   gui->add_option("--train-prior", studio.train_prior_folder, "task mode: start the Prior section's training into DIR at once, on the Dataset section's file (as its button)");
   gui->add_option("--prior-epochs", studio.prior_epochs, "task mode, with --train-prior: train to this many epochs")->check(CLI::Range(1, 100000));
+  gui->add_option("--evaluate-prior", studio.evaluate_prior, "task mode, with --prior: evaluate it at once on this many validation environments (as the Prior section's button)")->check(CLI::Range(1, 10000));
   gui->add_option("--fine-tune", studio.fine_tune_folder, "task mode: start the Posterior section's fine-tuning of the Prior section's checkpoint into DIR at once (as its button)");
   gui->add_option("--nes-envs", studio.nes_envs, "task mode, with --fine-tune: N, the training environments")->check(CLI::Range(1, 100000));
   gui->add_option("--nes-epochs", studio.nes_epochs, "task mode, with --fine-tune: NES epochs")->check(CLI::Range(1, 100000));
@@ -154,7 +164,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--checkpoint", bench.checkpoint, "prior, nes: the train-prior folder");
   bench_cmd->add_option("--seconds", bench.seconds, "measuring time per figure")->check(CLI::Range(0.05, 600.0));
   bench_cmd->add_option("--pipeline", bench.pipeline, "the suite: measure the priors of this pipeline folder (DIR/TASK/prior) instead of small ones trained here");
-  bench_cmd->add_option("--nes-envs", bench.nes_envs, "the suite: N of each timed NES epoch (push-easy)")->delimiter(',')->check(CLI::Range(1LL, 100000LL));
+  bench_cmd->add_option("--nes-envs", bench.nes_envs, "the suite: N of each timed NES epoch (of --nes-task)")->delimiter(',')->check(CLI::Range(1LL, 100000LL));
+  bench_cmd->add_option("--nes-task", bench.nes_task, "the suite: the task whose NES epochs are timed")->capture_default_str();
 
   pac::InspectVerbOptions inspect;
   auto* inspect_cmd = app.add_subcommand("inspect", "a URDF robot's links, joints, mass and a hold-still check");
@@ -172,6 +183,8 @@ int main(int argc, char** argv) {
   rollout_cmd->add_flag("--json", rollout.json, "print one JSON object");
   AddTaskOptions(rollout_cmd, rollout.task_options);
   rollout_cmd->add_option("--video", rollout.video, "write the episodes, one after another, to this MP4 (30 fps, 640 x 480)");
+  AddBatchOption(rollout_cmd);
+  rollout_cmd->add_option("--threads", rollout.threads, "rollout workers (0: one per core; with --video, one)")->check(CLI::Range(0, 1024))->capture_default_str();
 
   pac::ExportVerbOptions export_object;
   auto* export_cmd = app.add_subcommand("export-object", "write an environment's object as OBJ files (drawn mesh, collision pieces) and JSON");
@@ -231,6 +244,7 @@ int main(int argc, char** argv) {
   train_posterior_cmd->add_option("--lr-logvar", train_posterior.config.lr_log_var, "Adam's learning rate for log sigma^2")->capture_default_str();
   train_posterior_cmd->add_option("--delta", train_posterior.config.delta, "R's confidence parameter")->capture_default_str();
   train_posterior_cmd->add_flag("--fitness-shaping", train_posterior.config.fitness_shaping, "rank-based utilities instead of centred costs");
+  AddBatchOption(train_posterior_cmd);
   train_posterior_cmd->add_option("--threads", train_posterior.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   train_posterior_cmd->add_flag("--json", train_posterior.json, "print the best epoch as JSON");
   train_posterior_cmd->add_flag("--mpi", train_posterior.mpi, "under mpirun: split each epoch's rollouts over the ranks (rank 0 writes --out, on a filesystem every rank sees)");
@@ -245,6 +259,7 @@ int main(int argc, char** argv) {
   bound_cmd->add_option("--estimator", bound.estimator, "--posterior: independent (a fresh z per rollout) or paper (L policies in all N environments)")->capture_default_str();
   bound_cmd->add_option("--seed", bound.seed, "--posterior: the estimate's latents (default: derived from the posterior's hash); another seed is another attempt, kept in the certificate");
   auto* failure_opt = bound_cmd->add_option("--emp-failure", bound.emp_failure, "the calculator: the failure rate of the same samples (both bounds, delta and delta' split between them)");
+  AddBatchOption(bound_cmd);
   bound_cmd->add_option("--threads", bound.threads, "--posterior: rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   bound_cmd->add_flag("--mpi", bound.mpi, "--posterior under mpirun: split the rollouts over the ranks");
   for (auto* opt : {kl_opt, cost_opt, n_opt, failure_opt}) {
@@ -269,6 +284,7 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--posterior", eval.posterior, "a train-posterior folder")->required();
   eval_cmd->add_option("--task", eval.task, "the posterior's task (checked)");
   eval_cmd->add_option("--envs", eval.envs, "test environments A:B of stream 2")->capture_default_str();
+  AddBatchOption(eval_cmd);
   eval_cmd->add_option("--threads", eval.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   eval_cmd->add_flag("--json", eval.json, "JSON");
 
@@ -279,15 +295,16 @@ int main(int argc, char** argv) {
   hard_envs_cmd->add_option("--envs", hard_envs.envs, "test environments A:B of stream 2")->capture_default_str();
   hard_envs_cmd->add_option("--samples", hard_envs.samples, "K: policies of each (the Samples view's K)")->check(CLI::Range(1, 1000))->capture_default_str();
   hard_envs_cmd->add_option("--top", hard_envs.top, "rows to print")->check(CLI::Range(1, 1000000))->capture_default_str();
+  AddBatchOption(hard_envs_cmd);
   hard_envs_cmd->add_option("--threads", hard_envs.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   hard_envs_cmd->add_flag("--json", hard_envs.json, "JSON: every environment's counts, hardest first");
 
   pac::PipelineVerbOptions pipeline;
   auto* pipeline_cmd = app.add_subcommand("pipeline", "the whole method headless: demos, prior, posterior, bound, evaluation, report (resumes --out)");
   pipeline_cmd->add_option("--task", pipeline.task, "grasp, push-easy, push-hard, nav, or all (grasp, push-easy, nav)")->capture_default_str();
-  pipeline_cmd->add_option("--preset", pipeline.preset, "smoke (a few minutes) or paper (the paper's sizes: hours)")->capture_default_str()
-      ->check(CLI::IsMember({"smoke", "paper"}));
+  pipeline_cmd->add_option("--preset", pipeline.preset, "smoke (a few minutes), paper (the paper's sizes: hours), or a preset JSON file (docs/PIPELINE.md)")->capture_default_str();
   pipeline_cmd->add_option("--out", pipeline.out, "the run's folder (created; an existing one is resumed)")->required();
+  AddBatchOption(pipeline_cmd);
   pipeline_cmd->add_option("--threads", pipeline.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   pipeline_cmd->add_flag("--mpi", pipeline.mpi, "under mpirun: the posterior and bound stages split their rollouts over the ranks; the other stages and the report run on rank 0 (--out on a filesystem every rank sees)");
 
@@ -325,6 +342,7 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+    if (g_batch > 0) pac::SetDefaultRolloutBatch(g_batch);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

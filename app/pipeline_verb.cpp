@@ -18,9 +18,12 @@
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
+#include "core/util/assets.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/json_read.h"
 #include "core/util/log.h"
+#include "core/util/progress_line.h"
 #include "ui/report.h"
 
 namespace pac {
@@ -51,42 +54,107 @@ struct TaskPlan {
   }
 };
 
-// The paper's sizes (docs/PACBAYES.md), and our prior settings per task
-// (docs/LEARNING.md); or a few minutes' worth. The test sizes are fixed here,
-// before any result is seen, and the report prints them.
-TaskPlan Plan(const std::string& task, const std::string& preset) {
-  TaskPlan p;
-  p.task = task;
-  const bool paper = preset == "paper";
-  if (task == "grasp") {
-    p.demo_envs = paper ? 60 : 6;
-    p.per_env = 5;
-    p.prior.epochs = paper ? 350 : 30;
-    p.prior.kl_anneal_epochs = paper ? 60 : 10;
-    p.bound_samples = paper ? 20 : 4;  // N m = 10000: the paper's L for grasping
-    p.test_envs = paper ? 500 : 48;    // the paper's 500
-  } else if (task == "nav") {
-    p.demo_envs = paper ? 100 : 8;
-    p.per_env = 2;
-    p.prior.epochs = paper ? 14 : 6;
-    p.prior.kl_weight = 0.5;
-    p.prior.kl_anneal_epochs = paper ? 5 : 2;
-    p.prior.final_lr_fraction = 0.1;
-    p.bound_samples = paper ? 50 : 4;  // N m = 25000: the paper's L for navigation
-    p.test_envs = paper ? 2000 : 48;   // fixed before any result is seen: the paper's 2000
-  } else {  // push-easy, push-hard
-    p.demo_envs = paper ? 150 : 8;
-    p.per_env = 2;
-    p.prior.epochs = paper ? 20 : 8;
-    p.prior.batch_size = 16;
-    p.prior.kl_anneal_epochs = paper ? 10 : 2;
-    p.bound_samples = paper ? 50 : 4;  // N m = 25000: the paper's L for pushing
-    p.test_envs = paper ? 2000 : 48;   // the paper's 2000
+// A preset: what each task runs (assets/presets/NAME.json, or a file of
+// that form): the paper's sizes (docs/PACBAYES.md) and our prior settings
+// per task (docs/LEARNING.md), or a few minutes' worth. The test sizes are
+// fixed there, before any result is seen, and the report prints them.
+class Preset {
+ public:
+  explicit Preset(const std::string& name_or_file) : name_(name_or_file) {
+    file_ = name_or_file.find('/') != std::string::npos || name_or_file.ends_with(".json")
+                ? std::filesystem::path(name_or_file)
+                : AssetDir() / "presets" / (name_or_file + ".json");
+    if (!std::filesystem::is_regular_file(file_)) {
+      throw UsageError("--preset " + name_or_file + ": no preset file " + file_.string() + " (smoke, paper, or a preset JSON file)");
+    }
+    try {
+      json_ = nlohmann::json::parse(ReadTextFile(file_));
+      Only(json_, "", {"preset", "about", "report", "posterior", "tasks"});
+      Only(json_.at("report"), "report", {"sample_envs", "scan_envs", "samples"});
+      Only(json_.at("posterior"), "posterior", {"n_envs", "epochs"});
+      if (!json_.at("tasks").is_object() || json_.at("tasks").empty()) throw UsageError("'tasks' holds no task");
+      for (const auto& [task, t] : json_.at("tasks").items()) {
+        Only(t, "tasks." + task, {"demos", "prior", "bound_samples_per_env", "test_envs", "why"});
+        Only(t.at("demos"), "tasks." + task + ".demos", {"envs", "per_env"});
+        Only(t.at("prior"), "tasks." + task + ".prior", {"epochs", "batch_size", "kl_weight", "kl_anneal_epochs", "final_lr_fraction"});
+        Plan(task);  // every number read and checked now, before any stage runs
+      }
+      Report();
+    } catch (const UsageError& e) {
+      throw UsageError("preset " + file_.string() + ": " + e.what());
+    } catch (const std::exception& e) {  // JSON: a parse error, a missing key, a wrong type
+      throw UsageError("preset " + file_.string() + ": " + e.what());
+    }
   }
-  p.posterior.n_envs = paper ? 500 : 32;
-  p.posterior.epochs = paper ? 50 : 5;
-  return p;
-}
+
+  const std::string& name() const { return name_; }
+
+  TaskPlan Plan(const std::string& task) const {
+    const auto& tasks = json_.at("tasks");
+    if (!tasks.contains(task)) throw UsageError("preset " + file_.string() + " has no settings for task " + task);
+    const auto& t = tasks.at(task);
+    TaskPlan p;
+    p.task = task;
+    p.demo_envs = Int(t.at("demos"), "envs", 1, 1000000);
+    p.per_env = static_cast<int>(Int(t.at("demos"), "per_env", 1, 100));
+    const auto& prior = t.at("prior");
+    p.prior.epochs = static_cast<int>(Int(prior, "epochs", 1, 100000));
+    if (prior.contains("batch_size")) p.prior.batch_size = static_cast<int>(Int(prior, "batch_size", 1, 100000));
+    if (prior.contains("kl_weight")) p.prior.kl_weight = Real(prior, "kl_weight", 0.0, 100.0);
+    if (prior.contains("kl_anneal_epochs")) p.prior.kl_anneal_epochs = static_cast<int>(Int(prior, "kl_anneal_epochs", 0, 100000));
+    if (prior.contains("final_lr_fraction")) p.prior.final_lr_fraction = Real(prior, "final_lr_fraction", 0.0, 1.0);
+    p.bound_samples = Int(t, "bound_samples_per_env", 1, 100000);
+    p.test_envs = Int(t, "test_envs", 1, 10000000);
+    p.posterior.n_envs = Int(json_.at("posterior"), "n_envs", 1, 10000000);
+    p.posterior.epochs = static_cast<int>(Int(json_.at("posterior"), "epochs", 1, 100000));
+    return p;
+  }
+
+  // The report's samples figures: how many, among how many test environments, with K policies each.
+  struct ReportSizes {
+    int sample_envs = 1, scan_envs = 8, samples = 4;
+  };
+  ReportSizes Report() const {
+    const auto& r = json_.at("report");
+    ReportSizes s;
+    s.sample_envs = static_cast<int>(Int(r, "sample_envs", 0, 100));
+    s.scan_envs = static_cast<int>(Int(r, "scan_envs", 1, 100000));
+    s.samples = static_cast<int>(Int(r, "samples", 1, 1000));
+    if (s.sample_envs > s.scan_envs) throw UsageError("report.sample_envs is more than report.scan_envs");
+    return s;
+  }
+
+ private:
+  // A key the preset does not know is a typo that would silently keep a default: refused.
+  static void Only(const nlohmann::json& j, const std::string& where, std::initializer_list<const char*> keys) {
+    if (!j.is_object()) throw UsageError((where.empty() ? std::string("the file") : "'" + where + "'") + " is not a JSON object");
+    for (const auto& [k, v] : j.items()) {
+      if (std::none_of(keys.begin(), keys.end(), [&](const char* known) { return k == known; })) {
+        throw UsageError("unknown key '" + (where.empty() ? k : where + "." + k) + "'");
+      }
+    }
+  }
+  static long long Int(const nlohmann::json& parent, const char* key, long long lo, long long hi) {
+    const nlohmann::json& v = parent.at(key);
+    const bool integer = v.is_number_integer();
+    const long long n = integer ? AsInteger<long long>(v, key) : 0;  // no float cast to an integer, no wrap
+    if (!integer || n < lo || n > hi) {
+      throw UsageError(std::string(key) + " = " + v.dump() + " is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return n;
+  }
+  static double Real(const nlohmann::json& parent, const char* key, double lo, double hi) {
+    const nlohmann::json& v = parent.at(key);
+    if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi)) {
+      throw UsageError(std::string(key) + " = " + v.dump() + " is not a number in [" + Sprintf("%g", lo) + ", " + Sprintf("%g", hi) + "]");
+    }
+    return v.get<double>();
+  }
+
+  std::string name_;
+  std::filesystem::path file_;
+  nlohmann::json json_;
+};
 
 using Clock = std::chrono::steady_clock;
 
@@ -253,15 +321,16 @@ class TaskPipeline {
 }  // namespace
 
 int RunPipelineVerb(const PipelineVerbOptions& o) {
-  if (o.preset != "smoke" && o.preset != "paper") throw UsageError("--preset " + o.preset + ": smoke or paper");
+  const Preset preset(o.preset);
   std::vector<std::string> tasks;
   if (o.task == "all") {
-    tasks = {"grasp", "push-easy", "nav"};
+    tasks = PaperTasks();
   } else {
     const auto names = TaskNames();
     if (std::find(names.begin(), names.end(), o.task) == names.end()) throw UsageError("--task " + o.task + ": grasp, push-easy, push-hard, nav or all");
     tasks = {o.task};
   }
+  for (const std::string& task : tasks) preset.Plan(task);  // a task the preset does not hold: refused before anything is written
   const std::filesystem::path out(o.out);
   const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
   if (mpi && !mpi->root()) {
@@ -278,12 +347,12 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
       }
       const std::size_t task = CodeTask(code);
       if (task >= tasks.size()) throw std::logic_error("pipeline: rank 0 named task " + std::to_string(task));
-      TaskPipeline(out, Plan(tasks[task], o.preset), o.threads, mpi.get(), task).Join(CodeStage(code));
+      TaskPipeline(out, preset.Plan(tasks[task]), o.threads, mpi.get(), task).Join(CodeStage(code));
     }
   }
   std::filesystem::create_directories(out);
   nlohmann::json settings = nlohmann::json::object();
-  for (const std::string& task : tasks) settings[task] = Plan(task, o.preset).ToJson();
+  for (const std::string& task : tasks) settings[task] = preset.Plan(task).ToJson();
   const auto t0 = Clock::now();
   // The report of the first `done` tasks, the rest named as still to come.
   const auto report = [&](std::size_t done) {
@@ -294,9 +363,10 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     r.preset = o.preset;
     r.settings = settings;
     r.threads = o.threads;
-    r.sample_envs = o.preset == "paper" ? 3 : 1;
-    r.scan_envs = o.preset == "paper" ? 50 : 8;
-    r.samples = o.preset == "paper" ? 10 : 4;
+    const Preset::ReportSizes sizes = preset.Report();
+    r.sample_envs = sizes.sample_envs;
+    r.scan_envs = sizes.scan_envs;
+    r.samples = sizes.samples;
     return WriteReport(r);
   };
   const auto joined = [](const std::vector<std::string>& names, std::size_t from, std::size_t to) {
@@ -312,7 +382,7 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
   std::size_t reported = 0;  // the tasks in the report this run wrote
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const std::string& task = tasks[k];
-    TaskPipeline pipeline(out, Plan(task, o.preset), o.threads, mpi.get(), k);
+    TaskPipeline pipeline(out, preset.Plan(task), o.threads, mpi.get(), k);
     const int rc = pipeline.Run();
     if (rc != 0) {
       if (rc == 130) std::fprintf(stderr, "pipeline: cancelled in %s; run the same command again to resume\n", task.c_str());

@@ -6,6 +6,7 @@
 #include "app/verbs.h"
 #include "core/learn/posterior.h"
 #include "core/learn/prior.h"
+#include "core/learn/rollout_pool.h"
 
 #include <optional>
 #include "core/render/renderer.h"
@@ -24,31 +25,30 @@ double CpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// The video's view: the arm's workspace from the front left, or the nav room
-// from high above its right wall.
-Camera VideoCamera(const std::string& task) {
+// The video's view: the task's wide one (the arm's workspace from the front
+// left, the nav room from high above its right wall).
+Camera VideoCamera(const Task& task) {
+  const Viewpoint v = task.VideoView();
   Camera c;
   c.width = 640;
   c.height = 480;
-  c.fov_y_rad = 50.0 * 3.14159265358979 / 180.0;
+  c.fov_y_rad = v.fov_y_rad;
   c.near_m = 0.05;
   c.far_m = 20.0;
-  if (task == "nav") {
-    c.X_WC = LookAt(Eigen::Vector3d(-2.15, -4.2, 6.8), Eigen::Vector3d(-2.15, 0.25, 0.0), Eigen::Vector3d::UnitZ());
-  } else {
-    c.X_WC = LookAt(Eigen::Vector3d(1.55, -1.25, 1.05), Eigen::Vector3d(0.35, 0.0, 0.25), Eigen::Vector3d::UnitZ());
-  }
+  c.X_WC = LookAt(v.eye, v.target, Eigen::Vector3d::UnitZ());
   return c;
 }
 
 // Frames of episodes at 30 fps of simulated time, captioned with the episode.
 class EpisodeVideo {
  public:
-  EpisodeVideo(const std::string& file, const std::string& task, Renderer& renderer)
-      : renderer_(renderer), camera_(VideoCamera(task)), writer_(file, camera_.width, camera_.height, kFps) {}
+  EpisodeVideo(const std::string& file, const Task& task)
+      : camera_(VideoCamera(task)), writer_(file, camera_.width, camera_.height, kFps) {}
 
-  // Frames at 30 per second of the episode's own clock (physics time, or 0.25 s per nav primitive).
-  void Attach(Environment& env, const std::string& caption) {
+  // Frames at 30 per second of the episode's own clock (physics time, or
+  // 0.25 s per nav primitive), drawn with `renderer` (the rollout worker's).
+  void Attach(Environment& env, Renderer& renderer, const std::string& caption) {
+    renderer_ = &renderer;
     caption_ = caption;
     next_frame_s_ = env.time_s() + 1.0 / kFps;
     env.SetStepObserver([this, &env] {
@@ -70,13 +70,13 @@ class EpisodeVideo {
  private:
   void Frame(const Environment& env, const std::string& caption) {
     env.world().VisualPoses(poses_);
-    renderer_.Render(camera_, poses_, RenderOptions{}, target_);
+    renderer_->Render(camera_, poses_, RenderOptions{}, target_);
     target_.ReadRgb(frame_);
     writer_.Write(frame_, caption);
   }
 
   static constexpr double kFps = 30.0;
-  Renderer& renderer_;
+  Renderer* renderer_ = nullptr;
   Camera camera_;
   VideoWriter writer_;
   RenderTarget target_;
@@ -127,47 +127,58 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     RequireDemosOffGuaranteeStreams(o.checkpoint);
   }
   // A prior runs where its demonstrations were recorded (their imported
-  // meshes or room), unless the command names other options.
-  const bool options_given = !o.task_options.objects_dir.empty() || !o.task_options.config_file.empty();
-  const TaskOptions options = prior && !options_given ? prior->task_options() : o.task_options;
-  const auto task = MakeTask(o.task, options);
+  // meshes or room), unless the command names other options: the pool's rule.
   const EnvRange range = ParseEnvRange(o.envs);
-  EglContext context;
-  Renderer renderer;
+  std::unique_ptr<RolloutPool> pool;
+  // A video is drawn episode after episode, on one worker.
+  const int threads = o.video.empty() ? o.threads : 1;
+  if (prior) {
+    pool = std::make_unique<RolloutPool>(o.checkpoint, o.seed, threads, o.task_options);
+  } else {
+    pool = RolloutPool::Expert(o.task, o.task_options, o.seed, threads);
+  }
+  const TaskOptions options = pool->task_options();
+  const auto task = MakeTask(o.task, options);
+  std::vector<CostQuery> queries;
+  for (std::int64_t i = range.begin; i < range.end; ++i) {
+    queries.push_back({i, prior ? EpisodeLatent(o.seed, i, prior->arch().latent_dim) : Eigen::VectorXd()});
+  }
   std::unique_ptr<EpisodeVideo> video;
-  if (!o.video.empty()) video = std::make_unique<EpisodeVideo>(o.video, o.task, renderer);
+  EpisodeHooks hooks;
+  if (!o.video.empty()) {
+    video = std::make_unique<EpisodeVideo>(o.video, *task);
+    hooks.begin = [&](std::size_t k, Environment& env, Renderer& renderer) {
+      const std::int64_t i = queries[k].env;
+      video->Attach(env, renderer, o.task + "  env " + std::to_string(i) + (prior ? "  prior" : "  demo " + std::to_string(i % task->demos_per_env())));
+    };
+    hooks.end = [&](std::size_t, Environment& env, Renderer&) { video->Finish(env); };
+  }
 
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = CpuSeconds();
+  ProgressLine line;
+  const std::vector<EpisodeTrace> traces = pool->Run(queries, nullptr, [&](std::size_t done, std::size_t total) {
+    if (!o.json) line.Update(Sprintf("%s %s: %zu / %zu environments", o.task.c_str(), o.policy.c_str(), done, total), done == total);
+  }, hooks);
   int successes = 0;
   double cost_sum = 0.0;
   std::int64_t steps = 0;
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = CpuSeconds();
   nlohmann::json episodes = nlohmann::json::array();
-  ProgressLine line;
-  for (std::int64_t i = range.begin; i < range.end; ++i) {
-    const EnvSpec spec = task->Sample(o.seed, i);
-    auto env = task->Make(spec, &renderer);
-    const int demo = static_cast<int>(i % task->demos_per_env());
-    const Eigen::VectorXd z = prior ? EpisodeLatent(o.seed, i, prior->arch().latent_dim) : Eigen::VectorXd();
-    if (video) video->Attach(*env, o.task + "  env " + std::to_string(i) + (prior ? "  prior" : "  demo " + std::to_string(demo)));
-    RunEpisode(*env, [&](const Observation& ob) { return prior ? prior->Act(ob, z) : task->ExpertAction(*env, demo); });
-    if (video) video->Finish(*env);
-    successes += env->success() ? 1 : 0;
-    cost_sum += env->cost();
-    steps += env->steps();
-    nlohmann::json episode{{"index", i}, {"success", env->success()}, {"cost", env->cost()}};
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    const EpisodeTrace& t = traces[k];
+    const std::int64_t i = queries[k].env;
+    successes += t.success ? 1 : 0;
+    cost_sum += t.cost;
+    steps += t.physics_steps;
+    nlohmann::json episode{{"index", i}, {"success", t.success}, {"cost", t.cost}};
     if (prior) {
+      const Eigen::VectorXd& z = queries[k].z;
       episode["z"] = std::vector<double>(z.data(), z.data() + z.size());
     } else {
-      episode["demo"] = demo;
+      episode["demo"] = static_cast<int>(i % task->demos_per_env());
     }
-    episode.update(env->Info());
+    episode.update(t.info);
     episodes.push_back(std::move(episode));
-    if (!o.json) {
-      line.Update(Sprintf("%s %s: %lld / %lld environments, %d successes", o.task.c_str(), o.policy.c_str(),
-                          static_cast<long long>(i - range.begin + 1), static_cast<long long>(range.end - range.begin), successes),
-                  i + 1 == range.end);
-    }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double cpu = CpuSeconds() - cpu0;
@@ -183,6 +194,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
                    {"core_seconds_per_rollout", cpu / n},
                    {"wall_seconds_per_rollout", wall / n},
                    {"physics_steps_per_rollout", static_cast<double>(steps) / n},
+                   {"threads", pool->threads()},
                    {"per_episode", episodes}};
   if (prior) j["checkpoint"] = o.checkpoint;
   if (video) j["video"] = {{"file", o.video}, {"frames", video->frames()}, {"codec", video->codec()}};
@@ -193,8 +205,8 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
     std::printf("%s, %s policy, environments %lld:%lld (seed %llu): success rate %.3f, mean cost %.3f\n",
                 o.task.c_str(), o.policy.c_str(), static_cast<long long>(range.begin),
                 static_cast<long long>(range.end), static_cast<unsigned long long>(o.seed), successes / n, cost_sum / n);
-    std::printf("  %.3f core-seconds and %.3f wall seconds per rollout, %.0f physics steps per rollout\n", cpu / n,
-                wall / n, static_cast<double>(steps) / n);
+    std::printf("  %.3f core-seconds and %.3f wall seconds per rollout (%d workers), %.0f physics steps per rollout\n", cpu / n,
+                wall / n, pool->threads(), static_cast<double>(steps) / n);
     if (video) std::printf("  video: %s (%d frames, %s)\n", o.video.c_str(), video->frames(), video->codec().c_str());
   }
   return 0;

@@ -35,6 +35,7 @@ struct BenchVerbOptions {
   std::string checkpoint;     // prior: a train-prior folder
   std::string pipeline;       // the suite: take the priors from this pipeline folder (DIR/TASK/prior)
   std::vector<long long> nes_envs{100, 500, 1000};  // the suite: N of the NES epochs timed
+  std::string nes_task = "push-easy";               // the suite: the task of those epochs
 };
 int RunBenchVerb(const BenchVerbOptions& options);
 
@@ -60,6 +61,7 @@ struct RolloutVerbOptions {
   TaskOptions task_options;   // --objects, --object-scale, --task-config
   std::string video;          // an MP4 of every episode, from the studio's default view
   std::string checkpoint;     // --policy prior: the train-prior folder
+  int threads = 0;            // rollout workers (0: one per core; with --video, one)
 };
 int RunRolloutVerb(const RolloutVerbOptions& options);
 

@@ -105,3 +105,8 @@ if(PACSTUDIO_SANITIZE)
   list(APPEND pipeline_props ENVIRONMENT "PACSTUDIO_MPI_PRELOAD=${CMAKE_CURRENT_BINARY_DIR}/libpacstudio_keep_loaded.so")
 endif()
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${pipeline_props})
+
+# The layering rules on the sources: no task name compared outside core/tasks/,
+# core/learn free of datasets/ (docs/ARCHITECTURE.md).
+add_test(NAME Layering.TaskNamesStayInTasksAndLearnSkipsDatasets COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/layering.sh" "${CMAKE_SOURCE_DIR}")
+set_tests_properties(Layering.TaskNamesStayInTasksAndLearnSkipsDatasets PROPERTIES LABELS core TIMEOUT 60)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
+#include <mutex>
 
 namespace pac {
 namespace {
@@ -36,13 +38,33 @@ PlotSpec KlPlot(const std::vector<Stats>& h, const char* title, const char* x_la
   return p;
 }
 
+// Whether the task's prior learns scores over choices (nav's primitives):
+// its loss is then a cross-entropy. Asked every frame by the Prior panel,
+// so each task's answer is kept.
+bool PriorLossIsCrossEntropy(const std::string& task) {
+  if (task.empty()) return false;
+  static std::mutex mu;
+  static std::map<std::string, bool> known;
+  std::lock_guard lock(mu);
+  auto it = known.find(task);
+  if (it == known.end()) {
+    bool categorical = false;
+    try {
+      categorical = PriorArchFor(task).coding.categorical > 0;
+    } catch (const PriorError&) {
+    }
+    it = known.emplace(task, categorical).first;
+  }
+  return it->second;
+}
+
 }  // namespace
 
 PlotSpec PriorLossPlot(const std::vector<EpochStats>& h, const std::string& task) {
   PlotSpec p;
   p.title = task.empty() ? "cVAE reconstruction" : task + " cVAE reconstruction";
   p.x_label = "epoch";
-  p.y_label = task == "nav" ? "cross-entropy (nats per step)" : "L_rec per sample (action units)";
+  p.y_label = PriorLossIsCrossEntropy(task) ? "cross-entropy (nats per step)" : "L_rec per sample (action units)";
   p.integer_x = true;
   p.y_min = 0.0;
   PlotSeries train{"training", {}, {}, plot_colour::kBlue}, valid{"validation", {}, {}, plot_colour::kOrange};

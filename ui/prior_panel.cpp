@@ -8,6 +8,7 @@
 #include <cfloat>
 #include <cstdio>
 
+#include "core/learn/rollout_pool.h"
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
 #include "core/util/log.h"
@@ -23,7 +24,7 @@ PriorPanel::PriorPanel(const std::string& folder, TaskOptions options, std::stri
 PriorPanel::~PriorPanel() {
   // Stop and join the jobs here, while the members they use still exist.
   cancel_ = true;
-  evaluating_ = false;
+  eval_cancel_ = true;
   roll_thread_.request_stop();
   roll_cv_.notify_all();
   for (std::jthread* t : {&roll_thread_, &eval_thread_, &train_thread_}) {
@@ -37,7 +38,7 @@ void PriorPanel::StartTraining(const std::string& task) {
   config.epochs = epochs_;
   config.seed = static_cast<std::uint64_t>(seed_);
   config.kl_weight = kl_weight_;
-  config.rotate_augment = rotate_augment_ && task == "grasp";
+  config.rotate_augment = rotate_augment_;  // the trainer keeps it only for a rotation-symmetric task
   config.threads = 1;  // a core stays with the GUI and the simulation
   const std::string dataset = dataset_, out = out_;
   cancel_ = false;
@@ -93,22 +94,23 @@ void PriorPanel::StartEvaluation(const std::string& task) {
   eval_done_ = 0;
   eval_success_ = 0;
   if (eval_thread_.joinable()) eval_thread_.join();
+  eval_cancel_ = false;
   eval_thread_ = std::jthread([this, out, count, task] {
-    LowerThisThreadsPriority();
+    LowerThisThreadsPriority();  // and so does its pool's worker, created from here
     try {
-      const PriorPolicy prior = PriorPolicy::Load(out);
-      const auto t = MakeTask(task, options_);
-      EglContext context;  // this thread's own GL context and renderer
-      Renderer renderer;
-      for (int i = 0; i < count && evaluating_; ++i) {
-        // The validation stream: this is where a person chooses settings, never on the test stream.
-        auto env = t->Make(t->Sample(kValidStream, i), &renderer);
-        const Eigen::VectorXd z = EpisodeLatent(kValidStream, i, prior.arch().latent_dim);
-        const EpisodeTrace trace = RunEpisode(*env, [&](const Observation& o) { return prior.Act(o, z); }, [&] { return !evaluating_; });
-        if (!trace.finished) break;
-        eval_success_ += trace.success ? 1 : 0;
+      // The one rollout path, as 'rollout --policy prior --seed 3': the
+      // validation stream (where a person chooses settings, never the test
+      // stream), one z per episode, the prior's options unless the studio names others.
+      RolloutPool pool(out, kValidStream, 1, options_);  // one worker: a core stays with the GUI
+      if (pool.task() != task) throw PriorError(out + " is a " + pool.task() + " prior, not " + task);
+      std::vector<CostQuery> queries;
+      for (int i = 0; i < count; ++i) queries.push_back({i, EpisodeLatent(kValidStream, i, pool.latent_dim())});
+      EpisodeHooks hooks;  // the count as each episode ends, for the bar
+      hooks.end = [&](std::size_t, Environment& env, Renderer&) {
+        eval_success_ += env.success() ? 1 : 0;
         ++eval_done_;
-      }
+      };
+      pool.Run(queries, &eval_cancel_, {}, hooks);
       LogInfo("prior: " + std::to_string(eval_success_.load()) + " of " + std::to_string(eval_done_.load()) +
               " validation environments succeeded (stream 3, one z per episode, as 'rollout --policy prior')");
     } catch (const std::exception& e) {
@@ -124,6 +126,8 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
     std::snprintf(dataset_, sizeof dataset_, "%s", dataset_default.c_str());
     std::snprintf(out_, sizeof out_, "%s", folder_.empty() || !task_.empty() ? ("prior_" + task).c_str() : folder_.c_str());
     task_ = task;
+    rotation_symmetric_ = runner.task().rotation_symmetric();
+    one_decision_ = runner.task().one_decision();
     policy_.reset();
     loaded_epoch_ = ~0ull;
   }
@@ -146,7 +150,7 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   ImGui::SetNextItemWidth(60);
   ImGui::InputFloat("lambda", &kl_weight_, 0, 0, "%.3f");
   kl_weight_ = std::clamp(kl_weight_, 0.0f, 100.0f);
-  if (task == "grasp") {
+  if (rotation_symmetric_) {
     ImGui::Checkbox("turn samples about the camera's axis", &rotate_augment_);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("each sample turned by a random angle about the camera's axis, image and grasp together");
   }
@@ -195,6 +199,11 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
   }
   // Evaluation on held-out environments.
   const bool have_checkpoint = std::filesystem::exists(std::filesystem::path(out_) / "prior.json");
+  if (evaluate_at_start_ > 0 && have_checkpoint && !evaluating_) {
+    eval_count_ = evaluate_at_start_;
+    evaluate_at_start_ = 0;
+    StartEvaluation(task);
+  }
   // Decided once: the click below starts the job and changes evaluating_.
   const bool eval_blocked = !have_checkpoint || evaluating_;
   if (eval_blocked) ImGui::BeginDisabled();
@@ -229,7 +238,7 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
         ImGui::SetNextItemWidth(-30);
         ImGui::SliderFloat(("z" + std::to_string(d)).c_str(), &z_[d], -3.0f, 3.0f, "%.2f");
       }
-      if (task_ != "grasp") {
+      if (!one_decision_) {
         std::lock_guard lock(roll_mu_);
         const bool rolling = roll_done_ != roll_wanted_;
         ImGui::TextWrapped("%s%s", roll_status_.empty() ? "" : roll_status_.c_str(), rolling ? (roll_status_.empty() ? "rolling out..." : " (rolling out...)") : "");
@@ -249,7 +258,7 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
 
 ExplorerView PriorPanel::Explore(const TaskSnapshot& snap, const Observation& observation) {
   if (!explore_ || !policy_ || policy_->arch().task != task_) return {};
-  if (task_ == "grasp") {
+  if (one_decision_) {
     if (observation.depth.width == 0) return {};
     // Decode again only when the environment, z or the weights change.
     if (!cached_ || cached_scene_ != snap.scene_version || cached_z_ != z_ || cached_epoch_ != loaded_epoch_) {

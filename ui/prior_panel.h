@@ -38,6 +38,9 @@ class PriorPanel {
   // `options`: the studio's task options (the explorer's rollouts build the same environments).
   // `train_folder`: start training into it at the first Draw (to `train_epochs` if > 0), as the button would.
   explicit PriorPanel(const std::string& folder = "", TaskOptions options = {}, std::string train_folder = "", int train_epochs = 0);
+  // Starts the evaluation on `count` validation environments as soon as the
+  // folder holds a checkpoint, as the button would (tests, scripts).
+  void EvaluateAtStart(int count) { evaluate_at_start_ = count; }
   ~PriorPanel();
   bool open_at_start() const { return !folder_.empty() || !train_at_start_.empty(); }
 
@@ -65,6 +68,10 @@ class PriorPanel {
   float kl_weight_ = static_cast<float>(PriorTrainingConfig{}.kl_weight);
   bool rotate_augment_ = PriorTrainingConfig{}.rotate_augment;  // grasp only: docs/LEARNING.md
   std::string task_;
+  // The task's: whether training may turn samples (grasp), and whether an
+  // episode is one decision, decoded and drawn as a marker (grasp), rather
+  // than a path rolled out (push, nav).
+  bool rotation_symmetric_ = false, one_decision_ = false;
 
   // Training job (its thread owns the trainer).
   std::jthread train_thread_;
@@ -79,8 +86,9 @@ class PriorPanel {
   // Evaluation job.
   std::jthread eval_thread_;
   std::atomic<int> eval_done_{0}, eval_success_{0};
-  std::atomic<bool> evaluating_{false};
+  std::atomic<bool> evaluating_{false}, eval_cancel_{false};
   int eval_count_ = 20;
+  int evaluate_at_start_ = 0;  // cleared once started
 
   // Explorer.
   bool explore_ = false;

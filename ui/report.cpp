@@ -40,9 +40,9 @@ nlohmann::json ReadJson(const std::filesystem::path& file) {
   }
 }
 
-// The samples figure's view of an environment (Camera's OpenCV frame).
-Camera SamplesCamera(const EnvSpec& spec, int width, int height) {
-  const SamplesViewpoint v = SamplesViewpointFor(spec);
+// The samples figure's view of an environment (Camera's OpenCV frame): the task's.
+Camera SamplesCamera(const Task& task, const EnvSpec& spec, int width, int height) {
+  const Viewpoint v = task.SamplesView(spec);
   Camera c;
   c.width = width;
   c.height = height;
@@ -54,13 +54,13 @@ Camera SamplesCamera(const EnvSpec& spec, int width, int height) {
 }
 
 // Prior against posterior in one environment, with its legend and a scale bar.
-void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const TrainedPosterior& post, const EnvSpec& spec,
-                   const SampleSet& set) {
+// The environment is built by `task`, with the options the samples ran with (a room file, meshes).
+void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const TrainedPosterior& post, const Task& task,
+                   const EnvSpec& spec, const SampleSet& set) {
   const int w = 720, h = 540;
-  const Camera camera = SamplesCamera(spec, w, h);
+  const Camera camera = SamplesCamera(task, spec, w, h);
   Renderer& renderer = canvas.renderer();
-  const auto task = MakeTask(spec.task);
-  auto env = task->Make(spec, &renderer);
+  auto env = task.Make(spec, &renderer);
   std::vector<Eigen::Isometry3d> poses;
   env->world().VisualPoses(poses);
   RenderTarget scene;
@@ -97,17 +97,14 @@ void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const
     entry(3.0f, OutcomeColour(true), "success");
     entry(3.0f, OutcomeColour(false), "failure");
     // Scale bar on the ground, along the image's horizontal.
-    const double length_m = spec.task == "nav" ? 1.0 : 0.1;
-    Eigen::Vector3d at = spec.task == "nav" ? Eigen::Vector3d(-3.9, -1.6, 0.0) : Eigen::Vector3d(0.55, -0.18, 0.0);
-    if (spec.task == "grasp") {
-      const auto& pose = spec.params.at("pose");
-      at = Eigen::Vector3d(pose.at(0).get<double>() - 0.02, pose.at(1).get<double>() - 0.14, 0.0);
-    }
+    const ScaleBar bar = task.SamplesScaleBar(spec);
+    const Eigen::Vector3d& at = bar.at;
+    const double length_m = bar.length_m;
     Eigen::Vector3d right = camera.X_WC.linear().col(0);
     right.z() = 0.0;
     right.normalize();
     const ImVec2 a = px(at), b = px(at + length_m * right);
-    const char* label = spec.task == "nav" ? "1 m on the floor" : "10 cm on the table";
+    const char* label = bar.label.c_str();
     const float label_w = ImGui::CalcTextSize(label).x;
     d->AddRectFilled(ImVec2(a.x - 6, a.y - fs - 10), ImVec2(std::max(b.x, a.x + label_w) + 6, a.y + 8), IM_COL32(255, 255, 255, 210));
     d->AddLine(ImVec2(a.x, a.y), ImVec2(b.x, a.y), IM_COL32(0, 0, 0, 255), 3.0f);
@@ -249,7 +246,7 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       const EnvSpec spec = task->Sample(kTestStream, e);
       const SampleSet set = RollOutSamples(post, spec, o.samples, o.threads, options);
       const auto png = figures / (name + "_samples_env" + std::to_string(e) + ".png");
-      SamplesFigure(canvas, png, post, spec, set);
+      SamplesFigure(canvas, png, post, *task, spec, set);
       const std::string rank = i == 0 ? "the hardest" : i == 1 ? "the second hardest" : i == 2 ? "the third hardest" : "number " + std::to_string(i + 1);
       figs.push_back({{"file", "figures/" + png.filename().string()},
                       {"caption", std::to_string(o.samples) + " prior policies (thin) and " + std::to_string(o.samples) +

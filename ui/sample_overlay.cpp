@@ -5,17 +5,6 @@
 
 namespace pac {
 
-SamplesViewpoint SamplesViewpointFor(const EnvSpec& spec) {
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  if (spec.task == "grasp") {
-    const auto& pose = spec.params.at("pose");
-    const Eigen::Vector3d mug(pose.at(0).get<double>(), pose.at(1).get<double>(), 0.05);
-    return {mug + Eigen::Vector3d(0.28, -0.22, 0.36), mug, 40.0 * kDeg};
-  }
-  if (spec.task == "nav") return {Eigen::Vector3d(-2.2, -2.2, 8.4), Eigen::Vector3d(-2.2, 0.3, 0.0), 50.0 * kDeg};
-  return {Eigen::Vector3d(0.64, -0.30, 0.80), Eigen::Vector3d(0.66, 0.0, 0.0), 45.0 * kDeg};
-}
-
 ImU32 OutcomeColour(bool success, int alpha) {
   return success ? IM_COL32(60, 220, 90, alpha) : IM_COL32(235, 60, 50, alpha);
 }

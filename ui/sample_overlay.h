@@ -14,15 +14,6 @@ namespace pac {
 // A world point to the draw list's pixel coordinates.
 using Projector = std::function<ImVec2(const Eigen::Vector3d&)>;
 
-// Where the samples are looked at from in an environment: close over the
-// mug, above the pushing workspace, or high over the nav room. The reports'
-// samples figures and the studio's framed view share it.
-struct SamplesViewpoint {
-  Eigen::Vector3d eye, target;  // world, m
-  double fov_y_rad = 0.8;
-};
-SamplesViewpoint SamplesViewpointFor(const EnvSpec& spec);
-
 // Green for success, red for failure; `alpha` 255 is opaque.
 ImU32 OutcomeColour(bool success, int alpha = 255);
 

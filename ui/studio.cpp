@@ -44,6 +44,24 @@
 namespace pac {
 namespace {
 
+// The studio follows the rollouts' rule (RolloutTaskOptions): with a prior or
+// a posterior opened and no options of the user's, its environments are
+// those the prior's demonstrations were recorded in (their meshes, their
+// room). A folder that does not read leaves the user's options; its panel
+// says what is wrong with it.
+TaskOptions StudioTaskOptions(const StudioOptions& o) {
+  std::string prior = o.prior_folder;
+  try {
+    if (prior.empty() && !o.posterior_folder.empty()) prior = NesTrainer::Read(o.posterior_folder).at("metadata").at("prior").get<std::string>();
+    if (!prior.empty()) return RolloutTaskOptions(ReadPriorTaskOptions(prior), o.task_options);
+  } catch (const std::exception&) {
+  }
+  return o.task_options;
+}
+
+}  // namespace
+namespace {
+
 // Reads the bound framebuffer (colour attachment 0 or the back buffer) into a PNG, row 0 at the top.
 void SaveFramebufferPng(int width, int height, const std::string& path) {
   RgbaImage image;
@@ -121,7 +139,7 @@ class Studio {
       SetScene(sim_->scene());
     } else {
       tasks_ = TaskNames();
-      task_options_ = options.task_options;
+      task_options_ = StudioTaskOptions(options);
       first_task_ = options.task;
       task_runner_ = std::make_unique<TaskRunner>(MakeTask(options.task, task_options_), options.seed, options.env);
       task_runner_->Sync(task_snap_);
@@ -133,6 +151,7 @@ class Studio {
       recording_ = std::make_unique<RecordingPanel>(options.record);
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
       prior_ = std::make_unique<PriorPanel>(options.prior_folder, task_options_, options.train_prior_folder, options.prior_epochs);
+      if (options.evaluate_prior > 0) prior_->EvaluateAtStart(options.evaluate_prior);
       posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_, options.find_hard_begin, options.find_hard_end,
                                                     options.fine_tune_folder, options.nes_envs, options.nes_epochs);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
@@ -195,7 +214,7 @@ class Studio {
   // The Samples view's viewpoint of the environment on screen, the reports'
   // figures' one: close over the mug, above the pushing workspace, over the room.
   void FrameSamples() {
-    const SamplesViewpoint v = SamplesViewpointFor(task_snap_.spec);
+    const Viewpoint v = MakeTask(task_snap_.spec.task)->SamplesView(task_snap_.spec);  // no option changes the views
     const Eigen::Vector3d d = v.eye - v.target;
     orbit_.target = v.target;
     orbit_.distance_m = d.norm();

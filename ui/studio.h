@@ -42,6 +42,7 @@ struct StudioOptions {
   // Jobs started at once, as their buttons would start them (tests, the soak).
   std::string train_prior_folder;  // the Prior section trains (or resumes) into it, on the Dataset section's file
   int prior_epochs = 0;            // > 0: to this many epochs (else the section's default)
+  int evaluate_prior = 0;          // > 0: the Prior section evaluates its checkpoint on this many validation environments
   std::string fine_tune_folder;    // the Posterior section fine-tunes the Prior section's checkpoint into it
   int nes_envs = 0, nes_epochs = 0;  // > 0: its N and epochs (else the section's defaults)
   double stats_every_s = 0.0;      // > 0: log the frame rate and the resident memory this often

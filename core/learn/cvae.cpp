@@ -6,10 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <numeric>
 #include <sstream>
+#include <string_view>
 #include <thread>
+#include <unordered_map>
 
 #include "core/learn/prior.h"
 #include "core/tasks/tabletop_setup.h"
@@ -142,7 +145,12 @@ struct CvaeImpl : nn::Module {
 
   // images [N, C, H, W], state [N, d], z [N, latent] -> [N, net_action_dim].
   torch::Tensor Decode(const torch::Tensor& images, const torch::Tensor& state, const torch::Tensor& z) {
-    std::vector<torch::Tensor> parts{dec_image->forward(images)};
+    return DecodeFeatures(dec_image->forward(images), state, z);
+  }
+  // The part of the decoder after the image network: features [N, f] (the
+  // image network's, one row per latent), state, z -> [N, net_action_dim].
+  torch::Tensor DecodeFeatures(const torch::Tensor& features, const torch::Tensor& state, const torch::Tensor& z) {
+    std::vector<torch::Tensor> parts{features};
     if (arch.state_dim > 0) parts.push_back(state);
     parts.push_back(z);
     return decoder->forward(torch::cat(parts, 1));
@@ -209,36 +217,36 @@ void FillImage(const PriorArch& a, const Normalisation& n, const DepthImage* dep
   }
 }
 
-// The environment's action as the network's target.
+// The environment's action as the network's target (arch.coding).
 std::vector<float> NetAction(const PriorArch& a, const Normalisation& n, const Eigen::VectorXf& action) {
-  if (a.task == "nav") {
+  const ActionCoding& c = a.coding;
+  if (c.categorical > 0) {
     Eigen::Index best = 0;
     action.maxCoeff(&best);
-    std::vector<float> one_hot(4, 0.0f);
+    std::vector<float> one_hot(static_cast<std::size_t>(c.categorical), 0.0f);
     one_hot[static_cast<std::size_t>(best)] = 1.0f;
     return one_hot;
   }
   std::vector<float> out;
-  const int scaled = a.task == "grasp" ? 3 : 2;
-  for (int k = 0; k < scaled; ++k) out.push_back(static_cast<float>((action[k] - n.action_mean[static_cast<std::size_t>(k)]) / n.action_std[static_cast<std::size_t>(k)]));
-  if (a.task == "grasp") {
+  for (int k = 0; k < c.scaled; ++k) out.push_back(static_cast<float>((action[k] - n.action_mean[static_cast<std::size_t>(k)]) / n.action_std[static_cast<std::size_t>(k)]));
+  if (c.half_turn_yaw) {
     // The gripper is symmetric under a half turn: twice the yaw is continuous.
-    out.push_back(std::sin(2.0f * action[3]));
-    out.push_back(std::cos(2.0f * action[3]));
+    out.push_back(std::sin(2.0f * action[c.scaled]));
+    out.push_back(std::cos(2.0f * action[c.scaled]));
   }
   return out;
 }
 
 Eigen::VectorXd EnvAction(const PriorArch& a, const Normalisation& n, const float* net) {
-  if (a.task == "nav") {
-    Eigen::VectorXd s(4);
-    for (int k = 0; k < 4; ++k) s[k] = net[k];
+  const ActionCoding& c = a.coding;
+  if (c.categorical > 0) {
+    Eigen::VectorXd s(c.categorical);
+    for (int k = 0; k < c.categorical; ++k) s[k] = net[k];
     return s;
   }
-  const int scaled = a.task == "grasp" ? 3 : 2;
-  Eigen::VectorXd out(a.action_dim);
-  for (int k = 0; k < scaled; ++k) out[k] = net[k] * n.action_std[static_cast<std::size_t>(k)] + n.action_mean[static_cast<std::size_t>(k)];
-  if (a.task == "grasp") out[3] = 0.5 * std::atan2(net[3], net[4]);
+  Eigen::VectorXd out(c.env_dim());
+  for (int k = 0; k < c.scaled; ++k) out[k] = net[k] * n.action_std[static_cast<std::size_t>(k)] + n.action_mean[static_cast<std::size_t>(k)];
+  if (c.half_turn_yaw) out[c.scaled] = 0.5 * std::atan2(net[c.scaled], net[c.scaled + 1]);
   return out;
 }
 
@@ -351,7 +359,7 @@ Normalisation Measure(const PriorArch& a, const std::vector<DemoRecord>& demos) 
     }
   }
   moments(states, static_cast<std::size_t>(a.state_dim), n.state_mean, n.state_std);
-  moments(actions, a.task == "grasp" ? 3 : a.task == "nav" ? 0 : 2, n.action_mean, n.action_std);
+  moments(actions, static_cast<std::size_t>(a.coding.scaled), n.action_mean, n.action_std);
   return n;
 }
 
@@ -390,10 +398,19 @@ Batch MakeBatch(const StepData& data, const std::vector<std::int64_t>& item_ids)
   return out;
 }
 
+// The weight w of "l1+<w>l2" (grasp's 0.1, push's 3); -1 when the loss is not of that form.
+double StepLossL2Weight(const std::string& loss) {
+  if (loss.size() < 6 || loss.rfind("l1+", 0) != 0 || loss.substr(loss.size() - 2) != "l2") return -1.0;
+  const std::string w = loss.substr(3, loss.size() - 5);
+  char* end = nullptr;
+  const double v = std::strtod(w.c_str(), &end);
+  return end == w.c_str() + w.size() && std::isfinite(v) && v >= 0.0 ? v : -1.0;
+}
+
 // Reconstruction loss per step [N] (SPEC.md): L1 + w L2 of the action, or cross-entropy of the primitive.
 torch::Tensor StepLoss(const PriorArch& a, const torch::Tensor& pred, const torch::Tensor& target) {
-  if (a.task == "nav") return -(torch::log_softmax(pred, 1) * target).sum(1);
-  const double w = a.task == "grasp" ? 0.1 : 3.0;
+  if (a.loss == "cross-entropy") return -(torch::log_softmax(pred, 1) * target).sum(1);
+  const double w = StepLossL2Weight(a.loss);
   const torch::Tensor d = pred - target;
   return d.abs().sum(1) + w * (d.pow(2).sum(1) + 1e-12).sqrt();
 }
@@ -470,48 +487,35 @@ PriorArch PriorArch::FromJson(const nlohmann::json& j) {
   for (const auto& b : a.image_branches) within("image_branches (characters)", static_cast<long long>(b.size()), 1, 256);
   within("decoder_hidden (layers)", static_cast<long long>(a.decoder_hidden.size()), 0, 16);
   for (const int w : a.decoder_hidden) within("decoder_hidden (width)", w, 1, 8192);
+  try {
+    a.coding = MakeTask(a.task)->action_coding();
+  } catch (const UsageError& e) {
+    throw PriorError(std::string("arch.task: ") + e.what());
+  }
+  if (a.coding.categorical > 0 ? a.loss != "cross-entropy" : StepLossL2Weight(a.loss) < 0.0) {
+    throw PriorError("arch.loss '" + a.loss + "' is not " + (a.coding.categorical > 0 ? "cross-entropy" : "of the form l1+<w>l2") +
+                     ", the " + a.task + " task's kind of loss");
+  }
+  // The actions' widths are the coding's: a file that says otherwise would
+  // have the decoder's output read past its end.
+  if (a.action_dim != a.coding.env_dim() || a.net_action_dim != a.coding.net_dim()) {
+    throw PriorError("arch.action_dim " + std::to_string(a.action_dim) + " and net_action_dim " + std::to_string(a.net_action_dim) +
+                     " are not the " + a.task + " task's " + std::to_string(a.coding.env_dim()) + " and " + std::to_string(a.coding.net_dim()));
+  }
   return a;
 }
 
 PriorArch PriorArchFor(const std::string& task) {
-  PriorArch a;
-  a.task = task;
-  if (task == "grasp") {
-    a.latent_dim = 10;
-    a.image_size = 128;
-    a.action_dim = 4;
-    a.net_action_dim = 5;
-    a.loss = "l1+0.1l2";
-    a.image_branches = {"1:16x5/2,32x3/2,32x3"};
-    a.decoder_hidden = {128, 128};
-  } else if (task == "push-easy" || task == "push-hard") {
-    a.latent_dim = 5;
-    a.image_size = 150;
-    a.state_dim = 12;
-    a.action_dim = 2;
-    a.net_action_dim = 2;
-    a.sequence = true;
-    a.window = 0;
-    a.loss = "l1+3l2";
-    // The authors' two convolutions and 40 keypoints, both strided here (the
-    // decoder then infers one observation in under 0.5 ms on this machine).
-    a.image_branches = {"1:10x5/2,20x3/2"};
-    a.decoder_hidden = {80, 80, 80};
-  } else if (task == "nav") {
-    a.latent_dim = 10;
-    a.image_size = 100;  // the 200 x 200 RGB-D, box-filtered by 2 (CPU cost)
-    a.image_channels = 4;
-    a.action_dim = 4;
-    a.net_action_dim = 4;
-    a.sequence = true;
-    a.window = 3;
-    a.loss = "cross-entropy";
-    a.image_branches = {"1:16x5/2,32x3/2,32x3", "3:16x5/2,32x3/2,32x3"};  // depth, RGB: separate CNNs (SPEC.md)
-    a.decoder_hidden = {128, 128};
-  } else {
-    throw PriorError("no prior architecture for task '" + task + "'");
+  std::unique_ptr<Task> t;
+  try {
+    t = MakeTask(task);
+  } catch (const UsageError& e) {
+    throw PriorError("no prior architecture for task '" + task + "': " + e.what());
   }
-  return a;
+  nlohmann::json j = PriorArch().ToJson();  // the defaults, for what the task leaves out
+  j.update(t->prior_architecture());
+  j["task"] = task;
+  return PriorArch::FromJson(j);
 }
 
 nlohmann::json PriorTrainingConfig::ToJson() const {
@@ -613,7 +617,7 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
   m.arch = PriorArchFor(task);
   const std::string camera = ObservationCameraMismatch(*MakeTask(task), demos.env_args.value("observation_camera", nlohmann::json()));
   if (!camera.empty()) throw PriorError("dataset " + demos.name + ": its demos were " + camera + ": record them again");
-  m.config.rotate_augment = config.rotate_augment && task == "grasp";
+  m.config.rotate_augment = config.rotate_augment && MakeTask(task)->rotation_symmetric();
   for (const auto& d : demos.train) {
     if ((m.arch.image_channels >= 1 && d.depth.size() != static_cast<std::size_t>(d.num_samples())) ||
         (m.arch.state_dim > 0 && (d.obs_state.empty() || d.obs_state[0].size() != m.arch.state_dim))) {
@@ -869,25 +873,85 @@ PriorPolicy PriorPolicy::Load(const std::filesystem::path& dir) {
   return PriorPolicy(std::move(impl));
 }
 
+namespace {
+
+// Whether two observations are the same to the bit (images and state).
+bool SameObservation(const Observation& a, const Observation& b) {
+  return a.depth.width == b.depth.width && a.depth.height == b.depth.height && a.depth.data == b.depth.data && a.rgb.width == b.rgb.width &&
+         a.rgb.height == b.rgb.height && a.rgb.data == b.rgb.data && a.state.size() == b.state.size() && a.state == b.state;
+}
+
+std::size_t ObservationHash(const Observation& o) {
+  const auto bytes = [](const auto& v) {
+    return std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])));
+  };
+  std::size_t h = bytes(o.depth.data);
+  h = h * 1000003u ^ bytes(o.rgb.data);
+  h = h * 1000003u ^ std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(o.state.data()), static_cast<std::size_t>(o.state.size()) * sizeof(double)));
+  return h;
+}
+
+}  // namespace
+
 std::vector<Eigen::VectorXd> PriorPolicy::ActBatch(const std::vector<const Observation*>& obs, const std::vector<Eigen::VectorXd>& zs) const {
   const PriorArch& a = impl_->arch;
+  if (obs.size() != zs.size()) throw std::invalid_argument("ActBatch: " + std::to_string(obs.size()) + " observations, " + std::to_string(zs.size()) + " latents");
   const auto n = static_cast<std::int64_t>(obs.size());
-  torch::Tensor images = torch::empty({n, a.image_channels, a.image_size, a.image_size});
-  torch::Tensor state = torch::zeros({n, std::max(1, a.state_dim)});
-  torch::Tensor z = torch::empty({n, a.latent_dim});
+  if (n == 0) return {};
+  // The image networks see each distinct observation once: the latents that
+  // share one (grasp's samples of one environment, NES's antithetic pair at
+  // the start) share its features.
+  std::vector<std::int64_t> row_of(static_cast<std::size_t>(n));
+  std::vector<const Observation*> distinct;
+  std::unordered_multimap<std::size_t, std::int64_t> seen;
   for (std::int64_t i = 0; i < n; ++i) {
     const Observation& o = *obs[static_cast<std::size_t>(i)];
-    FillImage(a, impl_->norm, o.depth.width > 0 ? &o.depth : nullptr, a.image_channels == 4 ? &o.rgb : nullptr,
-              images.data_ptr<float>() + i * a.image_channels * a.image_size * a.image_size);
+    const std::size_t h = ObservationHash(o);
+    std::int64_t found = -1;
+    for (auto [it, end] = seen.equal_range(h); it != end && found < 0; ++it) {
+      if (SameObservation(*distinct[static_cast<std::size_t>(it->second)], o)) found = it->second;
+    }
+    if (found < 0) {
+      found = static_cast<std::int64_t>(distinct.size());
+      distinct.push_back(&o);
+      seen.emplace(h, found);
+    }
+    row_of[static_cast<std::size_t>(i)] = found;
+  }
+  // PyTorch runs a small convolution on a batch of one by its own kernel and
+  // on larger batches by oneDNN's, and the two round differently (nav's
+  // third convolution, 32 x 23 x 23 in: scores differ by up to 3e-8). A
+  // batch of one is decoded as a batch of two, itself twice, so that every
+  // decision goes through oneDNN and does not depend on the batch it is
+  // decoded in, nor on which other latents share its observation
+  // (PriorTest.BatchedDecodingEqualsOneAtATimeBitForBit).
+  const auto u = static_cast<std::int64_t>(distinct.size()), u_run = std::max<std::int64_t>(2, u), n_run = std::max<std::int64_t>(2, n);
+  const std::int64_t pixels = static_cast<std::int64_t>(a.image_channels) * a.image_size * a.image_size;
+  torch::Tensor images = torch::empty({u_run, a.image_channels, a.image_size, a.image_size});
+  for (std::int64_t k = 0; k < u_run; ++k) {
+    const Observation& o = *distinct[static_cast<std::size_t>(std::min(k, u - 1))];
+    FillImage(a, impl_->norm, o.depth.width > 0 ? &o.depth : nullptr, a.image_channels == 4 ? &o.rgb : nullptr, images.data_ptr<float>() + k * pixels);
+  }
+  torch::Tensor state = torch::zeros({n_run, std::max(1, a.state_dim)});
+  torch::Tensor z = torch::empty({n_run, a.latent_dim});
+  std::vector<std::int64_t> rows(static_cast<std::size_t>(n_run));
+  for (std::int64_t i = 0; i < n_run; ++i) {
+    const std::int64_t src = std::min(i, n - 1);
+    const Observation& o = *obs[static_cast<std::size_t>(src)];
+    rows[static_cast<std::size_t>(i)] = row_of[static_cast<std::size_t>(src)];
+    if (a.state_dim > 0 && o.state.size() != a.state_dim) {
+      throw std::invalid_argument("an observation's state has " + std::to_string(o.state.size()) + " numbers, the prior's " + std::to_string(a.state_dim));
+    }
     for (int j = 0; j < a.state_dim; ++j) {
       state[i][j] = static_cast<float>((o.state[j] - impl_->norm.state_mean[static_cast<std::size_t>(j)]) / impl_->norm.state_std[static_cast<std::size_t>(j)]);
     }
-    const Eigen::VectorXd& zi = zs[static_cast<std::size_t>(i)];
+    const Eigen::VectorXd& zi = zs[static_cast<std::size_t>(src)];
     if (zi.size() != a.latent_dim) throw std::invalid_argument("z has " + std::to_string(zi.size()) + " dimensions, the prior " + std::to_string(a.latent_dim));
     for (int j = 0; j < a.latent_dim; ++j) z[i][j] = static_cast<float>(zi[j]);
   }
   torch::NoGradGuard no_grad;
-  const torch::Tensor out = impl_->model->Decode(images, state, z).contiguous();
+  const torch::Tensor features = impl_->model->dec_image->forward(images).index_select(0, torch::tensor(rows, torch::kLong));
+  const torch::Tensor out = impl_->model->DecodeFeatures(features, state, z).contiguous();
   std::vector<Eigen::VectorXd> actions;
   for (std::int64_t i = 0; i < n; ++i) actions.push_back(EnvAction(a, impl_->norm, out.data_ptr<float>() + i * a.net_action_dim));
   return actions;
@@ -980,13 +1044,13 @@ void PriorPolicy::ExportTorchScript(const std::filesystem::path& file, const Eig
   }
   // The action as EnvAction codes it, in double.
   src << "    o = h[0].double()\n";
-  if (a.task == "nav") {
+  const ActionCoding& c = a.coding;
+  if (c.categorical > 0) {
     src << "    return o\n";
   } else {
-    const int scaled = a.task == "grasp" ? 3 : 2;
-    src << "    scaled = o.narrow(0, 0, " << scaled << ") * self.action_std + self.action_mean\n";
-    if (a.task == "grasp") {
-      src << "    return torch.cat([scaled, (0.5 * torch.atan2(o[3], o[4])).reshape(1)], 0)\n";
+    src << "    scaled = o.narrow(0, 0, " << c.scaled << ") * self.action_std + self.action_mean\n";
+    if (c.half_turn_yaw) {
+      src << "    return torch.cat([scaled, (0.5 * torch.atan2(o[" << c.scaled << "], o[" << c.scaled + 1 << "])).reshape(1)], 0)\n";
     } else {
       src << "    return scaled\n";
     }

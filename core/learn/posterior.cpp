@@ -130,13 +130,14 @@ SampleSet RollOutSamples(const TrainedPosterior& p, const EnvSpec& spec, int k, 
   const auto traces = pool.Run(SampleQueries(p, spec.index, k), cancel);
   SampleSet set;
   if (cancel != nullptr && *cancel) return set;
+  const bool one_decision = MakeTask(pool.task(), pool.task_options())->one_decision();
   set.k = k;
   for (std::size_t i = 0; i < traces.size(); ++i) {
     SampleDraw d;
     d.posterior = i >= static_cast<std::size_t>(k);
     d.success = traces[i].success;
     d.path = traces[i].path;
-    if (pool.task() == "grasp" && !traces[i].actions.empty()) d.grasp = traces[i].actions.front();
+    if (one_decision && !traces[i].actions.empty()) d.grasp = traces[i].actions.front();
     (d.posterior ? set.posterior_successes : set.prior_successes) += d.success ? 1 : 0;
     set.draws.push_back(std::move(d));
   }

@@ -43,9 +43,14 @@ struct PriorArch {
   // e.g. "1:16x5/2,32x3/2,32x3". The encoder and the decoder each have their own.
   std::vector<std::string> image_branches;
   std::vector<int> decoder_hidden;  // the decoder MLP's widths
+  // How the network codes the environment's actions: the task's
+  // (Task::action_coding), not written to prior.json, whose arch stays as
+  // older checkpoints have it.
+  ActionCoding coding;
   nlohmann::json ToJson() const;
   static PriorArch FromJson(const nlohmann::json& j);
 };
+// The task's architecture (Task::prior_architecture); throws PriorError for an unknown task.
 PriorArch PriorArchFor(const std::string& task);
 
 struct PriorTrainingConfig {

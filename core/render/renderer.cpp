@@ -1,5 +1,7 @@
 #include "core/render/renderer.h"
 
+#include <map>
+
 #include <epoxy/gl.h>
 
 #include <stdexcept>
@@ -103,7 +105,10 @@ struct DrawBody {
 struct Renderer::Impl {
   GLuint scene_program = 0;
   GLuint lines_program = 0;
-  std::vector<DrawBody> bodies;
+  // Set 0 is SetBodies'; AddScene adds 1, 2, ... `current` is what Render
+  // without a set draws.
+  std::map<BodySet, std::vector<DrawBody>> sets;
+  BodySet current = 0, next = 1;
   // The ground grid's line buffer, rebuilt when its parameters change.
   GLuint grid_vao = 0, grid_vbo = 0;
   GLsizei grid_count = 0;
@@ -144,7 +149,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 }
 
 Renderer::~Renderer() {
-  impl_->bodies.clear();
+  impl_->sets.clear();
   if (impl_->grid_vao != 0) {
     glDeleteBuffers(1, &impl_->grid_vbo);
     glDeleteVertexArrays(1, &impl_->grid_vao);
@@ -153,25 +158,56 @@ Renderer::~Renderer() {
   glDeleteProgram(impl_->lines_program);
 }
 
-void Renderer::SetBodies(const std::vector<VisualBody>& bodies) {
-  impl_->bodies.clear();
+namespace {
+
+std::vector<DrawBody> Upload(const std::vector<VisualBody>& bodies) {
+  std::vector<DrawBody> out;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     DrawBody body;
     body.id = static_cast<GLuint>(i + 1);
     for (const Visual& v : bodies[i].visuals) {
       body.visuals.push_back({std::make_unique<GpuMesh>(Tessellate(v.shape)), v.X_BV.matrix().cast<float>(), v.color});
     }
-    impl_->bodies.push_back(std::move(body));
+    out.push_back(std::move(body));
   }
+  return out;
+}
+
+}  // namespace
+
+void Renderer::SetBodies(const std::vector<VisualBody>& bodies) {
+  impl_->sets[0] = Upload(bodies);
+  impl_->current = 0;
 }
 
 void Renderer::SetScene(const SceneDesc& scene) { SetBodies(SceneVisualBodies(scene)); }
 
+Renderer::BodySet Renderer::AddScene(const SceneDesc& scene) {
+  const BodySet set = impl_->next++;
+  impl_->sets[set] = Upload(SceneVisualBodies(scene));
+  impl_->current = set;
+  return set;
+}
+
+void Renderer::RemoveBodies(BodySet set) {
+  if (set == 0) return;
+  impl_->sets.erase(set);
+  if (impl_->current == set) impl_->current = 0;
+}
+
 void Renderer::Render(const Camera& camera, const std::vector<Eigen::Isometry3d>& poses, const RenderOptions& o,
                       RenderTarget& target) {
-  if (poses.size() != impl_->bodies.size()) {
+  Render(impl_->current, camera, poses, o, target);
+}
+
+void Renderer::Render(BodySet set, const Camera& camera, const std::vector<Eigen::Isometry3d>& poses, const RenderOptions& o,
+                      RenderTarget& target) {
+  static const std::vector<DrawBody> kNone;
+  const auto found = impl_->sets.find(set);
+  const std::vector<DrawBody>& bodies = found != impl_->sets.end() ? found->second : kNone;
+  if (poses.size() != bodies.size()) {
     throw std::invalid_argument("Render: " + std::to_string(poses.size()) + " poses for " +
-                                std::to_string(impl_->bodies.size()) + " bodies");
+                                std::to_string(bodies.size()) + " bodies");
   }
   target.Resize(camera.width, camera.height);
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
@@ -203,9 +239,9 @@ void Renderer::Render(const Camera& camera, const std::vector<Eigen::Isometry3d>
   const GLint loc_normal = glGetUniformLocation(p, "u_normal_matrix");
   const GLint loc_color = glGetUniformLocation(p, "u_color");
   const GLint loc_id = glGetUniformLocation(p, "u_body_id");
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
     if (i < o.hidden.size() && o.hidden[i]) continue;
-    const DrawBody& b = impl_->bodies[i];
+    const DrawBody& b = bodies[i];
     glUniform1ui(loc_id, b.id);
     const Eigen::Matrix4f X_WB = poses[i].matrix().cast<float>();
     for (const DrawVisual& v : b.visuals) {

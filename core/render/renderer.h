@@ -4,6 +4,7 @@
 // whatever context is current (a GLFW window or an EGL context) and must be
 // used on that context's thread only.
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -63,13 +64,23 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Uploads the meshes of what is drawn, replacing what was there; body i
-  // gets mask id i + 1.
+  // gets mask id i + 1. They become the set that Render without one draws.
   void SetBodies(const std::vector<VisualBody>& bodies);
   // SetBodies(SceneVisualBodies(scene)): the bodies, then the robots' links.
   void SetScene(const SceneDesc& scene);
+  // Several environments can share one renderer (a rollout worker advances
+  // many in lockstep): each uploads its scene once, as a set of its own, and
+  // draws it by its handle. The set added last is also the one Render
+  // without a handle draws, until SetBodies or another AddScene.
+  using BodySet = std::uint64_t;
+  BodySet AddScene(const SceneDesc& scene);
+  void RemoveBodies(BodySet set);  // its meshes freed; a handle no longer held is ignored
   // Draws the bodies at poses X_WB (one per body, as World::VisualPoses gives
-  // them) as seen by `camera` into `target`, resized to the camera's size.
+  // them) as seen by `camera` into `target`, resized to the camera's size:
+  // those of `set`, or without one the current set.
   void Render(const Camera& camera, const std::vector<Eigen::Isometry3d>& poses, const RenderOptions& options,
+              RenderTarget& target);
+  void Render(BodySet set, const Camera& camera, const std::vector<Eigen::Isometry3d>& poses, const RenderOptions& options,
               RenderTarget& target);
 
  private:

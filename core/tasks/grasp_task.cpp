@@ -264,4 +264,46 @@ std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& optio
 
 std::vector<std::string> TaskNames() { return {"grasp", "push-easy", "push-hard", "nav"}; }
 
+std::vector<std::string> PaperTasks() { return {"grasp", "push-easy", "nav"}; }
+
+nlohmann::json GraspTask::prior_architecture() const {
+  return {{"latent_dim", 10},
+          {"image_size", 128},
+          {"action_dim", 4},
+          {"net_action_dim", 5},
+          {"loss", "l1+0.1l2"},
+          {"image_branches", {"1:16x5/2,32x3/2,32x3"}},
+          {"decoder_hidden", {128, 128}}};
+}
+
+nlohmann::json GraspTask::DescribeSampledActions(const EnvSpec& spec, const std::vector<Eigen::VectorXd>& actions) const {
+  if (actions.empty()) return nlohmann::json::object();
+  const auto& pose = spec.params.at("pose");
+  const Eigen::Vector2d c(pose.at(0).get<double>(), pose.at(1).get<double>());
+  double sx = 0, sy = 0;
+  std::vector<int> sectors(8, 0);
+  for (const auto& a : actions) {
+    const double th = std::atan2(a[1] - c.y(), a[0] - c.x());
+    sx += std::cos(th);
+    sy += std::sin(th);
+    ++sectors[static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor((th + std::numbers::pi) / (std::numbers::pi / 4))), 0, 7))];
+  }
+  const double r = std::hypot(sx, sy) / static_cast<double>(actions.size());
+  return {{"rim_angle_circular_std_deg", std::sqrt(-2.0 * std::log(std::max(r, 1e-12))) * 180.0 / std::numbers::pi},
+          {"rim_sectors_of_45_deg_hit", std::count_if(sectors.begin(), sectors.end(), [](int n) { return n > 0; })}};
+}
+
+Viewpoint GraspTask::SamplesView(const EnvSpec& spec) const {
+  const auto& pose = spec.params.at("pose");
+  const Eigen::Vector3d mug(pose.at(0).get<double>(), pose.at(1).get<double>(), 0.05);
+  return {mug + Eigen::Vector3d(0.28, -0.22, 0.36), mug, 40.0 * std::numbers::pi / 180.0};
+}
+
+ScaleBar GraspTask::SamplesScaleBar(const EnvSpec& spec) const {
+  const auto& pose = spec.params.at("pose");
+  return {Eigen::Vector3d(pose.at(0).get<double>() - 0.02, pose.at(1).get<double>() - 0.14, 0.0), 0.1, "10 cm on the table"};
+}
+
+Viewpoint GraspTask::VideoView() const { return TabletopVideoView(); }
+
 }  // namespace pac

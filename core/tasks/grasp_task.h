@@ -24,6 +24,16 @@ class GraspTask : public Task {
   // Grasps the rim at one of five places spread around it, away from the handle.
   Eigen::VectorXd ExpertAction(Environment& env, int demo) const override;
   int demos_per_env() const override { return 5; }
+  // (x, y, z) normalised, the yaw as (sin 2 yaw, cos 2 yaw).
+  ActionCoding action_coding() const override { return {0, 3, true}; }
+  nlohmann::json prior_architecture() const override;
+  bool rotation_symmetric() const override { return true; }
+  bool one_decision() const override { return true; }
+  // The grasps' angles about the mug's axis: their circular spread and how many 45-degree sectors they hit.
+  nlohmann::json DescribeSampledActions(const EnvSpec& spec, const std::vector<Eigen::VectorXd>& actions) const override;
+  Viewpoint SamplesView(const EnvSpec& spec) const override;
+  ScaleBar SamplesScaleBar(const EnvSpec& spec) const override;
+  Viewpoint VideoView() const override;
 
  private:
   TaskOptions options_;

@@ -408,11 +408,13 @@ NavEnvironment::NavEnvironment(const NavRoom& room, EnvSpec spec, Renderer* rend
   cam.far_m = 10.0;
   scene_.cameras[kTaskCamera] = cam;
   world_ = std::make_unique<World>(scene_);
-  if (renderer_ != nullptr) renderer_->SetScene(scene_);
+  if (renderer_ != nullptr) bodies_ = renderer_->AddScene(scene_);
   Reset();
 }
 
-NavEnvironment::~NavEnvironment() = default;
+NavEnvironment::~NavEnvironment() {
+  if (renderer_ != nullptr) renderer_->RemoveBodies(bodies_);
+}
 
 void NavEnvironment::Reset() {
   SetPose(room_.start);
@@ -447,14 +449,18 @@ RenderOptions NavEnvironment::ObservationRenderOptions() const {
 void NavEnvironment::RenderObservation(CameraImages& out) {
   if (renderer_ == nullptr) throw std::logic_error("nav: observations need a renderer");
   world_->VisualPoses(poses_);
-  RenderCameraImages(*renderer_, target_, FrontCamera(), poses_, out, ObservationRenderOptions());
+  const Camera cam = FrontCamera();
+  renderer_->Render(bodies_, cam, poses_, ObservationRenderOptions(), target_);
+  target_.ReadRgb(out.rgb);
+  target_.ReadDepth(cam.near_m, cam.far_m, out.depth);
+  target_.ReadMask(out.mask);
 }
 
 const Observation& NavEnvironment::Observe() {
   if (renderer_ == nullptr) throw std::logic_error("nav: observations need a renderer");
   world_->VisualPoses(poses_);
   const Camera cam = FrontCamera();
-  renderer_->Render(cam, poses_, ObservationRenderOptions(), target_);
+  renderer_->Render(bodies_, cam, poses_, ObservationRenderOptions(), target_);
   target_.ReadRgb(observation_.rgb);
   target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
   observation_.state = Eigen::Vector3d(pose_.x, pose_.y, pose_.yaw);
@@ -772,6 +778,30 @@ Eigen::VectorXd NavTask::ExpertAction(Environment& env, int demo) const {
   if (error > kTurnThreshold_rad) return NavAction(NavPrimitive::kLeft);
   if (error < -kTurnThreshold_rad) return NavAction(NavPrimitive::kRight);
   return NavAction(NavPrimitive::kForward);
+}
+
+nlohmann::json NavTask::prior_architecture() const {
+  return {{"latent_dim", 10},
+          {"image_size", 100},  // the 200 x 200 RGB-D, box-filtered by 2 (CPU cost)
+          {"image_channels", 4},
+          {"action_dim", 4},
+          {"net_action_dim", 4},
+          {"sequence", true},
+          {"window", 3},
+          {"loss", "cross-entropy"},
+          {"image_branches", {"1:16x5/2,32x3/2,32x3", "3:16x5/2,32x3/2,32x3"}},  // depth, RGB: separate CNNs (SPEC.md)
+          {"decoder_hidden", {128, 128}}};
+}
+
+Viewpoint NavTask::SamplesView(const EnvSpec& /*spec*/) const {
+  return {Eigen::Vector3d(-2.2, -2.2, 8.4), Eigen::Vector3d(-2.2, 0.3, 0.0), 50.0 * std::numbers::pi / 180.0};
+}
+
+ScaleBar NavTask::SamplesScaleBar(const EnvSpec& /*spec*/) const { return {Eigen::Vector3d(-3.9, -1.6, 0.0), 1.0, "1 m on the floor"}; }
+
+// The room from high above its right wall.
+Viewpoint NavTask::VideoView() const {
+  return {Eigen::Vector3d(-2.15, -4.2, 6.8), Eigen::Vector3d(-2.15, 0.25, 0.0), 50.0 * std::numbers::pi / 180.0};
 }
 
 }  // namespace pac

@@ -77,6 +77,11 @@ class NavTask : public Task {
   Eigen::VectorXd ExpertAction(Environment& env, int demo) const override;
   int demos_per_env() const override { return 2; }
   int expert_version() const override { return 2; }  // 2: routes keep 0.4 m of clearance beyond the margin
+  ActionCoding action_coding() const override { return {4, 0, false}; }  // scores over the four primitives
+  nlohmann::json prior_architecture() const override;
+  Viewpoint SamplesView(const EnvSpec& spec) const override;
+  ScaleBar SamplesScaleBar(const EnvSpec& spec) const override;
+  Viewpoint VideoView() const override;
   const NavRoom& room() const { return room_; }
 
  private:
@@ -148,6 +153,7 @@ class NavEnvironment : public Environment {
   NavRoom room_;  // a copy: an environment may outlive its task
   EnvSpec spec_;
   Renderer* renderer_;
+  Renderer::BodySet bodies_ = 0;  // this environment's meshes in the renderer (shared by a worker's lockstep batch)
   SceneDesc scene_;
   std::unique_ptr<World> world_;
   int robot_body_ = 0;

@@ -210,4 +210,27 @@ Eigen::VectorXd PushTask::ExpertAction(Environment& env, int demo) const {
   return step;
 }
 
+nlohmann::json PushTask::prior_architecture() const {
+  // The authors' two convolutions and 40 keypoints, both strided here (the
+  // decoder then infers one observation in under 0.5 ms on this machine).
+  return {{"latent_dim", 5},
+          {"image_size", 150},
+          {"state_dim", 12},
+          {"action_dim", 2},
+          {"net_action_dim", 2},
+          {"sequence", true},
+          {"window", 0},
+          {"loss", "l1+3l2"},
+          {"image_branches", {"1:10x5/2,20x3/2"}},
+          {"decoder_hidden", {80, 80, 80}}};
+}
+
+Viewpoint PushTask::SamplesView(const EnvSpec& /*spec*/) const {
+  return {Eigen::Vector3d(0.64, -0.30, 0.80), Eigen::Vector3d(0.66, 0.0, 0.0), 45.0 * std::numbers::pi / 180.0};
+}
+
+ScaleBar PushTask::SamplesScaleBar(const EnvSpec& /*spec*/) const { return {Eigen::Vector3d(0.55, -0.18, 0.0), 0.1, "10 cm on the table"}; }
+
+Viewpoint PushTask::VideoView() const { return TabletopVideoView(); }
+
 }  // namespace pac

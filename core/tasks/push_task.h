@@ -20,6 +20,11 @@ class PushTask : public Task {
   int demos_per_env() const override { return 2; }
   // The cost is the distance short of the target region over 0.2 m: a near miss costs less than 1.
   bool cost_is_failure() const override { return false; }
+  ActionCoding action_coding() const override { return {0, 2, false}; }  // (dx, dy), normalised
+  nlohmann::json prior_architecture() const override;
+  Viewpoint SamplesView(const EnvSpec& spec) const override;
+  ScaleBar SamplesScaleBar(const EnvSpec& spec) const override;
+  Viewpoint VideoView() const override;
 
  private:
   bool hard_;

@@ -57,7 +57,9 @@ RobotDesc ArmAt(const Eigen::VectorXd& q, double finger_m) {
 ArmTaskEnvironment::ArmTaskEnvironment(EnvSpec spec, Renderer* renderer)
     : spec_(std::move(spec)), renderer_(renderer) {}
 
-ArmTaskEnvironment::~ArmTaskEnvironment() = default;
+ArmTaskEnvironment::~ArmTaskEnvironment() {
+  if (renderer_ != nullptr) renderer_->RemoveBodies(bodies_);
+}
 
 Eigen::Isometry3d ArmTaskEnvironment::EndEffectorPose() const { return arm_->ToolPose(*world_); }
 
@@ -66,13 +68,16 @@ std::int64_t ArmTaskEnvironment::steps() const { return world_->steps(); }
 void ArmTaskEnvironment::BuildWorld(const ArmController::Config& config) {
   world_ = std::make_unique<World>(scene_);
   arm_ = std::make_unique<ArmController>(*world_, config);
-  if (renderer_ != nullptr) renderer_->SetScene(scene_);
+  if (renderer_ != nullptr) {
+    renderer_->RemoveBodies(bodies_);
+    bodies_ = renderer_->AddScene(scene_);
+  }
 }
 
 void ArmTaskEnvironment::RenderTaskCamera() {
   if (renderer_ == nullptr) throw std::logic_error(spec_.task + ": observations need a renderer");
   world_->VisualPoses(poses_);
-  renderer_->Render(scene_.GetCamera(kTaskCamera), poses_, ObservationRenderOptions(), target_);
+  renderer_->Render(bodies_, scene_.GetCamera(kTaskCamera), poses_, ObservationRenderOptions(), target_);
 }
 
 void ArmTaskEnvironment::RenderDepthObservation() {
@@ -96,6 +101,10 @@ void ArmTaskEnvironment::StepArm(int n) {
     AfterStep();
     NotifyStep();
   }
+}
+
+Viewpoint TabletopVideoView() {
+  return {Eigen::Vector3d(1.55, -1.25, 1.05), Eigen::Vector3d(0.35, 0.0, 0.25), 50.0 * std::numbers::pi / 180.0};
 }
 
 }  // namespace pac

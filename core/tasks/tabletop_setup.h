@@ -22,6 +22,8 @@ inline constexpr double kTaskCameraAxisX = 0.5, kTaskCameraAxisY = 0.0;
 // and the overhead task camera: size x size pixels, fov_deg (vertical and
 // horizontal), 0.7 m above the axis.
 SceneDesc TabletopTaskScene(const std::string& name, int camera_size, double fov_deg);
+// The arm's workspace from the front left: the arm tasks' video view.
+Viewpoint TabletopVideoView();
 // The arm at the origin with joints q (7) and each finger at `finger_m`.
 RobotDesc ArmAt(const Eigen::VectorXd& q, double finger_m);
 
@@ -57,6 +59,7 @@ class ArmTaskEnvironment : public Environment {
  private:
   void RenderTaskCamera();
   Renderer* renderer_;  // may be null: no observations
+  Renderer::BodySet bodies_ = 0;  // this environment's meshes in the renderer (shared by a worker's lockstep batch)
   RenderTarget target_;
   std::vector<Eigen::Isometry3d> poses_;
 };

@@ -17,21 +17,32 @@ namespace pac {
 
 double Environment::time_s() const { return world().time_s(); }
 
+EpisodeStepper::EpisodeStepper(Environment& env) : env_(env) { trace_.path.push_back(env.EndEffectorPose().translation()); }
+
+void EpisodeStepper::Apply(const Eigen::VectorXd& action) {
+  trace_.actions.push_back(action);
+  env_.Act(action);
+  ++trace_.decisions;
+  trace_.path.push_back(env_.EndEffectorPose().translation());
+}
+
+EpisodeTrace EpisodeStepper::Finish() {
+  trace_.finished = true;
+  trace_.success = env_.success();
+  trace_.cost = env_.cost();
+  trace_.physics_steps = env_.steps();
+  trace_.info = env_.Info();
+  return std::move(trace_);
+}
+
 EpisodeTrace RunEpisode(Environment& env, const std::function<Eigen::VectorXd(const Observation&)>& policy,
                         const std::function<bool()>& stop) {
-  EpisodeTrace t;
-  t.path.push_back(env.EndEffectorPose().translation());
-  while (!env.done()) {
-    if (stop && stop()) return t;
-    t.actions.push_back(policy(env.Observe()));
-    env.Act(t.actions.back());
-    ++t.decisions;
-    t.path.push_back(env.EndEffectorPose().translation());
+  EpisodeStepper episode(env);
+  while (!episode.done()) {
+    if (stop && stop()) return episode.Abandon();
+    episode.Apply(policy(env.Observe()));
   }
-  t.finished = true;
-  t.success = env.success();
-  t.cost = env.cost();
-  return t;
+  return episode.Finish();
 }
 
 std::vector<std::string> ObjectFiles(const TaskOptions& options) {
@@ -99,6 +110,10 @@ std::string ObservationCameraMismatch(const Task& task, const nlohmann::json& re
   }
   return "seen through a camera of " + describe(seen) + "; the " + task.name() + " task's has " + describe(now);
 }
+
+bool NamesAnything(const TaskOptions& options) { return !options.objects_dir.empty() || !options.config_file.empty(); }
+
+TaskOptions RolloutTaskOptions(const TaskOptions& recorded, const TaskOptions& given) { return NamesAnything(given) ? given : recorded; }
 
 nlohmann::json TaskOptionsJson(const TaskOptions& options) {
   nlohmann::json j{{"objects", options.objects_dir}, {"object_scale", options.object_scale}, {"config_file", options.config_file}};

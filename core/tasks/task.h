@@ -96,6 +96,36 @@ class Environment {
   std::function<void()> step_observer_;
 };
 
+// Where an environment is looked at from outside (world, m): the studio's
+// Samples view, the reports' figures, the rollout videos.
+struct Viewpoint {
+  Eigen::Vector3d eye = Eigen::Vector3d(1, 0, 1), target = Eigen::Vector3d::Zero();
+  double fov_y_rad = 0.8;
+};
+
+// A scale bar drawn on the ground of a figure: where it starts (world, m),
+// its length along the image's horizontal, and its caption.
+struct ScaleBar {
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  double length_m = 0.1;
+  std::string label;
+};
+
+// How a learned policy's network codes the task's actions (docs/LEARNING.md),
+// so that core/learn needs no task's name. The network's action is either
+// scores over `categorical` choices (the environment's action is the scores,
+// the environment acts on the largest), or continuous: the first `scaled`
+// components normalised by the demonstrations' mean and standard deviation,
+// then, with `half_turn_yaw`, the yaw action[scaled] coded as (sin 2 yaw,
+// cos 2 yaw), continuous for a gripper symmetric under a half turn.
+struct ActionCoding {
+  int categorical = 0;
+  int scaled = 0;
+  bool half_turn_yaw = false;
+  int net_dim() const { return categorical > 0 ? categorical : scaled + (half_turn_yaw ? 2 : 0); }
+  int env_dim() const { return categorical > 0 ? categorical : scaled + (half_turn_yaw ? 1 : 0); }
+};
+
 class Task {
  public:
   virtual ~Task() = default;
@@ -118,6 +148,32 @@ class Task {
   // (grasp, nav); false where a failure can cost less than 1 (push: the
   // box's distance short of the target). Bounds on the two then differ.
   virtual bool cost_is_failure() const { return true; }
+
+  // What a learned policy needs to know of the task.
+  virtual ActionCoding action_coding() const = 0;
+  // The cVAE prior's architecture for it (docs/LEARNING.md), as PriorArch's
+  // JSON without the task and the coding.
+  virtual nlohmann::json prior_architecture() const = 0;
+  // Whether a scene turned about the task camera's vertical axis, with the
+  // action turned with it, is another valid example (grasp: the camera looks
+  // straight down): prior training may then augment by turning.
+  virtual bool rotation_symmetric() const { return false; }
+  // Whether an episode is one decision (grasp: open loop, the decoded grasp
+  // is shown as a marker) rather than a path of them (push, nav).
+  virtual bool one_decision() const { return false; }
+  // Facts about a prior's sampled actions in one environment for
+  // `sample-prior` (grasp: how spread around the rim); empty by default.
+  virtual nlohmann::json DescribeSampledActions(const EnvSpec& /*spec*/, const std::vector<Eigen::VectorXd>& /*actions*/) const {
+    return nlohmann::json::object();
+  }
+
+  // Where the studio's Samples view and the reports look at environment
+  // `spec` from (close over grasp's mug, above push's workspace, high over
+  // the nav room), and the scale bar their figures draw.
+  virtual Viewpoint SamplesView(const EnvSpec& spec) const = 0;
+  virtual ScaleBar SamplesScaleBar(const EnvSpec& spec) const = 0;
+  // A wide view of the whole episode, for videos.
+  virtual Viewpoint VideoView() const = 0;
 };
 
 // Environment streams (docs/LEARNING.md): an environment is (seed, index) and
@@ -141,9 +197,32 @@ struct EpisodeTrace {
   bool success = false;
   double cost = 1.0;
   int decisions = 0;
+  std::int64_t physics_steps = 0;              // Environment::steps at the end
+  nlohmann::json info = nlohmann::json::object();  // Environment::Info at the end (nav: the routes)
 };
+// The bookkeeping of one episode, decision by decision: RunEpisode and the
+// rollout pool's lockstep batches (which decide for many environments at
+// once) share it, so an episode's trace is the same either way.
+class EpisodeStepper {
+ public:
+  explicit EpisodeStepper(Environment& env);  // records where the end effector starts
+  bool done() const { return env_.done(); }
+  Environment& env() { return env_; }
+  // One decision: the action applied, the path extended.
+  void Apply(const Eigen::VectorXd& action);
+  // The trace of the episode run to its end (finished, its outcome), or cut
+  // short (not finished).
+  EpisodeTrace Finish();
+  EpisodeTrace Abandon() { return std::move(trace_); }
+
+ private:
+  Environment& env_;
+  EpisodeTrace trace_;
+};
+
 // Runs `policy` in `env` until the episode ends or `stop` (checked before each
-// decision) says so. Every rollout of a learned policy goes through here.
+// decision) says so: one episode on this thread (the studio's live views,
+// the tests). The rollout pool (core/learn/rollout_pool.h) runs many.
 EpisodeTrace RunEpisode(Environment& env, const std::function<Eigen::VectorXd(const Observation&)>& policy,
                         const std::function<bool()>& stop = {});
 
@@ -158,6 +237,15 @@ struct TaskOptions {
   // see ObjectFilesForStream.
   bool object_split = false;
 };
+
+// Whether the options name anything (a mesh folder or a room file) rather
+// than leave the task's defaults.
+bool NamesAnything(const TaskOptions& options);
+// The one rule for the environments a learned policy runs in (every verb,
+// the pool and the studio follow it): where its demonstrations were recorded
+// (`recorded`: their imported meshes, their room file), unless the user names
+// other options (`given` names anything).
+TaskOptions RolloutTaskOptions(const TaskOptions& recorded, const TaskOptions& given);
 
 // As datasets' env_args (task_config) and priors record them: {"objects",
 // "object_scale", "config_file"}; missing keys read as the defaults.
@@ -195,5 +283,8 @@ std::string ObservationCameraMismatch(const Task& task, const nlohmann::json& re
 // grasp, push-easy, push-hard, nav; throws UsageError listing the tasks.
 std::unique_ptr<Task> MakeTask(const std::string& name, const TaskOptions& options = {});
 std::vector<std::string> TaskNames();
+// The paper's three tasks, in its order: grasp, push-easy, nav (what
+// `pipeline --task all` runs and the bench suite measures).
+std::vector<std::string> PaperTasks();
 
 }  // namespace pac

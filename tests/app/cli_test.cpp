@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
@@ -37,6 +38,36 @@ TEST(CliTest, UnknownVerbSceneOrOptionIsAUsageError) {
   ExpectUsageError(RunPacstudio("bench sideways"), "unknown benchmark 'sideways'");
 }
 
+// A preset is a file, read whole before any stage runs: a typo in a key (it
+// would silently keep a default), a number out of range or a missing task is
+// refused with the file and the key named, and nothing is written.
+TEST(CliTest, APresetFileIsCheckedBeforeAnyStageRuns) {
+  const auto dir = test::OutputDir("preset_bad");
+  nlohmann::json smoke;
+  std::ifstream(std::string(PACSTUDIO_TEST_ASSET_DIR) + "/presets/smoke.json") >> smoke;
+  ASSERT_TRUE(smoke.at("tasks").contains("grasp"));
+  const auto write = [&](const std::string& name, const nlohmann::json& j) {
+    std::ofstream(dir / name) << j.dump(2);
+    return (dir / name).string();
+  };
+  auto typo = smoke;
+  typo["tasks"]["grasp"]["prior"]["epoch"] = 3;
+  auto range = smoke;
+  range["tasks"]["grasp"]["test_envs"] = 0;
+  auto no_nav = smoke;
+  no_nav["tasks"].erase("nav");
+  for (const auto& [file, task, needle] : {std::tuple<std::string, std::string, std::string>{write("typo.json", typo), "grasp", "unknown key 'tasks.grasp.prior.epoch'"},
+                                          {write("range.json", range), "grasp", "test_envs = 0 is not an integer in [1, 10000000]"},
+                                          {write("no_nav.json", no_nav), "nav", "has no settings for task nav"}}) {
+    const auto out = dir / ("out_" + std::filesystem::path(file).stem().string());
+    ExpectUsageError(RunPacstudio("--gfx egl pipeline --task " + task + " --preset '" + file + "' --out '" + out.string() + "'", "env -u DISPLAY"),
+                     needle);
+    EXPECT_FALSE(std::filesystem::exists(out)) << "a refused preset wrote " << out;
+  }
+  ExpectUsageError(RunPacstudio("--gfx egl pipeline --task grasp --preset huge --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
+                   "--preset huge: no preset file");
+}
+
 // The benchmark suite at its smallest, as a user runs it: every figure the
 // suite promises is in its JSON, and the scratch demos and priors it trained
 // to measure with are gone afterwards (it used to leave 16 MB per run).
@@ -52,19 +83,27 @@ TEST(CliTest, BenchSuitePrintsEveryFigureAndLeavesNoScratchFiles) {
   for (const char* task : {"grasp", "push-easy", "nav"}) {
     SCOPED_TRACE(task);
     EXPECT_GT(j["expert_rollout"][task]["median_core_seconds"].get<double>(), 0.0);
-    const auto& p = j["policy_rollouts"][task];
-    EXPECT_GT(p["core_seconds_per_rollout"].get<double>(), 0.0);
-    EXPECT_GT(p["rollouts_per_second_threads_1"].get<double>(), 0.0);
-    const std::string every_core = "rollouts_per_second_threads_" + std::to_string(std::max(1u, std::thread::hardware_concurrency()));
-    ASSERT_TRUE(p.contains(every_core)) << p.dump();
-    EXPECT_GT(p[every_core].get<double>(), 0.0);
+    for (const char* way : {"unbatched", "batched"}) {
+      SCOPED_TRACE(way);
+      const auto& p = j["policy_rollouts"][task][way];
+      EXPECT_GT(p["core_seconds_per_rollout"].get<double>(), 0.0);
+      EXPECT_GT(p["core_seconds_per_decision"].get<double>(), 0.0);
+      EXPECT_GT(p["time_per_decision"]["decide"].get<double>(), 0.0);
+      EXPECT_GT(p["time_per_decision"]["observe"].get<double>(), 0.0);
+      EXPECT_GT(p["rollouts_per_second_threads_1"].get<double>(), 0.0);
+      const std::string every_core = "rollouts_per_second_threads_" + std::to_string(std::max(1u, std::thread::hardware_concurrency()));
+      ASSERT_TRUE(p.contains(every_core)) << p.dump();
+      EXPECT_GT(p[every_core].get<double>(), 0.0);
+    }
+    EXPECT_EQ(j["policy_rollouts"][task]["unbatched"]["batch"], 1);
+    EXPECT_GT(j["policy_rollouts"][task]["core_seconds_per_decision_ratio"].get<double>(), 0.0);
     EXPECT_GT(j["decoder"][task]["decoder_ms_one_observation"].get<double>(), 0.0);
     EXPECT_GT(j["decoder"][task]["decoder_ms_per_observation_in_batch"].get<double>(), 0.0);
     EXPECT_EQ(j["priors"][task], "scratch: 2 epochs on 4 expert demos");
   }
-  ASSERT_EQ(j["nes_epoch_push_easy"].size(), 2u);
-  EXPECT_EQ(j["nes_epoch_push_easy"][0]["rollouts"], 4);
-  EXPECT_EQ(j["nes_epoch_push_easy"][1]["rollouts"], 6);
+  ASSERT_EQ(j["nes_epoch"].size(), 2u);
+  EXPECT_EQ(j["nes_epoch"][0]["rollouts"], 4);
+  EXPECT_EQ(j["nes_epoch"][1]["rollouts"], 6);
   std::string left;
   for (const auto& e : std::filesystem::directory_iterator(tmp)) left += e.path().filename().string() + " ";
   EXPECT_TRUE(left.empty()) << "left in TMPDIR: " << left;
@@ -254,12 +293,12 @@ TEST(CliTest, RolloutReportsTheExpertsSuccessAsJson) {
   std::vector<std::string> progress;
   std::istringstream lines(logged.err);
   for (std::string l; std::getline(lines, l);) {
-    if (l.find(" environments, ") != std::string::npos) progress.push_back(l);
+    if (l.find(" / 3 environments") != std::string::npos) progress.push_back(l);
   }
   ASSERT_FALSE(progress.empty()) << logged.err;
   EXPECT_LE(progress.size(), 3u) << logged.err;
-  EXPECT_EQ(progress.front().rfind("grasp expert: 1 / 3 environments, ", 0), 0u) << logged.err;
-  EXPECT_EQ(progress.back().rfind("grasp expert: 3 / 3 environments, ", 0), 0u) << logged.err;
+  EXPECT_EQ(progress.front().rfind("grasp expert: ", 0), 0u) << logged.err;
+  EXPECT_EQ(progress.back(), "grasp expert: 3 / 3 environments") << logged.err;
 }
 
 TEST(CliTest, RolloutWritesAVideoOfItsEpisodes) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <tuple>
 
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
@@ -240,6 +241,24 @@ TEST(PriorTest, BadInputsAreNamed) {
   r = test::RunPacstudio("train-prior --dataset '" + push.string() + "' --out '" + (dir / "grasp_prior").string() + "' --epochs 2");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("another architecture"), std::string::npos) << r.err;
+  // An architecture whose action widths are not its task's coding (the
+  // decoder's output would be read past its end), or whose loss is not its
+  // kind: refused with the field named.
+  for (const auto& [key, value, message] : {std::tuple<const char*, nlohmann::json, std::string>{
+                                                "net_action_dim", 3, "arch.action_dim 4 and net_action_dim 3 are not the grasp task's 4 and 5"},
+                                            {"loss", "cross-entropy", "arch.loss 'cross-entropy' is not of the form l1+<w>l2"}}) {
+    const auto bad = dir / (std::string("grasp_prior_bad_") + key);
+    std::filesystem::create_directories(bad);
+    for (const char* f : {"prior.json", "prior.pt"}) std::filesystem::copy_file(dir / "grasp_prior" / f, bad / f, std::filesystem::copy_options::overwrite_existing);
+    nlohmann::json m;
+    std::ifstream(bad / "prior.json") >> m;
+    m.at("arch")[key] = value;
+    std::ofstream(bad / "prior.json") << m.dump();
+    r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + bad.string() + "' --envs 0:1");
+    EXPECT_EQ(r.exit_code, 1) << key;  // an input file refused
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(bad.filename().string()), std::string::npos) << r.err;
+  }
   // The demonstrations' own stream is not an evaluation.
   r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + (dir / "grasp_prior").string() + "' --envs 0:1 --seed 0");
   EXPECT_EQ(r.exit_code, 2);
@@ -333,6 +352,46 @@ TEST(PriorTest, RolloutWithThePriorSamplesOneLatentPerEpisodeOnTheValidationStre
   // Seeded: the same command, the same latents and outcomes.
   const auto again = nlohmann::json::parse(test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + dir.string() + "' --envs 0:3 --json").out);
   EXPECT_EQ(again["per_episode"], j["per_episode"]);
+}
+
+// The decoder's answer for one observation and latent does not depend on the
+// batch it is decoded in (its size, its other members, its place there), bit
+// for bit: what lets rollouts be batched without changing their outcomes.
+TEST(PriorTest, BatchedDecodingEqualsOneAtATimeBitForBit) {
+  EglContext context;
+  Renderer renderer;
+  for (const std::string task_name : {"grasp", "push-easy", "nav"}) {
+    const auto dir = test::OutputDir("prior_batched_" + task_name);
+    std::string error;
+    ASSERT_FALSE(test::TrainSmallPrior(dir, task_name, 1, &error).empty()) << error;
+    const PriorPolicy prior = PriorPolicy::Load(dir / "prior");
+    const auto task = MakeTask(task_name);
+    std::vector<Observation> obs;
+    for (int e = 0; e < 5; ++e) obs.push_back(task->Make(task->Sample(kValidStream, e), &renderer)->Observe());
+    const int dim = prior.arch().latent_dim;
+    std::vector<Eigen::VectorXd> alone;
+    std::vector<const Observation*> all_obs;
+    std::vector<Eigen::VectorXd> all_z;
+    for (int k = 0; k < 16; ++k) {
+      all_obs.push_back(&obs[static_cast<std::size_t>(k * 3 % 5)]);
+      all_z.push_back(EpisodeLatent(11, k, dim));
+      alone.push_back(prior.Act(*all_obs.back(), all_z.back()));
+    }
+    for (const int threads : {1, 2}) {
+    SetTorchThreads(threads);  // the rollout workers run torch on one thread each
+    for (const std::size_t b : {2u, 3u, 7u, 16u}) {
+      for (std::size_t first = 0; first + b <= 16; first += b) {
+        const std::vector<const Observation*> o(all_obs.begin() + static_cast<std::ptrdiff_t>(first), all_obs.begin() + static_cast<std::ptrdiff_t>(first + b));
+        const std::vector<Eigen::VectorXd> z(all_z.begin() + static_cast<std::ptrdiff_t>(first), all_z.begin() + static_cast<std::ptrdiff_t>(first + b));
+        const auto batched = prior.ActBatch(o, z);
+        for (std::size_t k = 0; k < b; ++k) {
+          EXPECT_EQ(batched[k], alone[first + k]) << task_name << ": " << threads << " threads, batch " << b << ", member " << k
+                                                  << ": largest difference " << (batched[k] - alone[first + k]).cwiseAbs().maxCoeff();
+        }
+      }
+    }
+    }
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/learn/prior.h"
 #include "core/render/gl_context.h"
@@ -61,6 +62,42 @@ TEST(RolloutPoolTest, OutcomesDoNotDependOnTheNumberOfWorkers) {
   EXPECT_TRUE(paths_differ) << "every query gave the same path: the latents or environments were not used";
 }
 
+// Lockstep batches change no outcome: each task's 50 rollouts (environments
+// in pairs, so that latents share an observation at the start) give the
+// same costs, paths and decisions, bit for bit, one at a time on one worker
+// and 16 at a time on two, and with a batch of 7 whose members change as
+// episodes of different lengths leave and join.
+TEST(RolloutPoolTest, OutcomesDoNotDependOnTheBatch) {
+  for (const std::string task : {"grasp", "push-easy", "nav"}) {
+    const auto dir = test::OutputDir("pool_batch_" + task);
+    std::string error;
+    ASSERT_FALSE(test::TrainSmallPrior(dir, task, 2, &error).empty()) << error;
+    std::vector<CostQuery> queries;
+    RolloutPool alone(dir / "prior", kValidStream, 1);
+    for (int i = 0; i < 50; ++i) queries.push_back({i / 2, EpisodeLatent(21, i, alone.latent_dim())});
+    alone.set_batch(1);
+    const auto one = alone.Run(queries);
+    RolloutPool batched(dir / "prior", kValidStream, 2);
+    EXPECT_EQ(batched.batch(), 16);
+    const auto sixteen = batched.Run(queries);
+    batched.set_batch(7);
+    const auto seven = batched.Run(queries);
+    std::set<int> lengths;
+    for (std::size_t k = 0; k < queries.size(); ++k) {
+      ASSERT_TRUE(one[k].finished) << task << " " << k;
+      EXPECT_EQ(one[k].cost, sixteen[k].cost) << task << " " << k;
+      EXPECT_EQ(one[k].path, sixteen[k].path) << task << " " << k;
+      EXPECT_EQ(one[k].actions, sixteen[k].actions) << task << " " << k;
+      EXPECT_EQ(one[k].cost, seven[k].cost) << task << " " << k;
+      EXPECT_EQ(one[k].path, seven[k].path) << task << " " << k;
+      lengths.insert(one[k].decisions);
+    }
+    if (task != "grasp") {
+      EXPECT_GT(lengths.size(), 1u) << task << ": every episode as long: no batch changed its members";
+    }
+  }
+}
+
 // A prior trained on demonstrations of imported meshes is rolled out on those
 // meshes (the dataset's task options, carried by the checkpoint), by the pool
 // and by the rollout verb, not on procedural mugs.
@@ -113,6 +150,83 @@ TEST(RolloutPoolTest, ACheckpointThatDoesNotLoadIsNamed) {
   } catch (const PriorError& e) {
     EXPECT_NE(std::string(e.what()).find("nothing/prior.json"), std::string::npos) << e.what();
   }
+}
+
+// One rollout path: `rollout --policy prior --seed 2` (its latents
+// EpisodeLatent(2, i), eval's prior latents on the test stream) gives, episode
+// by episode, the pool's outcomes; so does the expert, through the pool and
+// through `rollout --policy expert`; and the hooks see every episode once, in order.
+TEST(RolloutPoolTest, TheRolloutVerbEvalAndThePoolGiveTheSameOutcomes) {
+  const auto dir = test::OutputDir("pool_one_path");
+  std::string error;
+  ASSERT_FALSE(test::TrainSmallPrior(dir, "push-easy", 3, &error).empty()) << error;
+  std::vector<CostQuery> queries;
+  for (int i = 0; i < 4; ++i) queries.push_back({i, EpisodeLatent(kTestStream, i, 5)});
+  std::vector<std::size_t> begun, ended;
+  EpisodeHooks hooks;
+  hooks.begin = [&](std::size_t k, Environment& env, Renderer&) {
+    EXPECT_EQ(env.spec().index, queries[k].env);
+    begun.push_back(k);
+  };
+  hooks.end = [&](std::size_t k, Environment& env, Renderer&) {
+    EXPECT_TRUE(env.done());
+    ended.push_back(k);
+  };
+  RolloutPool pool(dir / "prior", kTestStream, 1);
+  const auto traces = pool.Run(queries, nullptr, {}, hooks);
+  EXPECT_EQ(begun, (std::vector<std::size_t>{0, 1, 2, 3}));
+  EXPECT_EQ(ended, begun);
+  auto r = test::RunPacstudio("rollout --task push-easy --policy prior --seed 2 --threads 2 --checkpoint '" + (dir / "prior").string() +
+                                  "' --envs 0:4 --json",
+                              "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto verb = nlohmann::json::parse(r.out);
+  EXPECT_EQ(verb.at("threads"), 2);
+  ASSERT_EQ(verb.at("per_episode").size(), queries.size());
+  bool paths_differ = false;
+  for (std::size_t k = 0; k < queries.size(); ++k) {
+    const auto& e = verb.at("per_episode")[k];
+    EXPECT_EQ(e.at("index").get<long long>(), queries[k].env);
+    EXPECT_EQ(e.at("success").get<bool>(), traces[k].success) << k;
+    EXPECT_EQ(e.at("cost").get<double>(), traces[k].cost) << k;
+    EXPECT_EQ(e.at("z").get<std::vector<double>>(), std::vector<double>(queries[k].z.data(), queries[k].z.data() + 5)) << k;
+    if (traces[k].path != traces[0].path) paths_differ = true;
+  }
+  EXPECT_TRUE(paths_differ) << "every episode took the same path: the latents or environments were not used";
+
+  // The expert, through the pool and the verb, against the task's expert by hand.
+  const auto expert = RolloutPool::Expert("push-easy", {}, kValidStream, 2);
+  EXPECT_TRUE(expert->expert());
+  std::vector<CostQuery> demos;
+  for (int i = 0; i < 3; ++i) demos.push_back({i, Eigen::VectorXd()});
+  const auto pooled = expert->Run(demos);
+  r = test::RunPacstudio("rollout --task push-easy --policy expert --seed 3 --envs 0:3 --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto expert_verb = nlohmann::json::parse(r.out);
+  EglContext context;
+  Renderer renderer;
+  const auto task = MakeTask("push-easy");
+  for (std::size_t k = 0; k < demos.size(); ++k) {
+    auto env = task->Make(task->Sample(kValidStream, demos[k].env), &renderer);
+    const EpisodeTrace t = RunEpisode(*env, [&](const Observation&) { return task->ExpertAction(*env, static_cast<int>(k % 2)); });
+    EXPECT_EQ(pooled[k].path, t.path) << k;
+    EXPECT_EQ(expert_verb.at("per_episode")[k].at("cost").get<double>(), t.cost) << k;
+    EXPECT_EQ(expert_verb.at("per_episode")[k].at("demo").get<int>(), static_cast<int>(k % 2)) << k;
+  }
+  EXPECT_THROW(expert->Run({{0, Eigen::VectorXd::Zero(5)}}), PriorError);  // the expert takes no latent
+}
+
+// The one rule for a learned policy's environments: the recorded options,
+// unless the user's name a mesh folder or a room file.
+TEST(RolloutPoolTest, TheUsersOptionsWinOnlyWhenTheyNameSomething) {
+  TaskOptions recorded, given;
+  recorded.config_file = "room.json";
+  EXPECT_EQ(RolloutTaskOptions(recorded, given).config_file, "room.json");
+  given.object_scale = 0.001;  // a scale alone names no meshes
+  EXPECT_EQ(RolloutTaskOptions(recorded, given).config_file, "room.json");
+  given.objects_dir = "mugs";
+  EXPECT_EQ(RolloutTaskOptions(recorded, given).objects_dir, "mugs");
+  EXPECT_EQ(RolloutTaskOptions(recorded, given).config_file, "");
 }
 
 }  // namespace

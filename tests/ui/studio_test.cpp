@@ -5,6 +5,7 @@
 #include <fstream>
 #include <regex>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "datasets/hdf5_dataset.h"
@@ -302,6 +303,26 @@ TEST(StudioTest, LatentExplorerDrawsThePushPriorsPath) {
   ASSERT_FALSE(img.empty());
   const int path = success ? CountViewportColour(img, 60, 220, 90) : CountViewportColour(img, 235, 60, 50);
   EXPECT_GT(path, 40) << "no " << (success ? "green" : "red") << " path in " << shot;
+}
+
+// The Prior section's evaluation is the rollout path `rollout --policy prior`
+// takes: on the shipped grasp prior (trained, so its outcomes vary), the
+// same successes on the same validation environments and latents, and in
+// the environments its demonstrations were recorded in.
+TEST(StudioTest, ThePriorSectionsEvaluationIsTheRolloutVerbs) {
+  const std::string prior = std::string(PACSTUDIO_TEST_SOURCE_DIR) + "/../docs/results/paper-2026-12-16/grasp/prior";
+  ASSERT_TRUE(std::filesystem::exists(prior + "/prior.pt")) << prior;
+  const auto verb = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + prior + "' --envs 0:48 --json", "env -u DISPLAY");
+  ASSERT_EQ(verb.exit_code, 0) << verb.err;
+  const auto j = nlohmann::json::parse(verb.out);
+  int successes = 0;
+  for (const auto& e : j.at("per_episode")) successes += e.at("success").get<bool>() ? 1 : 0;
+  EXPECT_GT(successes, 0) << "the shipped prior failed everywhere: the comparison shows little";
+  EXPECT_LT(successes, 48) << "the shipped prior succeeded everywhere: the comparison shows little";
+  const auto r = test::RunPacstudio("gui --task grasp --prior '" + prior + "' --evaluate-prior 48 --quit-when-logged 'prior: [0-9]+ of 48 validation environments succeeded' --quit-after 500");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("prior: " + std::to_string(successes) + " of 48 validation environments succeeded"), std::string::npos)
+      << "rollout --policy prior: " << successes << " of 48\n" << r.err;
 }
 
 // DIR/prior, a push prior of a few demos, and DIR/post, one NES epoch of it on 2 environments.
