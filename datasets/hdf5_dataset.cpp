@@ -2,6 +2,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/isolated.h"
+#include "core/util/json_read.h"
 #include "core/util/rng.h"
 
 #include <fcntl.h>
@@ -289,10 +290,30 @@ void CopyAttributes(hid_t from, hid_t to, const std::vector<std::string>& skip, 
 EnvSpec EnvFromJson(const nlohmann::json& j) {
   EnvSpec e;
   e.task = j.at("task").get<std::string>();
-  e.seed = j.at("seed").get<std::uint64_t>();
-  e.index = j.at("index").get<std::int64_t>();
+  e.seed = IntegerAt<std::uint64_t>(j, "seed");  // a float seed would be cast with undefined behaviour
+  e.index = IntegerAt<std::int64_t>(j, "index");
   e.params = j.at("params");
   return e;
+}
+
+// A demo's JSON attribute `key` (its environment, its info): what does not
+// parse, or does not describe an environment, is refused naming the file,
+// the demo and the attribute (fuzz_dataset found a damaged 'env' escaping
+// as a raw JSON exception).
+nlohmann::json DemoJson(const std::filesystem::path& file, const std::string& demo, const char* key, const std::string& text) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    Fail(file, demo + "'s attribute '" + key + "' is not JSON: " + e.what());
+  }
+}
+
+EnvSpec DemoEnv(const std::filesystem::path& file, const std::string& demo, const std::string& text) {
+  try {
+    return EnvFromJson(DemoJson(file, demo, "env", text));
+  } catch (const nlohmann::json::exception& e) {
+    Fail(file, demo + "'s attribute 'env' is not an environment: " + e.what());
+  }
 }
 
 H OpenFile(const std::filesystem::path& file, unsigned flags) {
@@ -402,7 +423,7 @@ Dataset Dataset::Open(const std::filesystem::path& file) {
     ReadIntAttr(g, "demo", demo);
     ReadIntAttr(g, "success", success);
     std::string env;
-    if (ReadStringAttr(g, "env", env)) s.env = EnvFromJson(nlohmann::json::parse(env));
+    if (ReadStringAttr(g, "env", env)) s.env = DemoEnv(file, name, env);
     s.num_samples = static_cast<int>(n);
     s.demo = static_cast<int>(demo);
     s.success = success != 0;
@@ -602,8 +623,8 @@ DemoRecord Dataset::Read(const std::string& name) const {
   r.demo = static_cast<int>(demo);
   r.success = success != 0;
   std::string s;
-  if (ReadStringAttr(g, "env", s)) r.env = EnvFromJson(nlohmann::json::parse(s));
-  if (ReadStringAttr(g, "info", s)) r.info = nlohmann::json::parse(s);
+  if (ReadStringAttr(g, "env", s)) r.env = DemoEnv(file_, name, s);
+  if (ReadStringAttr(g, "info", s)) r.info = DemoJson(file_, name, "info", s);
   return r;
 }
 
@@ -646,6 +667,14 @@ std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& f
       long long n = -1;
       if (!ReadIntAttr(g, "num_samples", n)) problem(name + " has no attribute 'num_samples'");
       sum += std::max(n, 0LL);
+      std::string env;
+      if (ReadStringAttr(g, "env", env)) {
+        try {
+          (void)DemoEnv(file, name, env);
+        } catch (const DatasetError& e) {
+          problem(std::string(e.what()).substr(("dataset " + file.string() + ": ").size()));  // problem() names the file
+        }
+      }
       for (const char* key : {"actions", "rewards", "dones", "states"}) {
         if (H5Lexists(g, key, H5P_DEFAULT) <= 0) {
           problem(name + " has no '" + key + "'");

@@ -323,6 +323,11 @@ TEST(DatasetTest, NonFiniteValuesAndWrongShapesAreNamedByValidateAndTraining) {
        "demo_1/obs/depth is "},
       {"no_width", "g = f['data/demo_0']; n = g['actions'].shape[0]; del g['actions']; g.create_dataset('actions', shape=(n, 0), dtype='f4')",
        "demo_0/actions is "},
+      // A demo's environment that does not parse, or whose seed is a float
+      // (fuzz_dataset: a raw JSON exception, and a cast with undefined behaviour).
+      {"bad_env", "f['data/demo_0'].attrs['env'] = '{\"task\": \"push-easy\", \"seed\": 0, \"index\": [1'", "demo_0's attribute 'env' is not JSON"},
+      {"float_seed", "import json; a = f['data/demo_1'].attrs; e = json.loads(a['env']); e['seed'] = 1.5e30; a['env'] = json.dumps(e)",
+       "demo_1's attribute 'env' is not an environment"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
