@@ -2,10 +2,13 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <new>
 #include <string>
+
+#include <unistd.h>
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
@@ -92,7 +95,29 @@ static void AddBatchOption(CLI::App* cmd) {
       ->check(CLI::Range(1, 256));
 }
 
+// libgomp, which runs torch's and oneDNN's threads, reads its wait policy
+// once, when it is loaded (before main): by default a thread waiting at a
+// barrier spins for 300 000 rounds, burning the core that another job (or
+// this job's other thread) needs. The verbs that train with several torch
+// threads run themselves again with OMP_WAIT_POLICY=PASSIVE unless the user
+// chose a policy: as fast alone (a push prior: 288 samples/s against 286),
+// a quarter faster beside another job (142 to 149 against 114 to 120;
+// docs/PERFORMANCE.md). The rollout workers run torch on one thread each,
+// which never waits at a barrier.
+static void PassiveOpenMpWaitsForTraining(int argc, char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  bool trains = false;
+  for (int i = 1; i < argc && i < 4; ++i) {
+    const std::string a = argv[i];
+    trains = trains || a == "train-prior" || a == "pipeline" || a == "bench";
+  }
+  if (!trains) return;
+  ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  ::execv("/proc/self/exe", argv);  // on failure, go on with the default policy
+}
+
 int main(int argc, char** argv) {
+  PassiveOpenMpWaitsForTraining(argc, argv);
   // A peer that closes a socket or pipe (a spacenavd that accepts and hangs
   // up, a reader of our output that quits) makes the write fail with EPIPE,
   // which the caller handles, instead of killing the process with SIGPIPE.
