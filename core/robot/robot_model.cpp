@@ -56,8 +56,10 @@ class UrdfReader {
       : urdf_(std::move(urdf)), search_(std::move(search)) {}
 
   RobotModel Read() {
-    if (!std::filesystem::exists(urdf_)) throw InputError("URDF file " + urdf_.string() + " does not exist");
     std::error_code ec;
+    const bool there = std::filesystem::exists(urdf_, ec);  // not the throwing form: a name too long is the file's problem
+    if (ec) throw InputError("URDF file " + urdf_.string() + " cannot be read: " + ec.message());
+    if (!there) throw InputError("URDF file " + urdf_.string() + " does not exist");
     if (std::filesystem::is_regular_file(urdf_, ec) && std::filesystem::file_size(urdf_, ec) > kMaxUrdfBytes) {
       throw InputError("URDF file " + urdf_.string() + " is larger than " + std::to_string(kMaxUrdfBytes >> 20) + " MiB");
     }

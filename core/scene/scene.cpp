@@ -213,6 +213,8 @@ SceneDesc SceneFromJson(const json& j) {
       }
     } catch (const json::exception& e) {
       throw UsageError("robot '" + r.name + "': " + e.what());
+    } catch (const InputError& e) {  // its URDF's own error, which names the URDF: the scene is named too
+      throw UsageError("robot '" + r.name + "': " + e.what());
     }
     s.robots.push_back(std::move(r));
   }
@@ -294,6 +296,8 @@ SceneDesc LoadScene(const std::string& name_or_path) {
   } catch (const UsageError& e) {
     throw InputError("scene file " + path.string() + ": " + e.what());
   } catch (const json::exception& e) {
+    throw InputError("scene file " + path.string() + ": " + e.what());
+  } catch (const std::filesystem::filesystem_error& e) {  // a path it names that the system refuses (fuzz_scene: a name too long)
     throw InputError("scene file " + path.string() + ": " + e.what());
   }
 }

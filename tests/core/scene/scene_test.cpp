@@ -88,6 +88,17 @@ TEST(SceneTest, BadFilesAreNamedInTheError) {
       EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
     }
   }
+  // A robot whose URDF path is longer than the system allows (fuzz_scene:
+  // std::filesystem's exception escaped, naming no scene).
+  const auto long_name = dir / "long_name.json";
+  std::ofstream(long_name) << R"({"robots": [{"name": "r", "urdf": "robots/)" << std::string(5000, 'x') << R"(.urdf"}]})";
+  try {
+    LoadScene(long_name.string());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(long_name.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("File name too long"), std::string::npos) << e.what();
+  }
   const auto negative = dir / "negative.json";
   std::ofstream(negative) << R"({"bodies": [{"name": "b", "shape": {"type": "box", "size": [1, 1, 1]}, "mass": -1}]})";
   try {
