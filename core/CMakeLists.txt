@@ -22,6 +22,7 @@ add_library(pacstudio_core
   tasks/push_task.cpp
   tasks/nav_task.cpp
   tasks/task_runner.cpp
+  tasks/operator.cpp
   scene/geometry.cpp
   scene/camera.cpp
   scene/scene.cpp

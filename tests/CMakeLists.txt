@@ -72,7 +72,7 @@ pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp datasets/hdf5_d
 if(NOT PACSTUDIO_SANITIZE)
   add_dependencies(datasets_tests pacstudio)
 endif()
-pacstudio_test(task_tests SOURCES core/tasks/grasp_task_test.cpp core/tasks/push_task_test.cpp core/tasks/nav_task_test.cpp LIBS pacstudio::core pacstudio::datasets)
+pacstudio_test(task_tests SOURCES core/tasks/grasp_task_test.cpp core/tasks/push_task_test.cpp core/tasks/nav_task_test.cpp core/tasks/operator_test.cpp LIBS pacstudio::core pacstudio::datasets)
 pacstudio_test(devices_tests SOURCES devices/keyboard_jog_test.cpp devices/spacemouse_test.cpp LIBS pacstudio::devices pacstudio::core)
 pacstudio_test(app_tests SOURCES app/cli_test.cpp app/teleop_test.cpp LIBS pacstudio::datasets opencv_core opencv_videoio)
 add_dependencies(app_tests pacstudio)

@@ -63,7 +63,7 @@ DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Rende
                                " actions but its re-simulation did not: the simulation is not deterministic");
     }
     return episode.actions[t++].cast<double>();
-  }, -1);
+  }, episode.demo);
   if (t != episode.actions.size() || r.success != episode.success) {
     LogWarning("hand episode of environment " + std::to_string(episode.spec.index) +
                ": the re-simulation differs from the live run (" + std::to_string(t) + " of " +
@@ -71,6 +71,7 @@ DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Rende
                "); the file keeps the re-simulation");
   }
   r.info["source"] = kTeleoperationSource;
+  r.info.update(episode.info);
   return r;
 }
 

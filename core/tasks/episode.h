@@ -21,7 +21,7 @@ namespace pac {
 
 struct DemoRecord {
   EnvSpec env;
-  int demo = -1;      // the expert's demo mode, -1 by hand
+  int demo = -1;      // the expert's demo mode; the simulated operator's demo number in the environment; -1 by a person
   bool success = false;
   nlohmann::json info = nlohmann::json::object();
   std::vector<Eigen::VectorXf> actions;  // one per step

@@ -8,6 +8,7 @@
 #include "core/sim/world.h"
 #include "core/util/assets.h"
 #include "core/util/error.h"
+#include "core/tasks/operator.h"
 #include "core/tasks/tabletop_setup.h"
 #include "core/util/rng.h"
 
@@ -148,6 +149,88 @@ class PushEnvironment : public ArmTaskEnvironment {
   bool done_ = false;
 };
 
+// How far the box reaches from its centre behind it (along -u) and to its side (along n).
+struct BoxExtent {
+  double behind = 0.0, lateral = 0.0;
+};
+BoxExtent Extent(const Eigen::Vector2d& size, double yaw, const Eigen::Vector2d& u) {
+  const Eigen::Vector2d ax(std::cos(yaw), std::sin(yaw)), ay(-std::sin(yaw), std::cos(yaw));
+  const Eigen::Vector2d half = 0.5 * size, n(-u.y(), u.x());
+  return {std::abs(u.dot(ax)) * half.x() + std::abs(u.dot(ay)) * half.y(), std::abs(n.dot(ax)) * half.x() + std::abs(n.dot(ay)) * half.y()};
+}
+
+// The simulated person at the push task (docs/OPERATOR.md). They look at
+// the box and the tool; aim a push through the box towards the middle of the
+// target with an error in the direction and in where across the face they
+// put the fingers (drawn per aim); go there round the box, then push at
+// their top speed, steering to stay on the line; and re-aim (new errors)
+// when the fingers slip off the face.
+class PushOperatorIntent : public OperatorIntent {
+ public:
+  Eigen::VectorXd See(const Environment& env) const override {
+    const auto& e = dynamic_cast<const PushEnvironment&>(env);
+    if (!known_) {
+      region_ = e.region();
+      size_ = e.box_size();
+      known_ = true;
+    }
+    Eigen::VectorXd s(5);
+    s << e.BoxXY(), e.BoxYaw(), e.EndEffectorPose().translation().head<2>();
+    return s;
+  }
+  void Begin(const OperatorConfig& c, Rng& rng) override {
+    known_ = false;
+    pushing_ = false;
+    Aim(c, rng);
+  }
+  Eigen::Vector3d Want(const Eigen::VectorXd& seen, const OperatorConfig& c, Rng& rng) override {
+    const Eigen::Vector2d b = seen.head<2>(), p = seen.tail<2>();
+    const Eigen::Vector4d& r = region_;
+    const Eigen::Vector2d goal(0.5 * (r[0] + r[1]), std::clamp(b.y(), r[2] + 0.03, r[3] - 0.03));
+    const Eigen::Vector2d u0 = (goal - b).normalized();
+    const Eigen::Vector2d u = Eigen::Rotation2Dd(direction_error_) * u0, n(-u.y(), u.x());
+    const BoxExtent ext = Extent(size_, seen[2], u);
+    constexpr double kFinger = 0.012;  // the fingers' half extent around the tool point, m
+    const double back = ext.behind + kFinger;
+    const Eigen::Vector2d contact = b - u * back + n * std::clamp(offset_, -ext.lateral, ext.lateral);
+    const double along = (p - b).dot(u), across = (p - contact).dot(n);
+    Eigen::Vector2d v = Eigen::Vector2d::Zero();
+    if (pushing_) {
+      if (std::abs(across) > 0.6 * ext.lateral + kFinger || along > -back + 0.02) {
+        Aim(c, rng);  // off the face, or beside the box: look again and aim anew
+        pushing_ = false;
+      } else {
+        v = c.speed_limit_mps * u - 2.0 * across * n;  // on: push, steering back onto the line
+      }
+    }
+    if (!pushing_) {
+      const Eigen::Vector2d stand = contact - 0.04 * u;
+      Eigen::Vector2d target = stand;
+      if (along > -back - 0.01) {
+        // Not behind the box: round it on the nearer side, clear of it, first sideways.
+        const double side = (p - b).dot(n) >= 0.0 ? 1.0 : -1.0;
+        const double clear = ext.lateral + kFinger + 0.04;
+        target = std::abs((p - b).dot(n)) < clear - 0.01 ? Eigen::Vector2d(p + n * side * (clear - std::abs((p - b).dot(n))) - 0.01 * u)
+                                                          : Eigen::Vector2d(b + n * side * clear - u * (back + 0.04));
+      }
+      v = (target - p) / 0.4;  // a person closes most of a gap in about half a second
+      if (target == stand && (stand - p).norm() < 0.01) pushing_ = true;
+    }
+    return Eigen::Vector3d(v.x(), v.y(), 0.0);
+  }
+
+ private:
+  void Aim(const OperatorConfig& c, Rng& rng) {
+    direction_error_ = c.aim_direction_rad * rng.Normal();
+    offset_ = c.aim_offset_m * rng.Normal();
+  }
+  mutable bool known_ = false;
+  mutable Eigen::Vector4d region_ = Eigen::Vector4d::Zero();
+  mutable Eigen::Vector2d size_ = Eigen::Vector2d::Zero();
+  bool pushing_ = false;
+  double direction_error_ = 0.0, offset_ = 0.0;
+};
+
 }  // namespace
 
 EnvSpec PushTask::Sample(std::uint64_t seed, std::int64_t index) const {
@@ -232,5 +315,7 @@ Viewpoint PushTask::SamplesView(const EnvSpec& /*spec*/) const {
 ScaleBar PushTask::SamplesScaleBar(const EnvSpec& /*spec*/) const { return {Eigen::Vector3d(0.55, -0.18, 0.0), 0.1, "10 cm on the table"}; }
 
 Viewpoint PushTask::VideoView() const { return TabletopVideoView(); }
+
+std::unique_ptr<OperatorIntent> PushTask::MakeOperatorIntent() const { return std::make_unique<PushOperatorIntent>(); }
 
 }  // namespace pac

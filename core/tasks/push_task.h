@@ -25,6 +25,8 @@ class PushTask : public Task {
   Viewpoint SamplesView(const EnvSpec& spec) const override;
   ScaleBar SamplesScaleBar(const EnvSpec& spec) const override;
   Viewpoint VideoView() const override;
+  // The simulated person aims behind the box and pushes it towards the target (docs/OPERATOR.md).
+  std::unique_ptr<OperatorIntent> MakeOperatorIntent() const override;
 
  private:
   bool hard_;

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "core/sim/world.h"
+#include "core/tasks/operator.h"
 #include "core/util/error.h"
 #include "core/util/rng.h"
 
@@ -136,6 +137,8 @@ std::uint64_t TaskOptionsHash(const TaskOptions& options) {
   }
   return h.value();
 }
+
+std::unique_ptr<OperatorIntent> Task::MakeOperatorIntent() const { return nullptr; }
 
 std::string StreamName(std::uint64_t stream) {
   switch (stream) {

@@ -21,6 +21,7 @@
 namespace pac {
 
 class World;
+class OperatorIntent;  // core/tasks/operator.h
 
 struct EnvSpec {
   std::string task;
@@ -174,6 +175,9 @@ class Task {
   virtual ScaleBar SamplesScaleBar(const EnvSpec& spec) const = 0;
   // A wide view of the whole episode, for videos.
   virtual Viewpoint VideoView() const = 0;
+  // The simulated person's intent (operator.h) for `collect --operator`: what
+  // they watch and where they aim; null where the task has no operator model.
+  virtual std::unique_ptr<OperatorIntent> MakeOperatorIntent() const;
 };
 
 // Environment streams (docs/LEARNING.md): an environment is (seed, index) and

@@ -39,6 +39,10 @@ struct HandEpisode {
   std::vector<Eigen::VectorXf> actions;
   bool success = false;
   double cost = 1.0;
+  // Merged into the demo's info when it is recorded (a simulated operator's
+  // source and attempts); empty for a person's.
+  nlohmann::json info = nlohmann::json::object();
+  int demo = -1;  // a person's: -1; the simulated operator's: its demo number in the environment
 };
 
 struct TaskSnapshot {
