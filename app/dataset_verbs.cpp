@@ -11,16 +11,91 @@
 #include "core/util/error.h"
 #include "core/util/progress_line.h"
 #include "core/util/rng.h"
+#include "core/tasks/operator.h"
 #include "datasets/hdf5_dataset.h"
 #include "datasets/recording.h"
 
 namespace pac {
 
+namespace {
+
+// collect --operator: the simulated person's demos, each re-simulated with
+// observations by the recorder as a demo by hand is.
+int CollectOperatorDemos(const CollectVerbOptions& o, const Task& task, const EnvRange& range) {
+  const OperatorConfig config = o.operator_config.empty() ? OperatorConfig{} : OperatorConfig::Load(o.operator_config);
+  if (!task.MakeOperatorIntent()) {
+    throw UsageError("collect --operator: the " + o.task + " task has no operator model yet (docs/OPERATOR.md says which tasks have one)");
+  }
+  RecordingPlan plan;
+  plan.task = o.task;
+  plan.options = o.task_options;
+  plan.seed = o.seed;
+  plan.env_begin = range.begin;
+  plan.env_end = range.end;
+  plan.per_env = o.per_env;
+  plan.source = kOperatorSource;
+  plan.operator_args = {{"config", config.ToJson()}, {"seed", o.operator_seed}};
+  plan.file = o.out;
+  plan.resume = o.resume;
+  DemoRecorder recorder(plan);
+  std::set<std::pair<std::int64_t, int>> have;  // (environment, demo number) in the file
+  for (const auto& d : recorder.dataset().demos()) {
+    if (d.env.seed == o.seed) have.insert({d.env.index, d.demo});
+  }
+  EglContext context;
+  Renderer renderer;
+  const long long todo = (range.end - range.begin) * o.per_env;
+  long long done = 0, attempts = 0, given_up = 0;
+  double person_s = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  ProgressLine line;
+  for (std::int64_t i = range.begin; i < range.end; ++i) {
+    for (int k = 0; k < o.per_env; ++k) {
+      ++done;
+      // Resuming: demo k of this environment is in the file already (the draws of demo k are its own).
+      if (have.count({i, k}) != 0) continue;
+      const OperatorDemo d = RunOperatorDemo(task, task.Sample(o.seed, i), config, o.operator_seed, k);
+      attempts += d.attempts;
+      person_s += d.seconds;
+      if (d.success) {
+        HandEpisode e = d.episode;
+        e.demo = k;
+        e.info = {{"source", kOperatorSource}, {"operator", d.Info()}};
+        recorder.Save(task, e, renderer);
+      } else {
+        ++given_up;
+      }
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const int bar = static_cast<int>(30 * done / todo);
+      line.Update(Sprintf("collect %s (operator) [%.*s%.*s] %lld/%lld demos, %zu in the file, %lld attempts, %lld given up, "
+                          "%.0f s of the person's time, %.1f s", o.task.c_str(), bar, "##############################", 30 - bar,
+                          "..............................", done, todo, recorder.dataset().demos().size(), attempts, given_up, person_s, s),
+                  done == todo);
+    }
+  }
+  line.Finish();
+  const int saved = recorder.saved_this_session();
+  std::printf("%s: %zu demos, %d samples (operator: %d saved now, %lld attempts, %lld environments given up after %d attempts; "
+              "%.1f minutes of the person's time, %.1f s a saved demo)\n",
+              o.out.c_str(), recorder.dataset().demos().size(), recorder.dataset().total_samples(), saved, attempts, given_up,
+              config.max_attempts, person_s / 60.0, saved > 0 ? person_s / saved : 0.0);
+  return 0;
+}
+
+}  // namespace
+
 int RunCollectVerb(const CollectVerbOptions& o) {
-  if (!o.expert) throw UsageError("collect records the scripted expert: pass --expert (teleoperation records in the studio)");
+  if (o.expert == o.operator_model) {
+    throw UsageError("collect records the scripted expert (--expert) or the simulated operator (--operator): pass one "
+                     "(a person's teleoperation records in the studio or with teleop --headless)");
+  }
+  if (!o.operator_model && (!o.operator_config.empty() || o.operator_seed != 0)) {
+    throw UsageError("--operator-config and --operator-seed set the simulated operator: pass --operator");
+  }
   if (o.per_env < 1) throw UsageError("--per-env must be at least 1");
   const auto task = MakeTask(o.task, o.task_options);
   const EnvRange range = ParseEnvRange(o.envs);
+  if (o.operator_model) return CollectOperatorDemos(o, *task, range);
   // The scripted expert is deterministic: a mode repeated in one environment would record the same demo twice.
   if (o.per_env > task->demos_per_env()) {
     throw UsageError("--per-env " + std::to_string(o.per_env) + ": the " + o.task + " expert has " +

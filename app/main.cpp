@@ -29,7 +29,7 @@ constexpr const char* kUsage =
     "  inspect ROBOT.urdf      a robot's links, joints, limits, mass and a hold-still check [--json]\n"
     "  rollout --task T        run the scripted expert (or --policy prior) on --envs A:B, print success rate and cost [--json] [--video F.mp4]\n"
     "  export-object --env I   write grasp environment I's mug as OBJ (drawn and collision) and JSON\n"
-    "  collect --task T --expert --envs A:B --out F.hdf5   expert demonstrations into a dataset\n"
+    "  collect --task T --expert|--operator --envs A:B --out F.hdf5   expert or simulated-operator demonstrations\n"
     "  dataset info|validate|replay|delete|split F.hdf5      what a dataset holds, whether it is sound, re-simulate, remove demos, train/valid masks\n"
     "  teleop --headless --task T   drive a task from a SpaceMouse or a key script, print the poses\n"
     "  train-prior --dataset F.hdf5 --out DIR   train the cVAE prior (resumes DIR)\n"
@@ -223,7 +223,10 @@ int main(int argc, char** argv) {
   pac::CollectVerbOptions collect;
   auto* collect_cmd = app.add_subcommand("collect", "record scripted expert demonstrations into an HDF5 dataset (robomimic layout)");
   collect_cmd->add_option("--task", collect.task, "grasp, push-easy, push-hard, nav")->capture_default_str();
-  collect_cmd->add_flag("--expert", collect.expert, "the scripted expert demonstrates (required)");
+  collect_cmd->add_flag("--expert", collect.expert, "the scripted expert demonstrates");
+  collect_cmd->add_flag("--operator", collect.operator_model, "the simulated operator demonstrates (docs/OPERATOR.md): a person's imperfect teleoperation");
+  collect_cmd->add_option("--operator-config", collect.operator_config, "the operator's imperfections (JSON; default: the documented ones)");
+  collect_cmd->add_option("--operator-seed", collect.operator_seed, "the operator's draws")->capture_default_str();
   collect_cmd->add_option("--envs", collect.envs, "environment indices A:B")->capture_default_str();
   collect_cmd->add_option("--per-env", collect.per_env, "demos per environment (the expert's modes in turn)")->capture_default_str();
   collect_cmd->add_option("--seed", collect.seed, "environment stream")->capture_default_str();

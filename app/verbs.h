@@ -68,6 +68,9 @@ int RunRolloutVerb(const RolloutVerbOptions& options);
 struct CollectVerbOptions {
   std::string task = "push-easy";
   bool expert = false;
+  bool operator_model = false;       // the simulated operator (docs/OPERATOR.md) instead of the expert
+  std::string operator_config;       // its JSON configuration (default: the documented one)
+  std::uint64_t operator_seed = 0;   // its draws (delays, tremor, aim errors), per demo
   std::string envs = "0:10";
   int per_env = 1;
   std::uint64_t seed = 0;

@@ -6,6 +6,8 @@
 
 namespace pac {
 
+bool ExpertSource(const std::string& source) { return source != kTeleoperationSource && source != kOperatorSource; }
+
 nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
   const auto task = MakeTask(p.task);
   nlohmann::json args{{"task", p.task},
@@ -17,7 +19,8 @@ nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
                       {"observation_camera", ObservationCameraJson(*task)},
                       {"software", "pacstudio 0.1.0"}};
   // Demos the scripted expert made say which version of it (Task::expert_version).
-  if (p.source != kTeleoperationSource) args["expert_version"] = task->expert_version();
+  if (ExpertSource(p.source)) args["expert_version"] = task->expert_version();
+  if (p.source == kOperatorSource) args["operator"] = p.operator_args;
   return args;
 }
 
@@ -37,7 +40,16 @@ Dataset OpenForRecording(const RecordingPlan& p) {
   const std::string camera = ObservationCameraMismatch(*task_model, d.env_args().value("observation_camera", nlohmann::json()));
   if (!camera.empty()) throw UsageError("dataset " + p.file.string() + ": its demos were " + camera + ": record into a new file");
   // The scripted expert's demos are not mixed across its versions (a file from before datasets named it: version 1).
-  if (p.source != kTeleoperationSource && d.env_args().value("source", std::string()) != kTeleoperationSource) {
+  const std::string had_source = d.env_args().value("source", std::string());
+  if ((p.source == kOperatorSource) != (had_source == kOperatorSource)) {
+    throw UsageError("dataset " + p.file.string() + " holds demos of source '" + had_source + "': the " +
+                     (p.source == kOperatorSource ? "simulated operator's demos go" : "'" + p.source + "' demos go") + " into a file of their own");
+  }
+  if (p.source == kOperatorSource && d.env_args().value("operator", nlohmann::json()) != p.operator_args) {
+    throw UsageError("dataset " + p.file.string() + ": its operator demos were made with " + d.env_args().value("operator", nlohmann::json()).dump() +
+                     ", not " + p.operator_args.dump() + ": record into a new file");
+  }
+  if (ExpertSource(p.source) && ExpertSource(had_source)) {
     const int had = d.env_args().value("expert_version", 1), now = task_model->expert_version();
     if (had != now)
       throw UsageError("dataset " + p.file.string() + ": its demos were made by version " + std::to_string(had) + " of the " + task +

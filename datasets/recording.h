@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/tasks/episode.h"
+#include "core/tasks/operator.h"
 #include "core/tasks/task.h"
 #include "core/tasks/task_runner.h"
 #include "datasets/hdf5_dataset.h"
@@ -23,11 +24,16 @@ struct RecordingPlan {
   std::int64_t env_begin = 0, env_end = 10;  // environments [begin, end)
   int per_env = 2;
   bool keep_failed = false;  // failed episodes are written too (success = 0)
-  std::string source = kTeleoperationSource;  // or "scripted expert", "benchmark": the expert's demos
+  std::string source = kTeleoperationSource;  // or kOperatorSource; "scripted expert", "benchmark": the expert's demos
+  // The simulated operator's configuration and seed (source kOperatorSource):
+  // /data's env_args records them, and a file resumed must hold the same.
+  nlohmann::json operator_args;
   std::filesystem::path file;
   bool resume = false;       // the file may exist: add to it
 };
 
+// Whether demos of `source` are the scripted expert's (not a person's or the simulated operator's).
+bool ExpertSource(const std::string& source);
 // /data's env_args for a plan: task, task config, seeds, range, source, software version (and the expert's version).
 nlohmann::json RecordingEnvArgs(const RecordingPlan& plan);
 // Creates the plan's file, or opens it to add to when resuming (it must hold

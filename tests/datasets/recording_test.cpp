@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/render/gl_context.h"
+#include "core/tasks/operator.h"
 #include "core/tasks/task_runner.h"
 #include "core/util/error.h"
 #include "tests/support/test_paths.h"
@@ -170,6 +171,77 @@ TEST(RecordingTest, ExpertDemosNameTheExpertsVersionAndResumeRefusesAnOlderOnes)
   r = test::RunPacstudio("--gfx egl collect --expert --task nav --envs 0:2 --per-env 1 --resume --out '" + file.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Dataset::Open(file).demos().size(), 2u);
+}
+
+TEST(RecordingTest, OperatorDemosRecordTheirSourceValidateReplayAndResume) {
+  const auto dir = test::OutputDir("recording_operator");
+  const auto file = dir / "operator.hdf5";
+  auto r = test::RunPacstudio("--gfx egl collect --operator --operator-seed 4 --task push-hard --envs 0:3 --out '" + file.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("of the person's time"), std::string::npos) << r.out;
+  std::size_t kept = 0;
+  {
+    const Dataset d = Dataset::Open(file);
+    const nlohmann::json& args = d.env_args();
+    EXPECT_EQ(args.at("source"), "operator");
+    EXPECT_EQ(args.at("operator").at("seed"), 4);
+    EXPECT_EQ(args.at("operator").at("config"), OperatorConfig{}.ToJson()) << "every parameter is recorded";
+    EXPECT_FALSE(args.contains("expert_version")) << "not the expert's demos";
+    kept = d.demos().size();
+    ASSERT_GE(kept, 2u);
+    for (const auto& s : d.demos()) {
+      EXPECT_TRUE(s.success);
+      EXPECT_EQ(s.demo, 0);
+      const DemoRecord rec = d.Read(s.name);
+      EXPECT_EQ(rec.info.at("source"), "operator");
+      EXPECT_GE(rec.info.at("operator").at("attempts").get<int>(), 1);
+      EXPECT_GT(rec.info.at("operator").at("seconds").get<double>(), 0.2 * rec.num_samples());
+    }
+  }
+  r = test::RunPacstudio("dataset validate '" + file.string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = test::RunPacstudio("--gfx egl dataset replay --json '" + file.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json replay = nlohmann::json::parse(r.out);
+  ASSERT_EQ(replay.size(), kept);
+  for (const auto& e : replay) {
+    EXPECT_TRUE(e.at("replayed_success").get<bool>()) << e.dump();
+    EXPECT_LT(e.at("max_depth_difference_m").get<double>(), 1e-5) << e.dump();
+  }
+  // robomimic's layout, read by h5py as any other demo.
+  const auto py = dir / "check.py";
+  std::ofstream(py) << "import h5py, json\n"
+                       "f = h5py.File('" + file.string() + "', 'r')\n"
+                       "d = f['data']\n"
+                       "assert json.loads(d.attrs['env_args'])['source'] == 'operator'\n"
+                       "g = d['demo_0']\n"
+                       "n = int(g.attrs['num_samples'])\n"
+                       "assert g['actions'].shape == (n, 2) and g['obs/depth'].shape == (n, 150, 150, 1)\n"
+                       "assert g['dones'][-1] == 1\n";
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + py.string()).c_str()), 0);
+  // Resuming with another operator is refused and the file is kept; the same one adds only what is missing.
+  const auto other = dir / "slow.json";
+  std::ofstream(other) << R"({"speed_limit_mps": 0.03})";
+  r = test::RunPacstudio("--gfx egl collect --operator --operator-seed 4 --operator-config '" + other.string() +
+                         "' --task push-hard --envs 0:4 --resume --out '" + file.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(file.string() + ": its operator demos were made with"), std::string::npos) << r.err;
+  EXPECT_EQ(Dataset::Open(file).demos().size(), kept);
+  r = test::RunPacstudio("--gfx egl collect --operator --operator-seed 4 --task push-hard --envs 0:3 --resume --out '" + file.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Dataset::Open(file).demos().size(), kept) << "nothing is recorded twice";
+  // An expert's file is not topped up with an operator's demos.
+  r = test::RunPacstudio("--gfx egl collect --expert --task push-hard --envs 0:4 --resume --out '" + file.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds demos of source 'operator'"), std::string::npos) << r.err;
+  // Tasks without an operator model, and contradictory flags, are named.
+  r = test::RunPacstudio("--gfx egl collect --operator --task grasp --envs 0:1 --out '" + (dir / "g.hdf5").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the grasp task has no operator model"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "g.hdf5"));
+  r = test::RunPacstudio("--gfx egl collect --operator --expert --task push-easy --envs 0:1 --out '" + (dir / "b.hdf5").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("pass one"), std::string::npos) << r.err;
 }
 
 }  // namespace
