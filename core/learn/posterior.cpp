@@ -45,7 +45,7 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   p.n_envs = p.file.at("config").at("n_envs").get<long long>();
   const auto& meta = p.file.at("metadata");
   p.task = meta.at("task").get<std::string>();
-  p.prior = meta.at("prior").get<std::string>();
+  p.prior = PriorOfPosterior(meta.at("prior").get<std::string>(), dir).string();
   if (!task.empty() && task != p.task) throw UsageError("posterior " + dir.string() + " is a " + p.task + " posterior, not " + task);
   if (HashFile(std::filesystem::path(p.prior) / "prior.pt") != meta.at("prior_hash").get<std::uint64_t>()) {
     throw NesError("posterior " + dir.string() + ": its prior " + p.prior + " has changed since fine-tuning (prior.pt's hash differs)");
@@ -56,6 +56,13 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
     throw NesError("posterior " + dir.string() + ": " + e.what());
   }
   return p;
+}
+
+std::filesystem::path PriorOfPosterior(const std::filesystem::path& recorded, const std::filesystem::path& posterior_dir) {
+  if (std::filesystem::exists(recorded / "prior.pt")) return recorded;
+  const std::filesystem::path sibling = std::filesystem::absolute(posterior_dir).lexically_normal().parent_path() / recorded.filename();
+  if (!recorded.filename().empty() && std::filesystem::exists(sibling / "prior.pt")) return sibling;
+  return recorded;
 }
 
 std::string CertificateCheck::Summary() const {
@@ -95,16 +102,18 @@ CertificateCheck CheckCertificate(const std::filesystem::path& dir) {
                                  c.posterior_hash + "), posterior.json's best epoch is now " + std::to_string(epoch) + " (" + now + ")");
       }
       const std::string prior = post.at("metadata").at("prior").get<std::string>();
-      if (std::filesystem::path(prior).lexically_normal() != std::filesystem::path(c.prior_path).lexically_normal()) {
+      // Compared where they lie now (a moved folder's prior resolves beside it, posterior.json's and the certificate's alike).
+      if (PriorOfPosterior(prior, dir).lexically_normal() != PriorOfPosterior(c.prior_path, dir).lexically_normal()) {
         check.problems.push_back("the posterior was fine-tuned from " + prior + ", the certificate names the prior " + c.prior_path);
       }
     }
   } catch (const std::exception& e) {
     check.problems.push_back(std::string("the posterior cannot be read: ") + e.what());
   }
-  const std::string prior_now = HashHex(HashFile(std::filesystem::path(c.prior_path) / "prior.pt"));
+  const std::filesystem::path prior_dir = PriorOfPosterior(c.prior_path, dir);
+  const std::string prior_now = HashHex(HashFile(prior_dir / "prior.pt"));
   if (prior_now != c.prior_hash) {
-    check.problems.push_back("the prior's hash differs: " + c.prior_path + "/prior.pt is " + prior_now + ", the certificate's " + c.prior_hash);
+    check.problems.push_back("the prior's hash differs: " + (prior_dir / "prior.pt").string() + " is " + prior_now + ", the certificate's " + c.prior_hash);
   }
   const std::string options_now = HashHex(TaskOptionsHash(TaskOptionsFromJson(c.task_options)));
   if (options_now != c.task_options_hash) {

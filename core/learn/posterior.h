@@ -28,6 +28,14 @@ struct TrainedPosterior {
   std::string task, prior;         // the prior's folder it was fine-tuned from
 };
 
+// Where a posterior's prior is: the folder it was fine-tuned from, as its
+// files record it; where that is gone (the run's folder was moved or
+// shipped, as docs/results' are), the folder of that name beside the
+// posterior's (a pipeline's TASK/prior beside TASK/posterior). Every user
+// then checks prior.pt's hash against the recorded one, so the guarantee
+// stays tied to the same bytes wherever they lie.
+std::filesystem::path PriorOfPosterior(const std::filesystem::path& recorded, const std::filesystem::path& posterior_dir);
+
 // Refuses a prior whose demonstrations came from the training or the test
 // stream (prior.json's dataset env_seeds): a guarantee or a test there would
 // count environments the prior has seen. Throws PriorError naming the

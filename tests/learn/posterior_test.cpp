@@ -193,6 +193,25 @@ TEST(PosteriorTest, CertificateTiesTheGuaranteeToItsPosterior) {
   // Restored, it verifies again; a bound edited in the certificate does not recompute.
   std::ofstream(post / "posterior.json") << saved.dump(1);
   EXPECT_EQ(RunPacstudio("verify '" + post.string() + "'", "env -u DISPLAY").exit_code, 0);
+  // The run's folder moved (as docs/results ships one): the prior the files name is gone, and the one
+  // beside the posterior, with the same bytes, is the one used; changed bytes there are not.
+  {
+    const auto moved = dir / "moved";
+    std::filesystem::create_directories(moved);
+    std::filesystem::copy(dir / "prior", moved / "prior", std::filesystem::copy_options::recursive);
+    std::filesystem::copy(post, moved / "post", std::filesystem::copy_options::recursive);
+    std::filesystem::rename(dir / "prior", dir / "prior.away");
+    r = RunPacstudio("verify '" + (moved / "post").string() + "'", "env -u DISPLAY");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = RunPacstudio("eval --posterior '" + (moved / "post").string() + "' --envs 0:2 --json", "env -u DISPLAY");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(nlohmann::json::parse(r.out).at("guarantee").at("verified").get<bool>()) << r.out;
+    std::ofstream(moved / "prior" / "prior.pt", std::ios::app) << "x";
+    r = RunPacstudio("verify '" + (moved / "post").string() + "'", "env -u DISPLAY");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("the prior's hash differs: " + (moved / "prior" / "prior.pt").string()), std::string::npos) << r.err;
+    std::filesystem::rename(dir / "prior.away", dir / "prior");
+  }
   Edit(post / "certificate.json", [](nlohmann::json& j) { j["attempts"][0]["result"]["failure"]["c_bound"] = 0.0; });
   r = RunPacstudio("verify '" + post.string() + "' --json", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 1);
