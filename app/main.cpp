@@ -41,6 +41,7 @@ constexpr const char* kUsage =
     "  export --posterior DIR --out OUT   the certified policy as TorchScript, for Python or C++ without pacstudio\n"
     "  hard-envs --posterior DIR --envs A:B   the test environments where the prior fails most, and the posterior there\n"
     "  pipeline --task T|all --preset smoke|paper|FILE --out DIR   all of it headless, resumable, with a report (index.html)\n"
+    "  pipeline --regime NAME | --regimes all --out DIR   the regimes of docs/RESULTS.md (few, operator, modality, N)\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -332,6 +333,12 @@ int main(int argc, char** argv) {
   pipeline_cmd->add_option("--task", pipeline.task, "grasp, push-easy, push-hard, nav, or all (grasp, push-easy, nav)")->capture_default_str();
   pipeline_cmd->add_option("--preset", pipeline.preset, "smoke (a few minutes), paper (the paper's sizes: hours), or a preset JSON file (docs/PIPELINE.md)")->capture_default_str();
   pipeline_cmd->add_option("--out", pipeline.out, "the run's folder (created; an existing one is resumed)")->required();
+  auto* regime_opt = pipeline_cmd->add_option("--regime", pipeline.regime, "a regime (assets/regimes/NAME.json or a file): its task and sizes, fixed before it runs (docs/RESULTS.md)");
+  auto* regimes_opt = pipeline_cmd->add_option("--regimes", pipeline.regimes, "all, or NAME,NAME...: each regime in turn into OUT/NAME");
+  pipeline_cmd->add_flag("--list", pipeline.list, "with --regime or --regimes: print each regime's settings (JSON) and run nothing");
+  regime_opt->excludes(regimes_opt);
+  regime_opt->excludes("--task")->excludes("--preset");
+  regimes_opt->excludes("--task")->excludes("--preset");
   AddBatchOption(pipeline_cmd);
   pipeline_cmd->add_option("--threads", pipeline.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   pipeline_cmd->add_flag("--mpi", pipeline.mpi, "under mpirun: the posterior and bound stages split their rollouts over the ranks; the other stages and the report run on rank 0 (--out on a filesystem every rank sees)");

@@ -15,9 +15,11 @@
 #include <exception>
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
+#include "core/tasks/operator.h"
 #include "core/util/assets.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -34,6 +36,7 @@ struct TaskPlan {
   std::string task;
   std::int64_t demo_envs = 0;
   int per_env = 1;
+  bool operator_demos = false;  // demos.source "operator": the simulated person's (docs/OPERATOR.md), not the expert's
   PriorTrainingConfig prior;
   NesConfig posterior;
   long long bound_samples = 0;  // M, rollouts per training environment (independent estimator)
@@ -44,7 +47,13 @@ struct TaskPlan {
     // version is named only from 2 on, so folders of the unchanged experts stay valid.
     const auto t = MakeTask(task);
     nlohmann::json demos{{"envs", {0, demo_envs}}, {"per_env", per_env}, {"stream", kDemoStream}, {"observation_camera", ObservationCameraJson(*t)}};
-    if (t->expert_version() > 1) demos["expert_version"] = t->expert_version();
+    if (operator_demos) {
+      // The operator's every parameter is part of what its demos are: a changed default redoes them.
+      demos["source"] = kOperatorSource;
+      demos["operator"] = {{"config", OperatorConfig{}.ToJson()}, {"seed", 0}};
+    } else if (t->expert_version() > 1) {
+      demos["expert_version"] = t->expert_version();
+    }
     return {{"task", task},
             {"demos", demos},
             {"prior", prior.ToJson()},
@@ -69,13 +78,20 @@ class Preset {
     }
     try {
       json_ = nlohmann::json::parse(ReadTextFile(file_));
-      Only(json_, "", {"preset", "about", "report", "posterior", "tasks"});
+      Only(json_, "", {"preset", "regime", "about", "report", "posterior", "tasks"});
+      if (json_.contains("regime")) {
+        // A regime is a preset of one task, named as its file is.
+        if (!json_.at("regime").is_string() || json_.at("regime").get<std::string>() != file_.stem().string()) {
+          throw UsageError("'regime' must be the file's name, \"" + file_.stem().string() + "\"");
+        }
+        if (json_.at("tasks").size() != 1) throw UsageError("a regime holds one task, not " + std::to_string(json_.at("tasks").size()));
+      }
       Only(json_.at("report"), "report", {"sample_envs", "scan_envs", "samples"});
       Only(json_.at("posterior"), "posterior", {"n_envs", "epochs"});
       if (!json_.at("tasks").is_object() || json_.at("tasks").empty()) throw UsageError("'tasks' holds no task");
       for (const auto& [task, t] : json_.at("tasks").items()) {
         Only(t, "tasks." + task, {"demos", "prior", "bound_samples_per_env", "test_envs", "why"});
-        Only(t.at("demos"), "tasks." + task + ".demos", {"envs", "per_env"});
+        Only(t.at("demos"), "tasks." + task + ".demos", {"envs", "per_env", "source"});
         Only(t.at("prior"), "tasks." + task + ".prior", {"epochs", "batch_size", "kl_weight", "kl_anneal_epochs", "final_lr_fraction"});
         Plan(task);  // every number read and checked now, before any stage runs
       }
@@ -88,6 +104,14 @@ class Preset {
   }
 
   const std::string& name() const { return name_; }
+  const std::filesystem::path& file() const { return file_; }
+  bool regime() const { return json_.contains("regime"); }
+  // The tasks it holds, in the file's order.
+  std::vector<std::string> tasks() const {
+    std::vector<std::string> out;
+    for (const auto& [task, t] : json_.at("tasks").items()) out.push_back(task);
+    return out;
+  }
 
   TaskPlan Plan(const std::string& task) const {
     const auto& tasks = json_.at("tasks");
@@ -97,6 +121,10 @@ class Preset {
     p.task = task;
     p.demo_envs = Int(t.at("demos"), "envs", 1, 1000000);
     p.per_env = static_cast<int>(Int(t.at("demos"), "per_env", 1, 100));
+    const std::string source = t.at("demos").value("source", std::string("expert"));
+    if (source != "expert" && source != kOperatorSource) throw UsageError("tasks." + task + ".demos.source is '" + source + "', not expert or operator");
+    p.operator_demos = source == kOperatorSource;
+    if (p.operator_demos && !MakeTask(task)->MakeOperatorIntent()) throw UsageError("tasks." + task + ".demos.source: the " + task + " task has no operator model");
     const auto& prior = t.at("prior");
     p.prior.epochs = static_cast<int>(Int(prior, "epochs", 1, 100000));
     if (prior.contains("batch_size")) p.prior.batch_size = static_cast<int>(Int(prior, "batch_size", 1, 100000));
@@ -232,7 +260,8 @@ class TaskPipeline {
         {"demos", demos, [=, this] {
            CollectVerbOptions c;
            c.task = plan_.task;
-           c.expert = true;
+           c.expert = !plan_.operator_demos;
+           c.operator_model = plan_.operator_demos;
            c.envs = "0:" + std::to_string(plan_.demo_envs);
            c.per_env = plan_.per_env;
            c.seed = kDemoStream;
@@ -320,7 +349,66 @@ class TaskPipeline {
 
 }  // namespace
 
+namespace {
+
+// The regimes --regime or --regimes names, each read and checked.
+std::vector<Preset> Regimes(const PipelineVerbOptions& o) {
+  const std::filesystem::path dir = AssetDir() / "regimes";
+  std::vector<std::string> names;
+  if (!o.regime.empty()) {
+    names.push_back(o.regime);
+  } else if (o.regimes == "all") {
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+    }
+    std::sort(names.begin(), names.end());
+  } else {
+    std::stringstream list(o.regimes);
+    for (std::string n; std::getline(list, n, ',');) {
+      if (!n.empty()) names.push_back(n);
+    }
+  }
+  if (names.empty()) throw UsageError("--regimes: name the regimes (all, or NAME,NAME; " + dir.string() + " holds them)");
+  std::vector<Preset> out;
+  for (const auto& n : names) {
+    const bool file = n.find('/') != std::string::npos || n.ends_with(".json");
+    if (!file && !std::filesystem::is_regular_file(dir / (n + ".json"))) {
+      throw UsageError("--regime " + n + ": no regime file " + (dir / (n + ".json")).string() + " (the regimes: " + dir.string() + ")");
+    }
+    out.emplace_back(file ? n : (dir / (n + ".json")).string());
+    if (!out.back().regime()) throw UsageError("--regime " + n + ": " + out.back().file().string() + " is a preset, not a regime (it has no 'regime' name)");
+  }
+  return out;
+}
+
+}  // namespace
+
 int RunPipelineVerb(const PipelineVerbOptions& o) {
+  if (o.list && o.regime.empty() && o.regimes.empty()) throw UsageError("--list lists regimes: pass --regime NAME or --regimes all");
+  if (!o.regime.empty() || !o.regimes.empty()) {
+    // Every regime is read and checked before the first one runs.
+    const std::vector<Preset> regimes = Regimes(o);
+    if (o.list) {
+      nlohmann::json j = nlohmann::json::array();
+      for (const Preset& r : regimes) {
+        j.push_back({{"regime", r.file().stem().string()}, {"file", r.file().string()}, {"settings", r.Plan(r.tasks().front()).ToJson()}});
+      }
+      std::printf("%s\n", j.dump(2).c_str());
+      return 0;
+    }
+    for (const Preset& r : regimes) {
+      PipelineVerbOptions one = o;
+      one.regime.clear();
+      one.regimes.clear();
+      one.preset = r.file().string();
+      one.task = r.tasks().front();
+      if (!o.regimes.empty()) one.out = (std::filesystem::path(o.out) / r.file().stem()).string();
+      std::fprintf(stderr, "pipeline: regime %s (%s) into %s\n", r.file().stem().c_str(), one.task.c_str(), one.out.c_str());
+      const int rc = RunPipelineVerb(one);
+      if (rc != 0) return rc;
+    }
+    return 0;
+  }
   const Preset preset(o.preset);
   std::vector<std::string> tasks;
   if (o.task == "all") {

@@ -218,6 +218,12 @@ struct PipelineVerbOptions {
   std::string out;
   int threads = 0;                // rollout workers (0: one per core)
   bool mpi = false;               // under mpirun: the posterior and bound stages on every rank, the rest on rank 0
+  // A regime (docs/RESULTS.md): a named preset of one task, assets/regimes/NAME.json
+  // or a file; it sets the task and the preset. `regimes`: "all", or names
+  // separated by commas, each run into OUT/NAME.
+  std::string regime;
+  std::string regimes;
+  bool list = false;  // with --regime(s): print what each would run, as JSON, and run nothing
 };
 // Demos, prior, posterior, bound, evaluation per task, each stage resumed or
 // skipped when done; then OUT/results.json, results.md, figures/, index.html.

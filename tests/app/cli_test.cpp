@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 #include <tuple>
@@ -56,9 +57,15 @@ TEST(CliTest, APresetFileIsCheckedBeforeAnyStageRuns) {
   range["tasks"]["grasp"]["test_envs"] = 0;
   auto no_nav = smoke;
   no_nav["tasks"].erase("nav");
+  auto person = smoke;
+  person["tasks"]["grasp"]["demos"]["source"] = "human";
+  auto no_model = smoke;
+  no_model["tasks"]["grasp"]["demos"]["source"] = "operator";
   for (const auto& [file, task, needle] : {std::tuple<std::string, std::string, std::string>{write("typo.json", typo), "grasp", "unknown key 'tasks.grasp.prior.epoch'"},
                                           {write("range.json", range), "grasp", "test_envs = 0 is not an integer in [1, 10000000]"},
-                                          {write("no_nav.json", no_nav), "nav", "has no settings for task nav"}}) {
+                                          {write("no_nav.json", no_nav), "nav", "has no settings for task nav"},
+                                          {write("person.json", person), "grasp", "tasks.grasp.demos.source is 'human', not expert or operator"},
+                                          {write("no_model.json", no_model), "grasp", "the grasp task has no operator model"}}) {
     const auto out = dir / ("out_" + std::filesystem::path(file).stem().string());
     ExpectUsageError(RunPacstudio("--gfx egl pipeline --task " + task + " --preset '" + file + "' --out '" + out.string() + "'", "env -u DISPLAY"),
                      needle);
@@ -66,6 +73,44 @@ TEST(CliTest, APresetFileIsCheckedBeforeAnyStageRuns) {
   }
   ExpectUsageError(RunPacstudio("--gfx egl pipeline --task grasp --preset huge --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
                    "--preset huge: no preset file");
+}
+
+// The regimes (docs/RESULTS.md) are fixed in their files before they run:
+// every shipped one reads, and says what it will run.
+TEST(CliTest, EveryRegimeIsReadBeforeAnyRunsAndListsWhatItRuns) {
+  const auto dir = test::OutputDir("regimes");
+  auto r = RunPacstudio("pipeline --regimes all --list --out '" + (dir / "out").string() + "'", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "--list runs nothing";
+  const nlohmann::json list = nlohmann::json::parse(r.out);
+  std::map<std::string, nlohmann::json> by_name;
+  for (const auto& e : list) by_name[e.at("regime").get<std::string>()] = e.at("settings");
+  for (const char* name : {"grasp-expert-30", "push-easy-expert-100", "nav-expert-300", "push-easy-operator-300", "push-hard-operator-300",
+                           "nav-unimodal-300", "push-easy-expert-300-n1000", "push-easy-expert-300-n2000"}) {
+    ASSERT_TRUE(by_name.count(name)) << name << " is not among " << r.out;
+  }
+  EXPECT_EQ(by_name["push-hard-operator-300"].at("demos").at("source"), "operator");
+  EXPECT_EQ(by_name["push-hard-operator-300"].at("task"), "push-hard");
+  EXPECT_EQ(by_name["nav-unimodal-300"].at("demos").at("per_env"), 1);
+  EXPECT_EQ(by_name["nav-expert-300"].at("demos").at("per_env"), 2);
+  EXPECT_EQ(by_name["push-easy-expert-300-n2000"].at("posterior").at("n_envs"), 2000);
+  EXPECT_EQ(by_name["grasp-expert-30"].at("demos").at("envs"), nlohmann::json({0, 6}));
+  // A regime that is not one: two tasks, a name that is not its file's.
+  nlohmann::json two;
+  std::ifstream(std::string(PACSTUDIO_TEST_ASSET_DIR) + "/presets/smoke.json") >> two;
+  two["regime"] = "two";
+  std::ofstream(dir / "two.json") << two.dump();
+  auto one = two;
+  one["tasks"] = {{"grasp", two.at("tasks").at("grasp")}};
+  one["regime"] = "another";
+  std::ofstream(dir / "one.json") << one.dump();
+  ExpectUsageError(RunPacstudio("pipeline --regime '" + (dir / "two.json").string() + "' --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
+                   "a regime holds one task");
+  ExpectUsageError(RunPacstudio("pipeline --regime '" + (dir / "one.json").string() + "' --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
+                   "'regime' must be the file's name, \"one\"");
+  ExpectUsageError(RunPacstudio("pipeline --regimes grasp-expert-30,none --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
+                   "--regime none: no regime file");
+  EXPECT_FALSE(std::filesystem::exists(dir / "x")) << "a refused regime list ran nothing";
 }
 
 // The benchmark suite at its smallest, as a user runs it: every figure the
