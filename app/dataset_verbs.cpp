@@ -19,13 +19,8 @@ namespace pac {
 
 namespace {
 
-// collect --operator: the simulated person's demos, each re-simulated with
-// observations by the recorder as a demo by hand is.
-int CollectOperatorDemos(const CollectVerbOptions& o, const Task& task, const EnvRange& range) {
-  const OperatorConfig config = o.operator_config.empty() ? OperatorConfig{} : OperatorConfig::Load(o.operator_config);
-  if (!task.MakeOperatorIntent()) {
-    throw UsageError("collect --operator: the " + o.task + " task has no operator model yet (docs/OPERATOR.md says which tasks have one)");
-  }
+// A collect run's recording plan, its demos from `source`.
+RecordingPlan CollectPlan(const CollectVerbOptions& o, const EnvRange& range, const std::string& source) {
   RecordingPlan plan;
   plan.task = o.task;
   plan.options = o.task_options;
@@ -33,15 +28,32 @@ int CollectOperatorDemos(const CollectVerbOptions& o, const Task& task, const En
   plan.env_begin = range.begin;
   plan.env_end = range.end;
   plan.per_env = o.per_env;
-  plan.source = kOperatorSource;
-  plan.operator_args = {{"config", config.ToJson()}, {"seed", o.operator_seed}};
+  plan.source = source;
   plan.file = o.out;
   plan.resume = o.resume;
-  DemoRecorder recorder(plan);
-  std::set<std::pair<std::int64_t, int>> have;  // (environment, demo number) in the file
-  for (const auto& d : recorder.dataset().demos()) {
-    if (d.env.seed == o.seed) have.insert({d.env.index, d.demo});
+  return plan;
+}
+
+// What a file holds of stream `seed`, as (environment, demo) pairs: what resuming skips.
+std::set<std::pair<std::int64_t, int>> HeldDemos(const Dataset& data, std::uint64_t seed) {
+  std::set<std::pair<std::int64_t, int>> have;
+  for (const auto& d : data.demos()) {
+    if (d.env.seed == seed) have.insert({d.env.index, d.demo});
   }
+  return have;
+}
+
+// collect --operator: the simulated person's demos, each re-simulated with
+// observations by the recorder as a demo by hand is.
+int CollectOperatorDemos(const CollectVerbOptions& o, const Task& task, const EnvRange& range) {
+  const OperatorConfig config = o.operator_config.empty() ? OperatorConfig{} : OperatorConfig::Load(o.operator_config);
+  if (!task.MakeOperatorIntent()) {
+    throw UsageError("collect --operator: the " + o.task + " task has no operator model yet (docs/OPERATOR.md says which tasks have one)");
+  }
+  RecordingPlan plan = CollectPlan(o, range, kOperatorSource);
+  plan.operator_args = {{"config", config.ToJson()}, {"seed", o.operator_seed}};
+  DemoRecorder recorder(plan);
+  const auto have = HeldDemos(recorder.dataset(), o.seed);  // the operator's demo numbers
   EglContext context;
   Renderer renderer;
   const long long todo = (range.end - range.begin) * o.per_env;
@@ -101,22 +113,8 @@ int RunCollectVerb(const CollectVerbOptions& o) {
     throw UsageError("--per-env " + std::to_string(o.per_env) + ": the " + o.task + " expert has " +
                      std::to_string(task->demos_per_env()) + " distinct demos per environment");
   }
-  RecordingPlan plan;
-  plan.task = o.task;
-  plan.options = o.task_options;
-  plan.seed = o.seed;
-  plan.env_begin = range.begin;
-  plan.env_end = range.end;
-  plan.per_env = o.per_env;
-  plan.source = "scripted expert";
-  plan.file = o.out;
-  plan.resume = o.resume;
-  Dataset data = OpenForRecording(plan);
-  // Resuming skips what the file already holds (by environment and demo mode).
-  std::set<std::pair<std::int64_t, int>> have;
-  for (const auto& d : data.demos()) {
-    if (d.env.seed == o.seed) have.insert({d.env.index, d.demo});
-  }
+  Dataset data = OpenForRecording(CollectPlan(o, range, "scripted expert"));
+  const auto have = HeldDemos(data, o.seed);  // resuming skips them (by environment and the expert's mode)
   EglContext context;
   Renderer renderer;
   const long long todo = (range.end - range.begin) * o.per_env;
