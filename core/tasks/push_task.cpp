@@ -263,12 +263,9 @@ Eigen::VectorXd PushTask::ExpertAction(Environment& env, int demo) const {
   const Eigen::Vector2d goal(0.5 * (reg[0] + reg[1]), std::clamp(b.y(), reg[2] + 0.03, reg[3] - 0.03));
   const Eigen::Vector2d u = (goal - b).normalized();
   const Eigen::Vector2d n(-u.y(), u.x());
-  // How far the box extends behind its centre along -u.
-  const double yaw = e.BoxYaw();
-  const Eigen::Vector2d ax(std::cos(yaw), std::sin(yaw)), ay(-std::sin(yaw), std::cos(yaw));
-  const Eigen::Vector2d half = 0.5 * e.box_size();
-  const double behind = std::abs(u.dot(ax)) * half.x() + std::abs(u.dot(ay)) * half.y();
-  const double lateral_extent = std::abs(n.dot(ax)) * half.x() + std::abs(n.dot(ay)) * half.y();
+  // How far the box extends behind its centre along -u, and to its side.
+  const BoxExtent ext = Extent(e.box_size(), e.BoxYaw(), u);
+  const double behind = ext.behind, lateral_extent = ext.lateral;
   // Demo 0 pushes at the centre of the face; demo 1 near a corner (towards the goal's side, else +n).
   const double side = (goal - b).dot(n) >= 0 ? 1.0 : -1.0;
   const double offset = demo % 2 == 0 ? 0.0 : 0.55 * lateral_extent * side;
