@@ -347,10 +347,6 @@ class TaskPipeline {
   bool ran_ = false;
 };
 
-}  // namespace
-
-namespace {
-
 // The regimes --regime or --regimes names, each read and checked.
 std::vector<Preset> Regimes(const PipelineVerbOptions& o) {
   const std::filesystem::path dir = AssetDir() / "regimes";
