@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
 
   pac::RolloutVerbOptions rollout;
   auto* rollout_cmd = app.add_subcommand("rollout", "run a policy on environments A..B-1 and report success and cost");
-  rollout_cmd->add_option("--task", rollout.task, "grasp, push-easy, push-hard, nav")->capture_default_str();
+  rollout_cmd->add_option("--task", rollout.task, "grasp, push-easy, push-hard, nav (--policy prior: the prior's, or another with its observations and actions)")->capture_default_str();
   rollout_cmd->add_option("--policy", rollout.policy, "expert | prior (the cVAE decoder, one z ~ N(0, I) per episode)")->capture_default_str();
   rollout_cmd->add_option("--envs", rollout.envs, "environment indices A:B (A included, B not)")->capture_default_str();
   auto* rollout_seed = rollout_cmd->add_option("--seed", rollout.seed, "environment stream (default 0; --policy prior: 3, the validation stream, where settings are chosen)");
@@ -263,7 +263,7 @@ int main(int argc, char** argv) {
 
   pac::TrainPosteriorVerbOptions train_posterior;
   auto* train_posterior_cmd = app.add_subcommand("train-posterior", "PAC-Bayes fine-tuning of a prior by NES on training environments (resumes --out)");
-  train_posterior_cmd->add_option("--task", train_posterior.task, "the prior's task (checked)");
+  train_posterior_cmd->add_option("--task", train_posterior.task, "the task to fine-tune on: the prior's (default), or another with its observations and actions (push-easy's prior on push-hard)");
   train_posterior_cmd->add_option("--checkpoint", train_posterior.checkpoint, "the prior: a train-prior folder")->required();
   train_posterior_cmd->add_option("--out", train_posterior.out, "the posterior's folder")->required();
   train_posterior_cmd->add_option("--n-envs", train_posterior.config.n_envs, "N, training environments 0..N-1 of stream 1")->capture_default_str();

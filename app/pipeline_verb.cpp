@@ -33,7 +33,8 @@ namespace {
 
 // What one task runs under a preset.
 struct TaskPlan {
-  std::string task;
+  std::string task;       // where the posterior runs: its training, bound and test environments
+  std::string demo_task;  // where the demonstrations are recorded: task, or another (demos.task: a shifted regime)
   std::int64_t demo_envs = 0;
   int per_env = 1;
   bool operator_demos = false;  // demos.source "operator": the simulated person's (docs/OPERATOR.md), not the expert's
@@ -45,8 +46,9 @@ struct TaskPlan {
     // The camera and the expert are part of what the demos are: a task camera
     // or an expert changed since redoes them (and so all after). The expert's
     // version is named only from 2 on, so folders of the unchanged experts stay valid.
-    const auto t = MakeTask(task);
+    const auto t = MakeTask(demo_task);
     nlohmann::json demos{{"envs", {0, demo_envs}}, {"per_env", per_env}, {"stream", kDemoStream}, {"observation_camera", ObservationCameraJson(*t)}};
+    if (demo_task != task) demos["task"] = demo_task;  // named only where it differs: older folders' markers stay valid
     if (operator_demos) {
       // The operator's every parameter is part of what its demos are: a changed default redoes them.
       demos["source"] = kOperatorSource;
@@ -91,7 +93,7 @@ class Preset {
       if (!json_.at("tasks").is_object() || json_.at("tasks").empty()) throw UsageError("'tasks' holds no task");
       for (const auto& [task, t] : json_.at("tasks").items()) {
         Only(t, "tasks." + task, {"demos", "prior", "bound_samples_per_env", "test_envs", "why"});
-        Only(t.at("demos"), "tasks." + task + ".demos", {"envs", "per_env", "source"});
+        Only(t.at("demos"), "tasks." + task + ".demos", {"envs", "per_env", "source", "task"});
         Only(t.at("prior"), "tasks." + task + ".prior", {"epochs", "batch_size", "kl_weight", "kl_anneal_epochs", "final_lr_fraction"});
         Plan(task);  // every number read and checked now, before any stage runs
       }
@@ -119,12 +121,20 @@ class Preset {
     const auto& t = tasks.at(task);
     TaskPlan p;
     p.task = task;
+    p.demo_task = t.at("demos").value("task", task);
+    try {
+      RequireDeployable(PriorArchFor(p.demo_task), task);  // names an unknown task, or one whose prior cannot run on this one
+    } catch (const PriorError& e) {
+      throw UsageError("tasks." + task + ".demos.task: " + e.what());
+    }
     p.demo_envs = Int(t.at("demos"), "envs", 1, 1000000);
     p.per_env = static_cast<int>(Int(t.at("demos"), "per_env", 1, 100));
     const std::string source = t.at("demos").value("source", std::string("expert"));
     if (source != "expert" && source != kOperatorSource) throw UsageError("tasks." + task + ".demos.source is '" + source + "', not expert or operator");
     p.operator_demos = source == kOperatorSource;
-    if (p.operator_demos && !MakeTask(task)->MakeOperatorIntent()) throw UsageError("tasks." + task + ".demos.source: the " + task + " task has no operator model");
+    if (p.operator_demos && !MakeTask(p.demo_task)->MakeOperatorIntent()) {
+      throw UsageError("tasks." + task + ".demos.source: the " + p.demo_task + " task has no operator model");
+    }
     const auto& prior = t.at("prior");
     p.prior.epochs = static_cast<int>(Int(prior, "epochs", 1, 100000));
     if (prior.contains("batch_size")) p.prior.batch_size = static_cast<int>(Int(prior, "batch_size", 1, 100000));
@@ -259,7 +269,7 @@ class TaskPipeline {
     return {
         {"demos", demos, [=, this] {
            CollectVerbOptions c;
-           c.task = plan_.task;
+           c.task = plan_.demo_task;
            c.expert = !plan_.operator_demos;
            c.operator_model = plan_.operator_demos;
            c.envs = "0:" + std::to_string(plan_.demo_envs);
@@ -271,7 +281,7 @@ class TaskPipeline {
          }},
         {"prior", prior / "prior.json", [=, this] {
            TrainPriorVerbOptions t;
-           t.task = plan_.task;
+           t.task = plan_.demo_task;
            t.dataset = demos.string();
            t.out = prior.string();
            t.config = plan_.prior;

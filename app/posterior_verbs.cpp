@@ -35,8 +35,9 @@ TrainedPosterior LoadPosterior(const std::string& dir, const std::string& task) 
   return LoadTrainedPosterior(dir, task);
 }
 
-std::unique_ptr<RolloutPool> MakePool(const std::string& prior, std::uint64_t stream, int threads) {
-  return std::make_unique<RolloutPool>(prior, stream, threads);
+// The posterior's rollouts: its prior on its task's environments of `stream`.
+std::unique_ptr<RolloutPool> MakePool(const TrainedPosterior& p, std::uint64_t stream, int threads) {
+  return std::make_unique<RolloutPool>(p.prior, stream, threads, TaskOptions{}, p.task);
 }
 
 }  // namespace
@@ -46,14 +47,19 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   const bool root = !mpi || mpi->root();
   std::unique_ptr<RolloutPool> pool;
   RequireDemosOffGuaranteeStreams(o.checkpoint);
-  pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads);
-  if (!o.task.empty() && pool->task() != o.task) throw UsageError("checkpoint " + o.checkpoint + " is a " + pool->task() + " prior, not " + o.task);
+  // --task: where the posterior is deployed, the prior's demonstrations' task unless it names another the prior can run on.
+  try {
+    pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads, TaskOptions{}, o.task);
+  } catch (const PriorError& e) {
+    if (o.task.empty()) throw;
+    throw UsageError(std::string("--task ") + o.task + ": " + e.what());
+  }
   std::unique_ptr<NesTrainer> trainer;
   trainer = std::make_unique<NesTrainer>(pool->latent_dim(), o.config, o.out, PosteriorMetadata(*pool, o.checkpoint));
   trainer->set_saving(root);
   if (root) {
-    std::fprintf(stderr, "train-posterior %s: N = %lld training environments (stream %llu), epochs %d to %d, %d rollout threads%s -> %s\n",
-                 pool->task().c_str(), o.config.n_envs, static_cast<unsigned long long>(kTrainStream), trainer->epoch() + 1,
+    std::fprintf(stderr, "train-posterior %s%s: N = %lld training environments (stream %llu), epochs %d to %d, %d rollout threads%s -> %s\n",
+                 pool->task().c_str(), pool->prior_task() != pool->task() ? (" (a prior of " + pool->prior_task() + " demonstrations)").c_str() : "", o.config.n_envs, static_cast<unsigned long long>(kTrainStream), trainer->epoch() + 1,
                  trainer->epochs(), pool->threads(), mpi ? (" on each of " + std::to_string(mpi->size()) + " MPI ranks").c_str() : "",
                  o.out.c_str());
   }
@@ -112,7 +118,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
   const std::unique_ptr<MpiJob> mpi = o.mpi ? std::make_unique<MpiJob>() : nullptr;
   const bool root = !mpi || mpi->root();
   const TrainedPosterior p = LoadPosterior(o.posterior, "");
-  auto pool = MakePool(p.prior, kTrainStream, o.threads);
+  auto pool = MakePool(p, kTrainStream, o.threads);
   const bool binary = MakeTask(p.task, pool->task_options())->cost_is_failure();
   Estimator estimator;
   try {
@@ -352,7 +358,7 @@ int RunVerifyVerb(const VerifyVerbOptions& o) {
 int RunEvalVerb(const EvalVerbOptions& o) {
   const TrainedPosterior p = LoadPosterior(o.posterior, o.task);
   const EnvRange range = ParseEnvRange(o.envs);
-  auto pool = MakePool(p.prior, kTestStream, o.threads);
+  auto pool = MakePool(p, kTestStream, o.threads);
   std::vector<CostQuery> prior_q, post_q;
   for (std::int64_t i = range.begin; i < range.end; ++i) {
     const Eigen::VectorXd eps = EpisodeLatent(kTestStream, i, static_cast<int>(p.mu.size()));

@@ -115,8 +115,10 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
   if (o.policy == "prior") {
     if (o.checkpoint.empty()) throw UsageError("--policy prior needs --checkpoint DIR (from 'pacstudio train-prior')");
     prior.emplace(PriorPolicy::Load(o.checkpoint));
-    if (prior->arch().task != o.task) {
-      throw UsageError("checkpoint " + o.checkpoint + " is a " + prior->arch().task + " prior, not " + o.task);
+    try {
+      RequireDeployable(prior->arch(), o.task);  // its own task, or one with its observations and actions (push-easy's prior on push-hard)
+    } catch (const PriorError& e) {
+      throw UsageError("checkpoint " + o.checkpoint + ": " + e.what());
     }
     for (const auto& s : prior->metadata()["dataset"].value("env_seeds", std::vector<std::uint64_t>{})) {
       if (s == o.seed) {
@@ -133,7 +135,7 @@ int RunRolloutVerb(const RolloutVerbOptions& o) {
   // A video is drawn episode after episode, on one worker.
   const int threads = o.video.empty() ? o.threads : 1;
   if (prior) {
-    pool = std::make_unique<RolloutPool>(o.checkpoint, o.seed, threads, o.task_options);
+    pool = std::make_unique<RolloutPool>(o.checkpoint, o.seed, threads, o.task_options, o.task);
   } else {
     pool = RolloutPool::Expert(o.task, o.task_options, o.seed, threads);
   }

@@ -48,10 +48,11 @@ void PosteriorPanel::StartTraining(const std::string& prior) {
   cancel_ = false;
   training_ = true;
   if (train_thread_.joinable()) train_thread_.join();
-  train_thread_ = std::jthread([this, config, prior, out] {
+  const std::string task = task_;  // the studio's task: the prior's own, or one it can run on (its demonstrations' apart)
+  train_thread_ = std::jthread([this, config, prior, out, task] {
     LowerThisThreadsPriority();  // and so do its pool's worker, created from here
     try {
-      RolloutPool pool(prior, kTrainStream, 1, options_);  // one worker: a core stays with the GUI
+      RolloutPool pool(prior, kTrainStream, 1, options_, task);  // one worker: a core stays with the GUI
       NesTrainer t(pool.latent_dim(), config, out, PosteriorMetadata(pool, prior));
       {
         std::lock_guard lock(mu_);

@@ -100,9 +100,9 @@ void PriorPanel::StartEvaluation(const std::string& task) {
     try {
       // The one rollout path, as 'rollout --policy prior --seed 3': the
       // validation stream (where a person chooses settings, never the test
-      // stream), one z per episode, the prior's options unless the studio names others.
-      RolloutPool pool(out, kValidStream, 1, options_);  // one worker: a core stays with the GUI
-      if (pool.task() != task) throw PriorError(out + " is a " + pool.task() + " prior, not " + task);
+      // stream), one z per episode, the prior's options unless the studio
+      // names others; on the studio's task (the prior's, or one it can run on).
+      RolloutPool pool(out, kValidStream, 1, options_, task);  // one worker: a core stays with the GUI
       std::vector<CostQuery> queries;
       for (int i = 0; i < count; ++i) queries.push_back({i, EpisodeLatent(kValidStream, i, pool.latent_dim())});
       EpisodeHooks hooks;  // the count as each episode ends, for the bar

@@ -208,6 +208,10 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     notes << "- " << name << ": test environments " << eval["test_envs"][0].get<long long>() << ".." << eval["test_envs"][1].get<long long>() - 1
           << " of stream " << eval["test_stream"].get<long long>() << "; training environments 0.." << post.n_envs - 1 << " of stream "
           << eval["train_stream"].get<long long>();
+    if (post.prior_task != name) {
+      row["prior_task"] = post.prior_task;
+      notes << "; the prior imitates " << post.prior_task << " demonstrations, whose environments are not " << name << "'s";
+    }
     if (stated) {
       const Guarantees& g = stated->guarantees;
       notes << "; certificate verified: " << stated->estimator << " estimator (" << g.samples << " samples, delta " << g.delta << ", delta' "

@@ -505,6 +505,28 @@ PriorArch PriorArch::FromJson(const nlohmann::json& j) {
   return a;
 }
 
+void RequireDeployable(const PriorArch& prior, const std::string& task) {
+  if (task == prior.task) return;
+  const PriorArch deployed = PriorArchFor(task);  // names an unknown task
+  std::vector<std::string> differ;
+  const auto same = [&](const char* what, long long a, long long b) {
+    if (a != b) differ.push_back(std::string(what) + " " + std::to_string(b) + ", not " + std::to_string(a));
+  };
+  same("image size", prior.image_size, deployed.image_size);
+  same("image channels", prior.image_channels, deployed.image_channels);
+  same("state dimensions", prior.state_dim, deployed.state_dim);
+  same("action dimensions", prior.action_dim, deployed.action_dim);
+  same("network action dimensions", prior.net_action_dim, deployed.net_action_dim);
+  same("encoder window", prior.window, deployed.window);
+  const ActionCoding &a = prior.coding, &b = MakeTask(task)->action_coding();
+  if (a.categorical != b.categorical || a.scaled != b.scaled || a.half_turn_yaw != b.half_turn_yaw) differ.push_back("another action coding");
+  if (ObservationCameraJson(*MakeTask(prior.task)) != ObservationCameraJson(*MakeTask(task))) differ.push_back("another observation camera");
+  if (differ.empty()) return;
+  std::string why;
+  for (const auto& d : differ) why += (why.empty() ? "" : ", ") + d;
+  throw PriorError("a " + prior.task + " prior cannot run on " + task + ": its observations or actions differ (" + task + " has " + why + ")");
+}
+
 PriorArch PriorArchFor(const std::string& task) {
   std::unique_ptr<Task> t;
   try {

@@ -45,6 +45,7 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   p.n_envs = p.file.at("config").at("n_envs").get<long long>();
   const auto& meta = p.file.at("metadata");
   p.task = meta.at("task").get<std::string>();
+  p.prior_task = meta.value("prior_task", p.task);
   p.prior = PriorOfPosterior(meta.at("prior").get<std::string>(), dir).string();
   if (!task.empty() && task != p.task) throw UsageError("posterior " + dir.string() + " is a " + p.task + " posterior, not " + task);
   if (HashFile(std::filesystem::path(p.prior) / "prior.pt") != meta.at("prior_hash").get<std::uint64_t>()) {
@@ -135,7 +136,7 @@ std::vector<CostQuery> SampleQueries(const TrainedPosterior& p, std::int64_t ind
 
 SampleSet RollOutSamples(const TrainedPosterior& p, const EnvSpec& spec, int k, int threads, const TaskOptions& options,
                          const std::atomic<bool>* cancel) {
-  RolloutPool pool(p.prior, spec.seed, threads, options);
+  RolloutPool pool(p.prior, spec.seed, threads, options, p.task);
   const auto traces = pool.Run(SampleQueries(p, spec.index, k), cancel);
   SampleSet set;
   if (cancel != nullptr && *cancel) return set;
@@ -161,7 +162,7 @@ std::vector<EnvComparison> CompareEnvironments(const TrainedPosterior& p, std::u
     const auto mine = SampleQueries(p, e, k);
     q.insert(q.end(), mine.begin(), mine.end());
   }
-  RolloutPool pool(p.prior, stream, threads, options);
+  RolloutPool pool(p.prior, stream, threads, options, p.task);
   const auto traces = pool.Run(q, cancel, progress);
   if (cancel != nullptr && *cancel) return {};
   std::vector<EnvComparison> out;

@@ -25,7 +25,9 @@ struct TrainedPosterior {
   std::string hash;                // PosteriorHash(mu, log_var): what a certificate names
   double kl = 0.0;                 // KL(N(mu, sigma^2) || N(0, I))
   long long n_envs = 0;            // N
-  std::string task, prior;         // the prior's folder it was fine-tuned from
+  std::string task;                // the task it runs on (its training and test environments')
+  std::string prior;               // the prior's folder it was fine-tuned from
+  std::string prior_task;          // the task of the prior's demonstrations: task, or another (a shifted regime)
 };
 
 // Where a posterior's prior is: the folder it was fine-tuned from, as its

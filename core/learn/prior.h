@@ -53,6 +53,13 @@ struct PriorArch {
 // The task's architecture (Task::prior_architecture); throws PriorError for an unknown task.
 PriorArch PriorArchFor(const std::string& task);
 
+// Whether a prior of architecture `prior` can be deployed on `task`, another
+// task than the one its demonstrations came from (push-easy demonstrations,
+// push-hard deployment): the task's observations (camera, image, state) and
+// actions (their coding and widths) must be those the prior's networks were
+// built for. Throws PriorError naming both tasks and what differs.
+void RequireDeployable(const PriorArch& prior, const std::string& task);
+
 struct PriorTrainingConfig {
   int epochs = 200;
   int batch_size = 32;          // samples (grasp) or demos (push, nav windows)

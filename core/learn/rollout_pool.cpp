@@ -14,11 +14,18 @@
 
 namespace pac {
 
-RolloutPool::RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads, const TaskOptions& given)
+RolloutPool::RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads, const TaskOptions& given,
+                         const std::string& task)
     : prior_dir_(prior_dir), stream_(env_stream) {
   {
     const PriorPolicy probe = PriorPolicy::Load(prior_dir);  // names a bad checkpoint here, on the caller's thread
-    task_ = probe.arch().task;
+    prior_task_ = probe.arch().task;
+    task_ = task.empty() ? prior_task_ : task;
+    try {
+      RequireDeployable(probe.arch(), task_);
+    } catch (const PriorError& e) {
+      throw PriorError("checkpoint " + prior_dir.string() + ": " + e.what());
+    }
     latent_dim_ = probe.arch().latent_dim;
     options_ = RolloutTaskOptions(probe.task_options(), given);
   }
@@ -30,7 +37,7 @@ std::unique_ptr<RolloutPool> RolloutPool::Expert(const std::string& task, const 
 }
 
 RolloutPool::RolloutPool(ExpertTag, const std::string& task, const TaskOptions& options, std::uint64_t env_stream, int threads)
-    : stream_(env_stream), task_(MakeTask(task, options)->name()), options_(options) {  // names an unknown task here
+    : stream_(env_stream), task_(MakeTask(task, options)->name()), prior_task_(task_), options_(options) {  // names an unknown task here
   Start(threads);
 }
 
@@ -280,12 +287,15 @@ std::vector<double> RolloutPool::Costs(const std::vector<CostQuery>& queries, co
 }
 
 nlohmann::json PosteriorMetadata(const RolloutPool& pool, const std::filesystem::path& prior_dir) {
-  return {{"task", pool.task()},
-          {"prior", std::filesystem::absolute(prior_dir).lexically_normal().string()},
-          {"prior_hash", HashFile(prior_dir / "prior.pt")},
-          {"latent_dim", pool.latent_dim()},
-          {"train_stream", pool.stream()},
-          {"task_config", TaskOptionsJson(pool.task_options())}};
+  nlohmann::json j{{"task", pool.task()},
+                   {"prior", std::filesystem::absolute(prior_dir).lexically_normal().string()},
+                   {"prior_hash", HashFile(prior_dir / "prior.pt")},
+                   {"latent_dim", pool.latent_dim()},
+                   {"train_stream", pool.stream()},
+                   {"task_config", TaskOptionsJson(pool.task_options())}};
+  // Only where it differs: a resumed posterior's metadata must equal its file's, and older files have no such key.
+  if (pool.prior_task() != pool.task()) j["prior_task"] = pool.prior_task();
+  return j;
 }
 
 }  // namespace pac

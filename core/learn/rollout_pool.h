@@ -50,11 +50,15 @@ struct RolloutTimes {
 
 class RolloutPool {
  public:
-  // `threads` 0: one per core. The environments are the task's with the
-  // options RolloutTaskOptions chooses: those the prior's demonstrations
-  // were recorded with (imported meshes, a room file), unless `given` names
-  // others. Throws PriorError naming a checkpoint that does not load.
-  RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads = 0, const TaskOptions& given = {});
+  // `threads` 0: one per core. The environments are those of `task` (empty:
+  // the task of the prior's demonstrations; another: a deployment apart
+  // from the demonstrations', RequireDeployable's) with the options
+  // RolloutTaskOptions chooses: those the prior's demonstrations were
+  // recorded with (imported meshes, a room file), unless `given` names
+  // others. Throws PriorError naming a checkpoint that does not load, or a
+  // task it cannot run on.
+  RolloutPool(const std::filesystem::path& prior_dir, std::uint64_t env_stream, int threads = 0, const TaskOptions& given = {},
+              const std::string& task = "");
   // The scripted expert of `task` with `options`: a query's latent is empty
   // and environment i runs demo i % demos_per_env (the expert's modes in turn).
   static std::unique_ptr<RolloutPool> Expert(const std::string& task, const TaskOptions& options, std::uint64_t env_stream,
@@ -70,7 +74,8 @@ class RolloutPool {
   int batch() const { return batch_; }
   void set_batch(int batch);
   const RolloutTimes& times() const { return times_; }
-  const std::string& task() const { return task_; }
+  const std::string& task() const { return task_; }            // the environments' task
+  const std::string& prior_task() const { return prior_task_; }  // the prior's demonstrations' (the expert's: task())
   std::uint64_t stream() const { return stream_; }
   int latent_dim() const { return latent_dim_; }  // 0 for the expert
   bool expert() const { return prior_dir_.empty(); }
@@ -95,7 +100,7 @@ class RolloutPool {
 
   std::filesystem::path prior_dir_;
   std::uint64_t stream_ = 0;
-  std::string task_;
+  std::string task_, prior_task_;
   TaskOptions options_;
   int latent_dim_ = 0;
   std::vector<std::thread> workers_;
@@ -118,7 +123,8 @@ class RolloutPool {
 };
 
 // What a posterior fine-tuned with `pool` is of: its task, the prior (path
-// and the hash of its weights) and the stream it trains on (NesTrainer's metadata).
+// and the hash of its weights; its demonstrations' task as prior_task where
+// that is another) and the stream it trains on (NesTrainer's metadata).
 nlohmann::json PosteriorMetadata(const RolloutPool& pool, const std::filesystem::path& prior_dir);
 
 }  // namespace pac

@@ -95,6 +95,11 @@ TEST(CliTest, EveryRegimeIsReadBeforeAnyRunsAndListsWhatItRuns) {
   EXPECT_EQ(by_name["nav-expert-300"].at("demos").at("per_env"), 2);
   EXPECT_EQ(by_name["push-easy-expert-300-n2000"].at("posterior").at("n_envs"), 2000);
   EXPECT_EQ(by_name["grasp-expert-30"].at("demos").at("envs"), nlohmann::json({0, 6}));
+  // Shifted: push-easy's demonstrations, push-hard's deployment; a regime of its own task's demos names no demo task.
+  ASSERT_TRUE(by_name.count("push-hard-from-easy-300")) << r.out;
+  EXPECT_EQ(by_name["push-hard-from-easy-300"].at("task"), "push-hard");
+  EXPECT_EQ(by_name["push-hard-from-easy-300"].at("demos").at("task"), "push-easy");
+  EXPECT_FALSE(by_name["push-hard-operator-300"].at("demos").contains("task"));
   // A regime that is not one: two tasks, a name that is not its file's.
   nlohmann::json two;
   std::ifstream(std::string(PACSTUDIO_TEST_ASSET_DIR) + "/presets/smoke.json") >> two;
@@ -108,6 +113,13 @@ TEST(CliTest, EveryRegimeIsReadBeforeAnyRunsAndListsWhatItRuns) {
                    "a regime holds one task");
   ExpectUsageError(RunPacstudio("pipeline --regime '" + (dir / "one.json").string() + "' --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
                    "'regime' must be the file's name, \"one\"");
+  // Demonstrations of a task whose prior cannot run on the regime's: refused before anything runs.
+  auto nav = one;
+  nav["regime"] = "nav-demos";
+  nav["tasks"]["grasp"]["demos"]["task"] = "nav";
+  std::ofstream(dir / "nav-demos.json") << nav.dump();
+  ExpectUsageError(RunPacstudio("pipeline --regime '" + (dir / "nav-demos.json").string() + "' --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
+                   "tasks.grasp.demos.task: a nav prior cannot run on grasp");
   ExpectUsageError(RunPacstudio("pipeline --regimes grasp-expert-30,none --out '" + (dir / "x").string() + "'", "env -u DISPLAY"),
                    "--regime none: no regime file");
   EXPECT_FALSE(std::filesystem::exists(dir / "x")) << "a refused regime list ran nothing";

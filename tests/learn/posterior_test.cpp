@@ -293,13 +293,53 @@ TEST(PosteriorTest, ExportedPolicyReproducesPacstudiosActionInPython) {
   }
 }
 
+// The shifted regime's path: a prior of push-easy demonstrations fine-tuned,
+// bounded and tested on push-hard's environments, which every file names.
+TEST(PosteriorTest, APriorOfOneTaskIsFineTunedBoundedAndTestedOnAnother) {
+  const auto dir = PriorIn("posterior_shifted");
+  const std::string prior = (dir / "prior").string();
+  const auto d = dir / "hard";
+  auto r = RunPacstudio("train-posterior --task push-hard --checkpoint '" + prior + "' --n-envs 2 --epochs 1 --json --out '" + d.string() + "'",
+                        "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("task"), "push-hard");
+  EXPECT_NE(r.err.find("push-hard (a prior of push-easy demonstrations)"), std::string::npos) << r.err;
+  const auto meta = ReadJson(d / "posterior.json").at("metadata");
+  EXPECT_EQ(meta.at("task"), "push-hard");
+  EXPECT_EQ(meta.at("prior_task"), "push-easy");
+  ASSERT_EQ(RunPacstudio("bound --posterior '" + d.string() + "' --samples 1", "env -u DISPLAY").exit_code, 0);
+  EXPECT_EQ(ReadJson(d / "certificate.json").at("task"), "push-hard");
+  r = RunPacstudio("eval --posterior '" + d.string() + "' --task push-hard --envs 0:2 --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto ev = nlohmann::json::parse(r.out);
+  EXPECT_EQ(ev.at("task"), "push-hard");
+  EXPECT_TRUE(ev.at("guarantee").at("verified").get<bool>()) << ev.at("guarantee").dump();
+  // eval's prior episodes are push-hard's: the rollout verb's there (the same
+  // z per test environment), and not push-easy's.
+  const auto costs = [&](const std::string& task) {
+    const auto o = RunPacstudio("rollout --task " + task + " --policy prior --checkpoint '" + prior + "' --seed 2 --envs 0:2 --json", "env -u DISPLAY");
+    EXPECT_EQ(o.exit_code, 0) << o.err;
+    const auto j = nlohmann::json::parse(o.out);  // kept: a range-for over parse(...).at(...) would read a destroyed temporary
+    std::vector<double> c;
+    for (const auto& e : j.at("per_episode")) c.push_back(e.at("cost").get<double>());
+    return c;
+  };
+  const auto evaluated = ev.at("episodes").at("prior_cost").get<std::vector<double>>();
+  EXPECT_EQ(costs("push-hard"), evaluated);
+  EXPECT_NE(costs("push-easy"), evaluated);
+  // A task whose observations or actions are not the prior's is refused, naming both.
+  r = RunPacstudio("train-posterior --task nav --checkpoint '" + prior + "' --n-envs 2 --out '" + (dir / "nav").string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a push-easy prior cannot run on nav"), std::string::npos) << r.err;
+}
+
 TEST(PosteriorTest, BadInputsAreNamed) {
   const auto dir = PriorIn("posterior_bad");
   const std::string prior = (dir / "prior").string();
   const auto d = dir / "bad";
   auto r = RunPacstudio("train-posterior --task grasp --checkpoint '" + prior + "' --n-envs 4 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("is a push-easy prior, not grasp"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a push-easy prior cannot run on grasp"), std::string::npos) << r.err;
   r = RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 0 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("N = 0"), std::string::npos) << r.err;

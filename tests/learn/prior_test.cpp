@@ -226,7 +226,7 @@ TEST(PriorTest, BadInputsAreNamed) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = test::RunPacstudio("rollout --task grasp --policy prior --checkpoint '" + (dir / "push_prior").string() + "' --envs 0:1");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("is a push-easy prior, not grasp"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a push-easy prior cannot run on grasp"), std::string::npos) << r.err;
   const auto grasp = Demos("grasp_bad", "--task grasp --envs 0:1 --per-env 1");
   r = test::RunPacstudio("train-prior --dataset '" + grasp.string() + "' --out '" + (dir / "grasp_prior").string() + "' --epochs 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
