@@ -92,7 +92,7 @@ void AddTaskOptions(CLI::App* cmd, pac::TaskOptions& t) {
 // every rollout pool it makes (0, the default: RolloutPool's own, 16).
 static int g_batch = 0;
 static void AddBatchOption(CLI::App* cmd) {
-  cmd->add_option("--batch", g_batch, "episodes each rollout worker advances together, one decoder call for all (default 16; 1: one at a time; outcomes do not depend on it)")
+  cmd->add_option("--batch", g_batch, "episodes each rollout worker advances together, one decoder call for all (default 16, and 1 for grasp's single decision; 1: one at a time; outcomes do not depend on it)")
       ->check(CLI::Range(1, 256));
 }
 

@@ -42,6 +42,7 @@ RolloutPool::RolloutPool(ExpertTag, const std::string& task, const TaskOptions& 
 }
 
 void RolloutPool::Start(int threads) {
+  batch_ = DefaultRolloutBatch(*MakeTask(task_, options_));
   SetTorchThreads(1);  // the workers are the parallelism
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // Each worker holds a GL context, a renderer and a copy of the prior: more
@@ -65,7 +66,7 @@ void RolloutPool::Start(int threads) {
 RolloutPool::~RolloutPool() { Stop(); }
 
 namespace {
-std::atomic<int> g_default_batch{16};
+std::atomic<int> g_default_batch{0};  // 0: no --batch
 void CheckBatch(int batch) {
   if (batch < 1 || batch > 256) throw UsageError("--batch " + std::to_string(batch) + ": 1 to 256 episodes per worker");
 }
@@ -90,7 +91,9 @@ void SetDefaultRolloutBatch(int batch) {
   g_default_batch = batch;
 }
 
-int DefaultRolloutBatch() { return g_default_batch.load(); }
+int DefaultRolloutBatch() { return g_default_batch > 0 ? g_default_batch.load() : 16; }
+
+int DefaultRolloutBatch(const Task& task) { return g_default_batch > 0 ? g_default_batch.load() : task.one_decision() ? 1 : 16; }
 
 void RolloutPool::set_batch(int batch) {
   CheckBatch(batch);

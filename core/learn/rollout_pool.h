@@ -33,11 +33,14 @@ struct EpisodeHooks {
   std::function<void(std::size_t query, Environment& env, Renderer& renderer)> begin, end;
 };
 
-// Episodes per worker advanced in lockstep by pools made from now on: 16
-// unless a verb's --batch said otherwise (docs/PERFORMANCE.md has the
-// measurements behind the default). Throws UsageError outside 1..256.
+// Episodes per worker advanced in lockstep by pools made from now on: what
+// a verb's --batch said, else 16 (DefaultRolloutBatch), and 1 for a task of
+// one decision (grasp: nothing to share between a batch's decisions, and
+// sixteen worlds alive at once cost twice the build time;
+// docs/PERFORMANCE.md has the measurements). Throws UsageError outside 1..256.
 void SetDefaultRolloutBatch(int batch);
 int DefaultRolloutBatch();
+int DefaultRolloutBatch(const Task& task);
 
 // Where the last Run's time went, in the workers' own CPU seconds: building
 // environments, observing (rendering), deciding (the decoder, or the
@@ -114,7 +117,7 @@ class RolloutPool {
   const EpisodeHooks* hooks_ = nullptr;
   std::atomic<std::size_t> next_{0}, done_{0};
   std::size_t chunk_ = 1;
-  int batch_ = DefaultRolloutBatch();
+  int batch_ = 0;  // Start sets the task's default
   RolloutTimes times_;  // of the last Run, summed over the workers (under mu_)
   int busy_ = 0;                     // workers still on the batch
   int ready_ = 0;                    // workers that loaded their decoder

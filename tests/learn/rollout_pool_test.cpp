@@ -66,7 +66,8 @@ TEST(RolloutPoolTest, OutcomesDoNotDependOnTheNumberOfWorkers) {
 // in pairs, so that latents share an observation at the start) give the
 // same costs, paths and decisions, bit for bit, one at a time on one worker
 // and 16 at a time on two, and with a batch of 7 whose members change as
-// episodes of different lengths leave and join.
+// episodes of different lengths leave and join. The default batch is 16,
+// and 1 for grasp.
 TEST(RolloutPoolTest, OutcomesDoNotDependOnTheBatch) {
   for (const std::string task : {"grasp", "push-easy", "nav"}) {
     const auto dir = test::OutputDir("pool_batch_" + task);
@@ -78,7 +79,8 @@ TEST(RolloutPoolTest, OutcomesDoNotDependOnTheBatch) {
     alone.set_batch(1);
     const auto one = alone.Run(queries);
     RolloutPool batched(dir / "prior", kValidStream, 2);
-    EXPECT_EQ(batched.batch(), 16);
+    EXPECT_EQ(batched.batch(), task == "grasp" ? 1 : 16);  // one decision a rollout: nothing to batch by default
+    batched.set_batch(16);
     const auto sixteen = batched.Run(queries);
     batched.set_batch(7);
     const auto seven = batched.Run(queries);
