@@ -38,6 +38,7 @@ constexpr const char* kUsage =
     "  bound --kl K --emp-cost C --n-envs N --samples L   the PAC-Bayes guarantee (or --posterior DIR --samples M)\n"
     "  eval --posterior DIR --envs A:B   prior and posterior success on test environments, the results table\n"
     "  verify DIR   check a posterior's certificate against the files and recompute its bounds\n"
+    "  plan         the N, rollouts and time a target guarantee needs (--target-success S --posterior DIR)\n"
     "  export --posterior DIR --out OUT   the certified policy as TorchScript, for Python or C++ without pacstudio\n"
     "  hard-envs --posterior DIR --envs A:B   the test environments where the prior fails most, and the posterior there\n"
     "  pipeline --task T|all --preset smoke|paper|FILE --out DIR   all of it headless, resumable, with a report (index.html)\n"
@@ -317,6 +318,25 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--threads", eval.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   eval_cmd->add_flag("--json", eval.json, "JSON");
 
+  pac::PlanVerbOptions plan;
+  auto* plan_cmd = app.add_subcommand("plan", "the training environments N, rollouts and time that reach a target guarantee, before spending them");
+  auto* target_success_opt = plan_cmd->add_option("--target-success", plan.target_success, "reach a guaranteed success (1 - C_bound) of at least S")->check(CLI::Range(0.0, 1.0));
+  auto* target_cost_opt = plan_cmd->add_option("--target-cost", plan.target_cost, "reach an expected cost bound (C_bound) of at most C")->check(CLI::Range(0.0, 1.0));
+  target_success_opt->excludes(target_cost_opt);
+  plan_cmd->add_option("--posterior", plan.posterior, "a train-posterior folder: its KL, its certificate's rates and m, its epochs and its rollout rate");
+  plan_cmd->add_option("--kl", plan.kl, "assume KL(P || P0) = K nats (overrides the posterior's)")->check(CLI::NonNegativeNumber);
+  plan_cmd->add_option("--emp-cost", plan.emp_cost, "assume the empirical cost C (alone: the cost is the failure indicator)")->check(CLI::Range(0.0, 1.0));
+  plan_cmd->add_option("--emp-failure", plan.emp_failure, "with --emp-cost: the failure rate, for a cost that is not the failure indicator (two statements)")->check(CLI::Range(0.0, 1.0));
+  plan_cmd->add_option("--samples", plan.samples, "m rollouts per training environment for the final bound (default: the certificate's, else 50)")->check(CLI::Range(1LL, 1000000LL));
+  plan_cmd->add_option("--delta", plan.delta, "the PAC-Bayes confidence parameter (default: the certificate's, else 0.009)");
+  plan_cmd->add_option("--delta-prime", plan.delta_prime, "the sample convergence confidence parameter (default: the certificate's, else 0.001)");
+  plan_cmd->add_option("--epochs", plan.epochs, "NES epochs, for the rollouts' count (default: the posterior's, else 50)")->check(CLI::Range(1, 100000));
+  plan_cmd->add_option("--rate", plan.rate, "rollouts per second on one machine (default: the posterior's fine-tuning's)")->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--ranks", plan.ranks, "MPI ranks the time is divided over")->check(CLI::Range(1, 100000))->capture_default_str();
+  plan_cmd->add_option("--max-n", plan.max_n, "the largest N searched")->check(CLI::Range(1LL, 1000000000000LL))->capture_default_str();
+  plan_cmd->add_option("--figure", plan.figure, "also draw the bound against N into this PNG");
+  plan_cmd->add_flag("--json", plan.json, "JSON");
+
   pac::HardEnvsVerbOptions hard_envs;
   auto* hard_envs_cmd = app.add_subcommand("hard-envs", "where the prior fails: K prior and K posterior policies in each test environment, hardest first");
   hard_envs_cmd->add_option("--posterior", hard_envs.posterior, "a train-posterior folder")->required();
@@ -413,6 +433,7 @@ int main(int argc, char** argv) {
     if (*verify_cmd) return pac::RunVerifyVerb(verify);
     if (*policy_export_cmd) return pac::RunPolicyExportVerb(policy_export);
     if (*hard_envs_cmd) return pac::RunHardEnvsVerb(hard_envs);
+    if (*plan_cmd) return pac::RunPlanVerb(plan);
     if (*pipeline_cmd) return pac::RunPipelineVerb(pipeline);
     if (*train_posterior_cmd) return pac::RunTrainPosteriorVerb(train_posterior);
     if (*export_cmd) return pac::RunExportVerb(export_object);

@@ -194,6 +194,24 @@ struct VerifyVerbOptions {
 };
 int RunVerifyVerb(const VerifyVerbOptions& options);
 
+// plan: the training environments N (and the rollouts and time) that reach
+// a target guarantee, for a posterior or assumed values (app/plan_verb.cpp).
+// Exit 0 when some N reaches it, 1 when none does (it says the best).
+struct PlanVerbOptions {
+  std::optional<double> target_success, target_cost;
+  std::string posterior;
+  std::optional<double> kl, emp_cost, emp_failure;  // assumed values (override the posterior's)
+  std::optional<long long> samples;                 // m per environment for the final bound
+  std::optional<double> delta, delta_prime;
+  std::optional<int> epochs;                        // NES epochs, for the rollouts' count
+  std::optional<double> rate;                       // rollouts per second, for the time
+  int ranks = 1;                                    // MPI ranks the time is divided over
+  long long max_n = 1000000000LL;
+  std::string figure;                               // a PNG of the bound against N
+  bool json = false;
+};
+int RunPlanVerb(const PlanVerbOptions& options);
+
 struct EvalVerbOptions {
   std::string posterior, task;
   std::string envs = "0:200";  // test environments of stream 2

@@ -14,6 +14,7 @@ add_library(pacstudio_core
   pacbayes/estimator.cpp
   pacbayes/paired.cpp
   pacbayes/certificate.cpp
+  pacbayes/plan.cpp
   tasks/task.cpp
   tasks/episode.cpp
   tasks/mug.cpp

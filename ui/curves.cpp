@@ -1,9 +1,12 @@
 #include "ui/curves.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <mutex>
+
+#include "core/util/progress_line.h"
 
 namespace pac {
 namespace {
@@ -118,6 +121,50 @@ PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& h, std::optional
 
 PlotSpec PosteriorKlPlot(const std::vector<NesEpochStats>& h) {
   return KlPlot(h, "posterior's distance from the prior", "NES epoch", "KL(P || P0) (nats)");
+}
+
+PlotSpec GuaranteePlanPlot(const std::vector<PlanPoint>& curve, const PlanTarget& target, std::optional<long long> current_n,
+                           std::optional<long long> answer_n) {
+  const bool success = target.kind == PlanTarget::Kind::kSuccess;
+  PlotSpec p;
+  p.title = success ? "guaranteed success against N" : "cost bound against N";
+  p.x_label = "training environments N (log10: 3 is 1000)";
+  p.y_label = success ? "1 - C_bound (fraction)" : "C_bound of the cost (fraction)";
+  PlotSeries s;
+  s.label = success ? "1 - C_bound" : "C_bound";
+  s.colour = plot_colour::kBlue;
+  for (const PlanPoint& q : curve) {
+    s.x.push_back(std::log10(static_cast<double>(q.n_envs)));
+    s.y.push_back(success ? q.guaranteed_success : q.cost_bound);
+  }
+  if (s.x.empty()) return p;
+  const double x0 = s.x.front(), x1 = s.x.back();
+  p.series.push_back(s);
+  PlotSeries level;
+  level.label = "target " + Sprintf("%g", target.value);
+  level.x = {x0, x1};
+  level.y = {target.value, target.value};
+  level.colour = plot_colour::kOrange;
+  level.dashed = true;
+  p.series.push_back(level);
+  // A vertical mark from the axis' foot to the curve's top at N.
+  const auto mark = [&](const std::string& label, long long n, ImU32 colour) {
+    PlotSeries m;
+    m.label = label;
+    const double x = std::log10(static_cast<double>(n));
+    m.x = {x, x};
+    m.y = {0.0, 1.0};
+    m.colour = colour;
+    m.thickness = 1.5f;
+    p.series.push_back(m);
+  };
+  if (current_n) mark("this posterior's N = " + std::to_string(*current_n), *current_n, plot_colour::kPurple);
+  if (answer_n) mark("planned N = " + std::to_string(*answer_n), *answer_n, plot_colour::kGreen);
+  p.y_min = 0.0;
+  p.y_max = 1.0;
+  p.x_min = x0;
+  p.x_max = x1;
+  return p;
 }
 
 }  // namespace pac

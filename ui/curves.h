@@ -6,6 +6,7 @@
 
 #include "core/learn/prior.h"
 #include "core/pacbayes/nes.h"
+#include "core/pacbayes/plan.h"
 #include "ui/plot.h"
 
 namespace pac {
@@ -21,5 +22,10 @@ PlotSpec PosteriorSuccessPlot(const std::vector<NesEpochStats>& history, std::op
                               std::optional<double> prior_test_success = {}, std::optional<double> posterior_test_success = {});
 // KL(P || P0) over NES epochs.
 PlotSpec PosteriorKlPlot(const std::vector<NesEpochStats>& history);
+// The guarantee planner's curve: 1 - C_bound (success target) or C_bound
+// (cost target) against log10 N, the target's level, and where the
+// posterior's own N and the planner's answer lie (when given).
+PlotSpec GuaranteePlanPlot(const std::vector<PlanPoint>& curve, const PlanTarget& target, std::optional<long long> current_n,
+                           std::optional<long long> answer_n);
 
 }  // namespace pac

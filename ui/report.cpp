@@ -141,6 +141,12 @@ std::string HtmlEscape(const std::string& s) {
 
 }  // namespace
 
+void SaveGuaranteePlanFigure(const std::filesystem::path& png, const std::vector<PlanPoint>& curve, const PlanTarget& target,
+                             std::optional<long long> current_n, std::optional<long long> answer_n) {
+  FigureCanvas canvas;
+  canvas.SavePlot(png, 720, 440, GuaranteePlanPlot(curve, target, current_n, answer_n));
+}
+
 nlohmann::json WriteReport(const ReportOptions& o) {
   FigureCanvas canvas;
   const auto figures = o.out / "figures";

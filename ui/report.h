@@ -7,9 +7,11 @@
 // OUT/TASK/ (prior/, posterior/ with its bound and evaluation).
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/pacbayes/plan.h"
 #include "core/tasks/task.h"
 
 namespace pac {
@@ -29,5 +31,10 @@ struct ReportOptions {
 // Writes the report and returns results.json's content. Throws
 // std::runtime_error naming the file of a stage that has not finished.
 nlohmann::json WriteReport(const ReportOptions& options);
+
+// The guarantee planner's curve (GuaranteePlanPlot) as a PNG figure, drawn
+// offscreen as the report's are ('pacstudio plan --figure').
+void SaveGuaranteePlanFigure(const std::filesystem::path& png, const std::vector<PlanPoint>& curve, const PlanTarget& target,
+                             std::optional<long long> current_n, std::optional<long long> answer_n);
 
 }  // namespace pac

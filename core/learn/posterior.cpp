@@ -126,6 +126,39 @@ CertificateCheck CheckCertificate(const std::filesystem::path& dir) {
   return check;
 }
 
+PosteriorPlan PlanInputsOf(const TrainedPosterior& p, const std::filesystem::path& dir) {
+  PosteriorPlan plan;
+  plan.inputs.kl = p.kl;
+  plan.sources["kl"] = "from the posterior's epoch " + std::to_string(p.epoch);
+  plan.inputs.costs_binary = MakeTask(p.task, ReadPriorTaskOptions(p.prior))->cost_is_failure();
+  plan.epochs = NesConfig::FromJson(p.file.at("config")).epochs;
+  const auto history = NesTrainer::History(p.file);
+  const CertificateCheck check = CheckCertificate(dir);
+  if (check.ok) {
+    const BoundAttempt& a = check.certificate->attempts[static_cast<std::size_t>(check.certificate->stated())];
+    plan.inputs.emp_failure = a.guarantees.emp_failure;
+    plan.inputs.emp_cost = a.guarantees.emp_cost;
+    plan.inputs.delta = a.guarantees.delta;
+    plan.inputs.delta_prime = a.guarantees.delta_prime;
+    if (a.estimator == "independent") plan.inputs.samples_per_env = a.samples;
+    plan.rates_known = true;
+    plan.sources["rates"] = "from its certificate's " + std::to_string(a.rollouts) + " rollouts (" + a.estimator + " estimator)";
+  } else if (plan.inputs.costs_binary && p.epoch >= 1 && static_cast<std::size_t>(p.epoch) <= history.size()) {
+    plan.inputs.emp_failure = plan.inputs.emp_cost = history[static_cast<std::size_t>(p.epoch - 1)].empirical_cost;
+    plan.rates_known = true;
+    plan.sources["rates"] = "from its best NES epoch's " + std::to_string(2 * p.n_envs) + " training rollouts (no certificate verifies)";
+  } else {
+    plan.why_not = "no certificate verifies (" + check.Summary() + ") and a " + p.task + " cost is not its failure indicator";
+  }
+  double seconds = 0.0;
+  for (const auto& e : history) seconds += e.seconds;
+  if (seconds > 0.0) {
+    plan.rollouts_per_second = static_cast<double>(history.size()) * 2.0 * static_cast<double>(p.n_envs) / seconds;
+    plan.sources["rate"] = "from its fine-tuning's " + std::to_string(history.size()) + " epochs";
+  }
+  return plan;
+}
+
 std::vector<CostQuery> SampleQueries(const TrainedPosterior& p, std::int64_t index, int k) {
   const Eigen::VectorXd sigma = (0.5 * p.log_var.array()).exp();
   std::vector<CostQuery> q;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "core/pacbayes/certificate.h"
 #include "core/pacbayes/nes.h"
+#include "core/pacbayes/plan.h"
 #include "core/tasks/task.h"
 
 namespace pac {
@@ -62,6 +64,23 @@ struct CertificateCheck {
   std::string Summary() const;             // the problems, joined
 };
 CertificateCheck CheckCertificate(const std::filesystem::path& posterior_dir);
+
+// What the guarantee planner takes from a posterior in `dir`: its KL and N;
+// the empirical rates of its certificate's stated attempt where the
+// certificate verifies (and its m, for the independent estimator), else,
+// for a task whose cost is its failure indicator, its best NES epoch's
+// training rollouts' (rates_known false otherwise, with the reason); its
+// NES epochs; and the rate its fine-tuning ran at (rollouts a second,
+// 0 if its history has no time). `sources` says where each value came from.
+struct PosteriorPlan {
+  PlanInputs inputs;
+  bool rates_known = false;
+  std::string why_not;  // when !rates_known
+  int epochs = 50;
+  double rollouts_per_second = 0.0;
+  std::map<std::string, std::string> sources;  // "kl", "rates", "rate"
+};
+PosteriorPlan PlanInputsOf(const TrainedPosterior& posterior, const std::filesystem::path& dir);
 
 // One sampled policy's episode.
 struct SampleDraw {

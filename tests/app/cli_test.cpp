@@ -13,6 +13,7 @@
 
 #include "core/scene/mesh_io.h"
 #include "core/tasks/mug.h"
+#include "core/util/progress_line.h"
 #include "datasets/image_io.h"
 #include "tests/support/test_paths.h"
 
@@ -194,6 +195,54 @@ TEST(CliTest, BoundPrintsTheGuaranteeAndNamesBadArguments) {
   ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 0"), "L (samples) = 0");
   ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 10 --delta 1.2"), "delta = 1.2 is not in (0, 1)");
   ExpectUsageError(RunPacstudio("bound --kl 1 --emp-cost 0.1 --n-envs 10 --samples 10 --delta-prime 0"), "delta' = 0");
+}
+
+// The guarantee planner as a user asks it: of the shipped grasp posterior
+// (its certificate's rates, its own N's guarantee to the certificate's
+// value) and of assumed values; its N checked with the bound calculator, an
+// independent path to the same formulas, at N and N - 1.
+TEST(CliTest, PlanFindsTheEnvironmentsATargetNeedsOrSaysNoneDo) {
+  const std::string shipped = std::string(PACSTUDIO_TEST_SOURCE_DIR) + "/../docs/results/paper-2026-12-16/grasp/posterior";
+  const auto dir = test::OutputDir("plan");
+  const std::string png = (dir / "plan.png").string();
+  auto r = RunPacstudio("--gfx egl plan --target-success 0.9 --posterior '" + shipped + "' --figure '" + png + "' --json", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto cert = test::ReadJson(shipped + "/certificate.json");
+  const auto& in = j.at("inputs");
+  EXPECT_EQ(in.at("samples_per_env"), 20);  // the certificate's m
+  EXPECT_DOUBLE_EQ(in.at("emp_failure").get<double>(), 418.0 / 10000.0);
+  EXPECT_TRUE(in.at("costs_binary").get<bool>());
+  EXPECT_NEAR(j.at("at_current_n").at("guarantees").at("guaranteed_success").get<double>(), cert.at("statement").at("guaranteed_success").get<double>(), 1e-12);
+  const long long n = j.at("answer").at("n_envs").get<long long>();
+  EXPECT_TRUE(j.at("answer").at("reachable").get<bool>());
+  EXPECT_GT(n, 500) << "the shipped posterior's 0.882 at N = 500 is below the target";
+  EXPECT_EQ(j.at("rollouts").get<long long>(), 50 * 2 * n + 20 * n);
+  EXPECT_GT(j.at("seconds").get<double>(), 0.0);  // at its fine-tuning's rate
+  const auto success_at = [&](long long envs) {
+    const auto b = RunPacstudio(Sprintf("bound --kl %.17g --emp-cost %.17g --n-envs %lld --samples %lld --json", in.at("kl").get<double>(),
+                                        in.at("emp_cost").get<double>(), envs, 20 * envs));
+    EXPECT_EQ(b.exit_code, 0) << b.err;
+    return 1.0 - nlohmann::json::parse(b.out).at("c_bound").get<double>();
+  };
+  EXPECT_GE(success_at(n), 0.9);
+  EXPECT_LT(success_at(n - 1), 0.9);
+  EXPECT_EQ(ReadRgbPng(png).width, 720);
+  // Beyond the empirical rate: no N, exit 1, the limit said.
+  r = RunPacstudio("plan --target-success 0.97 --posterior '" + shipped + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("no N reaches it"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tends to 0.9582"), std::string::npos) << r.out;
+  // Assumed values, with the time over ranks.
+  r = RunPacstudio("plan --target-cost 0.2 --kl 2 --emp-cost 0.1 --emp-failure 0.05 --samples 10 --epochs 20 --rate 10 --ranks 4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto k = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(k.at("inputs").at("costs_binary").get<bool>());
+  EXPECT_DOUBLE_EQ(k.at("seconds").get<double>(), k.at("rollouts").get<double>() / 40.0);
+  EXPECT_LE(k.at("answer").at("guarantees").at("cost").at("c_bound").get<double>(), 0.2);
+  ExpectUsageError(RunPacstudio("plan --kl 2 --emp-cost 0.1"), "give one target");
+  ExpectUsageError(RunPacstudio("plan --target-success 0.9 --kl 2"), "give --posterior DIR, or --kl K and --emp-cost C");
+  ExpectUsageError(RunPacstudio("plan --target-success 0.9 --kl 2 --emp-cost 0.1 --samples 0"), "--samples");
 }
 
 TEST(CliTest, WindowWithoutDisplaySuggestsEgl) {
