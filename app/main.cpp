@@ -157,6 +157,7 @@ int main(int argc, char** argv) {
   gui->add_option("--replay", studio.replay_demo, "task mode: replay this demo of the dataset at once")->check(CLI::Range(0, 10000000));
   gui->add_option("--prior", studio.prior_folder, "task mode: a train-prior folder for the Prior section, latent explorer on");
   gui->add_option("--posterior", studio.posterior_folder, "task mode: a train-posterior folder for the Posterior section, Samples view on");
+  gui->add_option("--plan-target", studio.plan_target, "task mode: open the Guarantee planner with this guaranteed-success target (for the Posterior section's folder)")->check(CLI::Range(0.01, 0.99));
   std::string find_hard;
   gui->add_option("--find-hard", find_hard, "task mode, with --posterior: scan test environments A:B for the hardest (the Samples view's K) and open it");
   gui->add_option("--train-prior", studio.train_prior_folder, "task mode: start the Prior section's training into DIR at once, on the Dataset section's file (as its button)");

@@ -35,6 +35,7 @@ class PosteriorPanel {
                           std::int64_t find_hard_end = 0, std::string fine_tune_folder = "", int n_envs = 0, int epochs = 0);
   ~PosteriorPanel();
   bool open_at_start() const { return !folder_.empty() || !fine_tune_at_start_.empty(); }
+  std::string folder() const { return out_; }  // the section's posterior folder (the planner's)
   // `prior_folder`: the Prior section's checkpoint folder.
   void Draw(const TaskRunner& runner, const std::string& prior_folder);
   // The Samples view's episodes for the environment on screen (empty when off).

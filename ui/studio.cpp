@@ -34,6 +34,7 @@
 #include "ui/gizmo.h"
 #include "ui/gl_texture.h"
 #include "ui/prior_panel.h"
+#include "ui/plan_panel.h"
 #include "ui/posterior_panel.h"
 #include "ui/sample_overlay.h"
 #include "ui/recording_panel.h"
@@ -154,6 +155,7 @@ class Studio {
       if (options.evaluate_prior > 0) prior_->EvaluateAtStart(options.evaluate_prior);
       posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_, options.find_hard_begin, options.find_hard_end,
                                                     options.fine_tune_folder, options.nes_envs, options.nes_epochs);
+      plan_ = std::make_unique<PlanPanel>(options.plan_target);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) {
         demo_ = options.run_expert_demo;
@@ -454,6 +456,7 @@ class Studio {
       }
       if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, dataset_->file().empty() ? recording_->file() : dataset_->file());
       if (ImGui::CollapsingHeader("Posterior", posterior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) posterior_->Draw(*task_runner_, prior_->folder());
+      if (ImGui::CollapsingHeader("Guarantee planner", plan_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) plan_->Draw(posterior_->folder());
       if (const auto env = posterior_->TakeEnvironmentRequest()) {  // a row of the hard-environment finder
         seed_ = static_cast<int>(kTestStream);
         env_index_ = static_cast<int>(*env);
@@ -806,6 +809,7 @@ class Studio {
   std::unique_ptr<DatasetPanel> dataset_;
   std::unique_ptr<PriorPanel> prior_;
   std::unique_ptr<PosteriorPanel> posterior_;
+  std::unique_ptr<PlanPanel> plan_;
   TeleopCommand last_command_;
   Eigen::Vector3d gizmo_twist_ = Eigen::Vector3d::Zero();
   std::optional<int> gizmo_axis_;  // the handle being dragged

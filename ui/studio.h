@@ -38,6 +38,7 @@ struct StudioOptions {
   int replay_demo = -1;           // >= 0: replay this demo of it at once
   std::string prior_folder;       // the Prior section's checkpoint folder, opened with the latent explorer on
   std::string posterior_folder;   // the Posterior section's folder, opened with the Samples view on
+  double plan_target = 0.0;       // > 0: the Guarantee planner section opens with this guaranteed-success target
   std::int64_t find_hard_begin = 0, find_hard_end = 0;  // begin < end: its finder scans these test environments at once and opens the hardest
   // Jobs started at once, as their buttons would start them (tests, the soak).
   std::string train_prior_folder;  // the Prior section trains (or resumes) into it, on the Dataset section's file

@@ -325,6 +325,22 @@ TEST(StudioTest, ThePriorSectionsEvaluationIsTheRolloutVerbs) {
       << "rollout --policy prior: " << successes << " of 48\n" << r.err;
 }
 
+// The Guarantee planner section on the shipped grasp posterior gives the
+// plan verb's answer, and says so in the window.
+TEST(StudioTest, TheGuaranteePlannerGivesThePlanVerbsAnswer) {
+  const std::string dir = std::string(PACSTUDIO_TEST_SOURCE_DIR) + "/../docs/results/paper-2026-12-16/grasp";
+  const auto verb = test::RunPacstudio("plan --target-success 0.9 --posterior '" + dir + "/posterior' --json", "env -u DISPLAY");
+  ASSERT_EQ(verb.exit_code, 0) << verb.err;
+  const long long n = nlohmann::json::parse(verb.out).at("answer").at("n_envs").get<long long>();
+  const auto shot = (test::OutputDir("studio_plan") / "plan.png").string();
+  const auto r = test::RunPacstudio("gui --task grasp --prior '" + dir + "/prior' --posterior '" + dir +
+                                    "/posterior' --plan-target 0.9 --quit-when-logged 'planner: N = [0-9]+ reaches' --quit-after 300 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("planner: N = " + std::to_string(n) + " reaches guaranteed success >= 0.9 "), std::string::npos)
+      << "plan: N = " << n << "\n" << r.err;
+  EXPECT_FALSE(cv::imread(shot).empty()) << shot;
+}
+
 // DIR/prior, a push prior of a few demos, and DIR/post, one NES epoch of it on 2 environments.
 void SmallPushPosteriorIn(const std::filesystem::path& dir) {
   std::string error;
