@@ -12,6 +12,7 @@
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
+#include "core/util/version.h"
 #include "core/learn/rollout_pool.h"
 #include "core/render/gl_context.h"
 #include "core/util/error.h"
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"pacstudio: imitation learning with PAC-Bayes guarantees", "pacstudio"};
   app.set_help_all_flag("--help-all", "all verbs' options");
+  app.set_version_flag("--version", std::string("pacstudio ") + pac::SoftwareVersion(), "print the version and exit");
   std::string gfx_name;
   app.add_option("--gfx", gfx_name, "graphics context: window (needs a display) or egl (headless); "
                                     "default: window when a display exists, else egl")
@@ -402,6 +404,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return UsageFailure(e.what());

@@ -14,6 +14,7 @@
 #include "core/scene/mesh_io.h"
 #include "core/tasks/mug.h"
 #include "core/util/progress_line.h"
+#include "core/util/version.h"
 #include "datasets/image_io.h"
 #include "tests/support/test_paths.h"
 
@@ -43,6 +44,13 @@ TEST(CliTest, UnknownVerbSceneOrOptionIsAUsageError) {
 // A preset is a file, read whole before any stage runs: a typo in a key (it
 // would silently keep a default), a number out of range or a missing task is
 // refused with the file and the key named, and nothing is written.
+// One version, from one place: what --version prints is what datasets and certificates record.
+TEST(CliTest, VersionPrintsTheOneVersion) {
+  const auto r = RunPacstudio("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("pacstudio ") + SoftwareVersion() + "\n");
+}
+
 TEST(CliTest, APresetFileIsCheckedBeforeAnyStageRuns) {
   const auto dir = test::OutputDir("preset_bad");
   nlohmann::json smoke;
