@@ -455,6 +455,7 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     r.tasks.assign(tasks.begin(), tasks.begin() + static_cast<std::ptrdiff_t>(done));
     r.pending.assign(tasks.begin() + static_cast<std::ptrdiff_t>(done), tasks.end());
     r.preset = o.preset;
+    if (preset.regime()) r.regime = preset.file().stem().string();
     r.settings = settings;
     r.threads = o.threads;
     const Preset::ReportSizes sizes = preset.Report();

@@ -150,8 +150,11 @@ void SaveGuaranteePlanFigure(const std::filesystem::path& png, const std::vector
 nlohmann::json WriteReport(const ReportOptions& o) {
   FigureCanvas canvas;
   const auto figures = o.out / "figures";
+  // What ran: "the paper preset", or "the regime grasp-expert-30" (a regime's preset is its file).
+  const std::string ran = o.regime.empty() ? "the " + o.preset + " preset" : "the regime " + o.regime;
   nlohmann::json results{{"format", "pacstudio-results-1"}, {"preset", o.preset}, {"settings", o.settings}, {"tasks", nlohmann::json::array()},
                          {"pending", o.pending}};
+  if (!o.regime.empty()) results["regime"] = o.regime;
   std::ostringstream md, html_tasks;
   md << "| task | N | guaranteed success | cost bound | prior success | posterior success | prior mean cost | posterior mean cost | test environments |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
@@ -287,7 +290,7 @@ nlohmann::json WriteReport(const ReportOptions& o) {
   if (!pending.empty()) md << "\n" << pending << "\n";
   md << "\n" << notes.str();
   WriteJsonAtomically(o.out / "results.json", results);
-  WriteTextAtomically(o.out / "results.md", "# pacstudio results (" + o.preset + " preset)\n\n" + md.str());
+  WriteTextAtomically(o.out / "results.md", "# pacstudio results (" + ran + ")\n\n" + md.str());
   // The table again, as HTML.
   std::ostringstream table;
   table << "<table><tr><th>task</th><th>N</th><th>guaranteed success</th><th>cost bound</th><th>prior success</th><th>posterior success</th>"
@@ -302,13 +305,13 @@ nlohmann::json WriteReport(const ReportOptions& o) {
   }
   table << "</table>\n";
   const std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>pacstudio results (" + HtmlEscape(o.preset) +
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>pacstudio results (" + HtmlEscape(ran) +
       ")</title>\n<style>body{font-family:sans-serif;max-width:1320px;margin:2em auto;padding:0 1em;color:#222}"
       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.35em .8em;text-align:right}"
       "pre{white-space:pre-wrap}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:.5em;vertical-align:top;max-width:100%}"
       "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555;max-width:720px}</style></head><body>\n"
-      "<h1>Generalization guarantees for imitation learning: results</h1>\n<p>Preset <b>" + HtmlEscape(o.preset) +
-      "</b>. The guaranteed success is 1 - C<sub>bound</sub> of the failure indicator (1 - success), the cost bound C<sub>bound</sub> of the task's cost; "
+      "<h1>Generalization guarantees for imitation learning: results</h1>\n<p>Made by " + HtmlEscape(ran) +
+      ". The guaranteed success is 1 - C<sub>bound</sub> of the failure indicator (1 - success), the cost bound C<sub>bound</sub> of the task's cost; "
       "where the cost is 0 or 1 (grasp, nav) the two are one statement, elsewhere (push) each is made with half of delta and delta'. "
       "Together they hold with probability at least 1 - delta - delta' (0.99 at the paper's deltas) over the draw of the training environments, "
       "and only a certificate whose hashes match the files on disk is shown. Success rates and mean costs are over the test environments, "

@@ -21,6 +21,7 @@ struct ReportOptions {
   std::vector<std::string> tasks;       // those with a folder OUT/TASK
   std::vector<std::string> pending;     // the run's tasks not finished yet: named, not reported
   std::string preset;                   // named in the report
+  std::string regime;                   // the regime's name, where the preset is one (named instead)
   int sample_envs = 3;                  // test environments with a samples figure, per task:
   int scan_envs = 50;                   // the hardest for the prior of test environments 0..scan_envs-1
   int samples = 10;                     // K prior and K posterior policies in each
