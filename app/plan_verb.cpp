@@ -58,10 +58,14 @@ PlanSetup PlanSetupFor(const PlanVerbOptions& o) {
     s.sources["kl"] = "assumed (--kl)";
   }
   if (o.emp_cost) {
-    // --emp-cost alone: the cost is the failure indicator; with --emp-failure: two statements.
+    // Without a posterior, --emp-cost alone: the cost is the failure indicator; with --emp-failure: two
+    // statements. With one, its task says which (a 0/1 cost with another failure rate is refused by the bound).
     s.inputs.emp_cost = *o.emp_cost;
+    if (o.posterior.empty()) s.inputs.costs_binary = !o.emp_failure;
+    if (!s.inputs.costs_binary && !o.emp_failure) {
+      throw UsageError("plan: a " + s.task + " cost is not its failure indicator: give --emp-failure F with --emp-cost");
+    }
     s.inputs.emp_failure = o.emp_failure.value_or(*o.emp_cost);
-    s.inputs.costs_binary = !o.emp_failure;
     s.sources["rates"] = std::string("assumed (--emp-cost") + (o.emp_failure ? ", --emp-failure)" : ")");
   } else if (o.emp_failure) {
     throw UsageError("plan: --emp-failure goes with --emp-cost");

@@ -48,12 +48,15 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   std::unique_ptr<RolloutPool> pool;
   RequireDemosOffGuaranteeStreams(o.checkpoint);
   // --task: where the posterior is deployed, the prior's demonstrations' task unless it names another the prior can run on.
-  try {
-    pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads, TaskOptions{}, o.task);
-  } catch (const PriorError& e) {
-    if (o.task.empty()) throw;
-    throw UsageError(std::string("--task ") + o.task + ": " + e.what());
+  if (!o.task.empty()) {
+    const PriorArch arch = PriorPolicy::Load(o.checkpoint).arch();  // a checkpoint that does not load is an input error (1), named
+    try {
+      RequireDeployable(arch, o.task);
+    } catch (const PriorError& e) {
+      throw UsageError("--task " + o.task + ": checkpoint " + o.checkpoint + ": " + e.what());  // the command line's mistake (2)
+    }
   }
+  pool = std::make_unique<RolloutPool>(o.checkpoint, kTrainStream, o.threads, TaskOptions{}, o.task);
   std::unique_ptr<NesTrainer> trainer;
   trainer = std::make_unique<NesTrainer>(pool->latent_dim(), o.config, o.out, PosteriorMetadata(*pool, o.checkpoint));
   trainer->set_saving(root);

@@ -309,6 +309,15 @@ TEST(PosteriorTest, APriorOfOneTaskIsFineTunedBoundedAndTestedOnAnother) {
   EXPECT_EQ(meta.at("prior_task"), "push-easy");
   ASSERT_EQ(RunPacstudio("bound --posterior '" + d.string() + "' --samples 1", "env -u DISPLAY").exit_code, 0);
   EXPECT_EQ(ReadJson(d / "certificate.json").at("task"), "push-hard");
+  // The planner takes push's two statements from the certificate, and refuses a lone cost for them.
+  r = RunPacstudio("plan --target-success 0.01 --posterior '" + d.string() + "' --json", "env -u DISPLAY");
+  ASSERT_LE(r.exit_code, 1) << r.err;
+  const auto plan = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(plan.at("inputs").at("costs_binary").get<bool>());
+  EXPECT_EQ(plan.at("task"), "push-hard");
+  r = RunPacstudio("plan --target-success 0.5 --posterior '" + d.string() + "' --emp-cost 0.1", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a push-hard cost is not its failure indicator: give --emp-failure"), std::string::npos) << r.err;
   r = RunPacstudio("eval --posterior '" + d.string() + "' --task push-hard --envs 0:2 --json", "env -u DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto ev = nlohmann::json::parse(r.out);
