@@ -27,8 +27,12 @@ void PlanPanel::Reload(const std::filesystem::path& folder) {
   try {
     posterior_ = LoadTrainedPosterior(folder);
     from_ = PlanInputsOf(*posterior_, folder);
+    // The assumed values start from the posterior's: its KL, its task's kind of cost, its measured rate.
     samples_ = static_cast<int>(from_->inputs.samples_per_env);
     epochs_ = from_->epochs;
+    binary_ = from_->inputs.costs_binary;
+    kl_ = static_cast<float>(from_->inputs.kl);
+    if (from_->rollouts_per_second > 0.0) rate_ = static_cast<float>(from_->rollouts_per_second);
   } catch (const std::exception& e) {
     posterior_.reset();
     load_problem_ = e.what();
@@ -71,7 +75,7 @@ void PlanPanel::Draw(const std::string& posterior_folder) {
             from_->sources["kl"];
     if (from_->rates_known) {
       where += Sprintf("; failure rate %.4f, mean cost %.4f ", in.emp_failure, in.emp_cost) + from_->sources["rates"];
-    } else if (!assumed_) {
+    } else {  // said every frame, while the values below are the user's
       ColouredTextWrapped(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "the posterior's rates are unknown: " + from_->why_not + "; assume values");
       assumed_ = true;
     }
