@@ -157,21 +157,25 @@ int RunDatasetVerb(const DatasetVerbOptions& o) {
   }
   if (o.action == "info") {
     Dataset d = Dataset::Open(o.file);
+    const auto corrections = std::count_if(d.demos().begin(), d.demos().end(), [](const DemoSummary& s) { return s.correction(); });
     if (o.json) {
-      nlohmann::json j{{"file", o.file}, {"env_args", d.env_args()}, {"demos", nlohmann::json::array()}, {"total", d.total_samples()}};
+      nlohmann::json j{{"file", o.file}, {"env_args", d.env_args()}, {"demos", nlohmann::json::array()}, {"total", d.total_samples()},
+                       {"corrections", corrections}};
       for (const auto& s : d.demos()) {
         j["demos"].push_back({{"name", s.name}, {"task", s.env.task}, {"seed", s.env.seed}, {"index", s.env.index},
                               {"demo", s.demo}, {"num_samples", s.num_samples}, {"success", s.success}});
+        if (s.correction()) j["demos"].back()["takeover_step"] = s.takeover_step;
       }
       std::printf("%s\n", j.dump(2).c_str());
       return 0;
     }
-    std::printf("%s: %zu demos, %d samples, task %s\n", o.file.c_str(), d.demos().size(), d.total_samples(),
-                d.env_args().value("task", std::string("?")).c_str());
+    std::printf("%s: %zu demos (%lld corrections), %d samples, task %s\n", o.file.c_str(), d.demos().size(),
+                static_cast<long long>(corrections), d.total_samples(), d.env_args().value("task", std::string("?")).c_str());
     for (const auto& s : d.demos()) {
-      std::printf("  %-10s env %lld (seed %llu), demo %d, %d samples, %s\n", s.name.c_str(),
+      std::printf("  %-10s env %lld (seed %llu), demo %d, %d samples, %s%s\n", s.name.c_str(),
                   static_cast<long long>(s.env.index), static_cast<unsigned long long>(s.env.seed), s.demo,
-                  s.num_samples, s.success ? "success" : "failure");
+                  s.num_samples, s.success ? "success" : "failure",
+                  s.correction() ? (", correction taken over at decision " + std::to_string(s.takeover_step)).c_str() : "");
     }
     return 0;
   }

@@ -24,14 +24,26 @@ void OnInterrupt(int) { g_cancel = true; }
 }  // namespace
 
 int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
+  const CorrectionFilter corrections = ParseCorrectionFilter(o.corrections);
+  PriorTrainingConfig config = o.config;
+  if (!config.init_from.empty()) {
+    if (std::filesystem::weakly_canonical(config.init_from) == std::filesystem::weakly_canonical(o.out)) {
+      throw UsageError("train-prior --from " + config.init_from.string() + ": fine-tuning writes a new folder; pass another --out");
+    }
+    if (!o.kl_anneal_given) config.kl_anneal_epochs = 0;  // the prior's lambda was ramped up already
+  }
+  const DemoSet demos = ReadDemoSet(o.dataset, config.seed, config.valid_fraction, corrections);
+  if (demos.train.empty() && corrections == CorrectionFilter::kOnly) {
+    throw UsageError("dataset " + o.dataset + " holds no corrections to train on (--corrections only)");
+  }
   std::unique_ptr<PriorTrainer> trainer;
-  trainer = std::make_unique<PriorTrainer>(ReadDemoSet(o.dataset, o.config.seed, o.config.valid_fraction), o.out, o.config);
+  trainer = std::make_unique<PriorTrainer>(demos, o.out, config);
   if (!o.task.empty() && trainer->arch().task != o.task) {
     throw UsageError("dataset " + o.dataset + " holds " + trainer->arch().task + " demos, not " + o.task);
   }
-  std::fprintf(stderr, "train-prior %s: %zu training and %zu validation samples, epochs %d to %d -> %s\n",
+  std::fprintf(stderr, "train-prior %s: %zu training and %zu validation samples, epochs %d to %d%s -> %s\n",
                trainer->arch().task.c_str(), trainer->train_samples(), trainer->valid_samples(), trainer->epoch() + 1,
-               trainer->epochs(), o.out.c_str());
+               trainer->epochs(), config.init_from.empty() ? "" : (", fine-tuning " + config.init_from.string()).c_str(), o.out.c_str());
   g_cancel = false;
   const auto previous = std::signal(SIGINT, OnInterrupt);
   while (!trainer->done()) {
@@ -51,7 +63,10 @@ int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
     std::printf("%s\n", nlohmann::json{{"task", trainer->arch().task}, {"out", o.out}, {"epochs", trainer->epoch()},
                                        {"reconstruction", last.reconstruction}, {"kl", last.kl},
                                        {"valid_reconstruction", last.valid_reconstruction},
-                                       {"samples_per_second", last.samples_per_second}}.dump(2).c_str());
+                                       {"samples_per_second", last.samples_per_second},
+                                       {"train_demos", demos.train.size()}, {"valid_demos", demos.valid.size()},
+                                       {"corrections", CorrectionFilterName(corrections)},
+                                       {"fine_tuned_from", config.init_from.empty() ? nlohmann::json() : nlohmann::json(config.init_from.string())}}.dump(2).c_str());
   } else {
     std::printf("%s: %s prior after %d epochs (validation reconstruction %.4f)\n", o.out.c_str(), trainer->arch().task.c_str(),
                 trainer->epoch(), last.valid_reconstruction);

@@ -258,7 +258,10 @@ int main(int argc, char** argv) {
   train_prior_cmd->add_option("--seed", train_prior.config.seed, "initialisation, order and noise")->capture_default_str();
   train_prior_cmd->add_option("--batch-size", train_prior.config.batch_size, "samples (grasp) or demos/windows per batch")->check(CLI::Range(1, 100000))->capture_default_str();
   train_prior_cmd->add_option("--kl-weight", train_prior.config.kl_weight, "lambda, the KL term's weight")->check(CLI::Range(0.0, 100.0))->capture_default_str();
-  train_prior_cmd->add_option("--kl-anneal", train_prior.config.kl_anneal_epochs, "lambda ramps up over this many epochs")->check(CLI::Range(0, 100000));
+  auto* kl_anneal_opt = train_prior_cmd->add_option("--kl-anneal", train_prior.config.kl_anneal_epochs, "lambda ramps up over this many epochs (default 50; with --from, 0)")->check(CLI::Range(0, 100000));
+  train_prior_cmd->add_option("--learning-rate", train_prior.config.learning_rate, "AdamW's learning rate at the first epoch")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  train_prior_cmd->add_option("--from", train_prior.config.init_from, "fine-tune: start from this train-prior folder's weights (a new --out folder; the epochs count from 0)");
+  train_prior_cmd->add_option("--corrections", train_prior.corrections, "the dataset's corrections (takeovers, docs/TELEOP.md): include, exclude or only")->capture_default_str();
   train_prior_cmd->add_option("--final-lr", train_prior.config.final_lr_fraction, "the learning rate falls along a half cosine to this fraction of 1e-3 (1: constant)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   train_prior_cmd->add_flag_function(
       "--no-rotate-augment", [&](std::int64_t) { train_prior.config.rotate_augment = false; },
@@ -387,6 +390,9 @@ int main(int argc, char** argv) {
   teleop_cmd->add_option("--seed", teleop.seed, "environment stream")->capture_default_str();
   teleop_cmd->add_option("--out", teleop.out, "record the episodes into this dataset (added to if it exists)");
   teleop_cmd->add_flag("--keep-failed", teleop.keep_failed, "record failed episodes too");
+  teleop_cmd->add_option("--takeover-at", teleop.takeover_at, "the policy (--checkpoint or --posterior) drives this many decisions, then the device; recorded as a correction")->check(CLI::Range(0, 100000));
+  teleop_cmd->add_option("--checkpoint", teleop.checkpoint, "--takeover-at: the prior taken over from (a train-prior folder; z as rollout --policy prior draws it)");
+  teleop_cmd->add_option("--posterior", teleop.posterior, "--takeover-at: the posterior taken over from (a train-posterior folder; z = mu + sigma eps)");
   AddTaskOptions(teleop_cmd, teleop.task_options);
 
   app.require_subcommand(0, 1);
@@ -427,7 +433,10 @@ int main(int argc, char** argv) {
       if (rollout.policy == "prior" && rollout_seed->count() == 0) rollout.seed = pac::kValidStream;
       return pac::RunRolloutVerb(rollout);
     }
-    if (*train_prior_cmd) return pac::RunTrainPriorVerb(train_prior);
+    if (*train_prior_cmd) {
+      train_prior.kl_anneal_given = kl_anneal_opt->count() > 0;
+      return pac::RunTrainPriorVerb(train_prior);
+    }
     if (*sample_prior_cmd) return pac::RunSamplePriorVerb(sample_prior);
     if (*bound_cmd) {
       if (!bound.posterior.empty()) return pac::RunPosteriorBoundVerb(bound);

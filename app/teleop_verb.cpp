@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "app/verbs.h"
+#include "core/learn/takeover.h"
 #include "core/render/renderer.h"
 #include "core/tasks/task_runner.h"
 #include "core/util/error.h"
@@ -37,13 +39,23 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
   if (o.device == "keyboard" && o.keys.empty()) throw UsageError("--device keyboard needs --keys SCRIPT headless (there are no key presses to read)");
   if (!(o.duration_s > 0.0)) throw UsageError("--duration must be positive");
   const KeyScript script = o.keys.empty() ? KeyScript{} : KeyScript::Load(o.keys);
-  std::unique_ptr<SpaceMouse> mouse;
-  if (o.device == "spacemouse") mouse = std::make_unique<SpaceMouse>(o.spacemouse_config.empty() ? SpaceMouseConfig{} : SpaceMouseConfig::Load(o.spacemouse_config));
+  // The policy taken over from, and the environments it runs in (its demonstrations', unless the options name others).
+  std::optional<TakeoverPolicy> policy;
+  if (o.takeover_at >= 0) {
+    if (o.checkpoint.empty() == o.posterior.empty()) {
+      throw UsageError("--takeover-at K needs the policy to take over from: --checkpoint PRIOR_DIR or --posterior DIR (one of them)");
+    }
+    policy = o.posterior.empty() ? PriorTakeoverPolicy(o.checkpoint, o.seed, o.env) : PosteriorTakeoverPolicy(o.posterior, o.seed, o.env);
+    RequireDeployable(policy->prior->arch(), o.task);
+  } else if (!o.checkpoint.empty() || !o.posterior.empty()) {
+    throw UsageError("--checkpoint and --posterior name the policy that --takeover-at K takes over from: pass --takeover-at");
+  }
+  const TaskOptions options = policy ? RolloutTaskOptions(policy->prior->task_options(), o.task_options) : o.task_options;
   std::unique_ptr<DemoRecorder> recorder;
   if (!o.out.empty()) {
     RecordingPlan plan;
     plan.task = o.task;
-    plan.options = o.task_options;
+    plan.options = options;
     plan.seed = o.seed;
     plan.env_begin = o.env;
     plan.env_end = o.env + 1;
@@ -54,10 +66,42 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
     recorder = std::make_unique<DemoRecorder>(plan);
   }
 
-  TaskRunner runner(MakeTask(o.task, o.task_options), o.seed, o.env);
+  TaskRunner runner(MakeTask(o.task, options), o.seed, o.env);
   TaskSnapshot snap;
   runner.Sync(snap);
   const Eigen::Isometry3d start = snap.end_effector;
+  nlohmann::json takeover;
+  if (policy) {
+    // The policy's first K decisions, computed here with observations, then
+    // done live by the runner, which hands the episode to the device after them.
+    std::vector<Eigen::VectorXf> decisions;
+    {
+      EglContext context;
+      Renderer renderer;
+      decisions = PolicyDecisions(*policy, runner.task(), snap.spec, o.takeover_at, renderer);
+    }
+    TaskIntent in;
+    in.type = TaskIntent::Type::kRunPolicy;
+    in.spec = snap.spec;
+    in.actions = decisions;
+    in.takeover_after = o.takeover_at;
+    in.policy = policy->record;
+    runner.Post(in);
+    const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    do {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      runner.Sync(snap);
+    } while ((snap.pending_intents > 0 || snap.policy_running) && std::chrono::steady_clock::now() < limit);
+    takeover = {{"at", snap.takeover_step}, {"asked_at", o.takeover_at}, {"policy", policy->record}};
+    if (snap.takeover_step < 0) {
+      throw UsageError("--takeover-at " + std::to_string(o.takeover_at) + ": the policy's episode in environment " + std::to_string(o.env) +
+                       " ended after " + std::to_string(decisions.size()) + " decisions (" + (snap.success ? "success" : "failure") +
+                       "), before there was anything to take over; take over earlier");
+    }
+  }
+  // The device connects now: with a takeover, it drives from the policy's last decision on.
+  std::unique_ptr<SpaceMouse> mouse;
+  if (o.device == "spacemouse") mouse = std::make_unique<SpaceMouse>(o.spacemouse_config.empty() ? SpaceMouseConfig{} : SpaceMouseConfig::Load(o.spacemouse_config));
   const KeyboardJogConfig keyboard;
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -121,6 +165,7 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
                    {"episode", {{"done", snap.done}, {"success", snap.success}, {"cost", snap.cost}}},
                    {"episodes_recorded", episodes.size()},
                    {"demos_saved", saved}};
+  if (policy) j["takeover"] = takeover;
   if (mouse) {
     j["spacemouse"] = {{"connected", mouse->connected()}, {"status", mouse->status()}, {"events", mouse->events_total()}};
   }
@@ -132,6 +177,7 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
     std::printf("%s teleop (%s), %.1f s: end effector (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f) m, moved %.3f m%s\n",
                 o.task.c_str(), o.device.c_str(), elapsed, a.x(), a.y(), a.z(), b.x(), b.y(), b.z(),
                 (b - a).norm(), snap.done ? (snap.success ? "; episode: success" : "; episode: failure") : "");
+    if (policy) std::printf("taken over from the %s at decision %d\n", policy->record.value("kind", std::string("policy")).c_str(), takeover.value("at", -1));
     if (mouse) std::printf("SpaceMouse: %s, %llu events\n", mouse->status().c_str(), static_cast<unsigned long long>(mouse->events_total()));
     if (recorder) std::printf("%s: %d demos saved, %zu in the file\n", o.out.c_str(), saved, recorder->dataset().demos().size());
   }

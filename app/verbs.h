@@ -119,6 +119,11 @@ struct TeleopVerbOptions {
   std::string out;                   // record the episodes into this dataset (added to if it exists)
   bool keep_failed = false;
   TaskOptions task_options;
+  // Taking over (docs/TELEOP.md): the policy drives the first takeover_at
+  // decisions of environment `env`, then the device; the episode is recorded
+  // as a correction. The policy: a prior (checkpoint) or a posterior sample.
+  int takeover_at = -1;
+  std::string checkpoint, posterior;
 };
 int RunTeleopVerb(const TeleopVerbOptions& options);
 
@@ -130,7 +135,9 @@ struct TrainPriorVerbOptions {
   std::string task;       // must be the dataset's
   std::string dataset;
   std::string out;
-  PriorTrainingConfig config;  // --epochs, --seed, --batch-size, --kl-weight, --kl-anneal, --final-lr
+  PriorTrainingConfig config;  // --epochs, --seed, --batch-size, --kl-weight, --kl-anneal, --final-lr, --learning-rate, --from
+  bool kl_anneal_given = false;  // --from without --kl-anneal: none (the prior was annealed already)
+  std::string corrections = "include";  // include | exclude | only (datasets' CorrectionFilter)
   bool json = false;
 };
 int RunTrainPriorVerb(const TrainPriorVerbOptions& options);

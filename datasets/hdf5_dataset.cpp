@@ -148,6 +148,13 @@ bool ReadIntAttr(hid_t obj, const char* name, long long& out) {
   return H5Aread(attr, H5T_NATIVE_LLONG, &out) >= 0;
 }
 
+// A demo's takeover step where it is flagged a correction; -1 otherwise.
+int TakeoverStep(hid_t demo) {
+  long long correction = 0, step = -1;
+  if (!ReadIntAttr(demo, "correction", correction) || correction == 0 || !ReadIntAttr(demo, "takeover_step", step)) return -1;
+  return static_cast<int>(std::clamp<long long>(step, -1, 1LL << 30));
+}
+
 // A dataset of `dims` from `data` (type: the file's and memory's), chunked per
 // leading index when `chunk_frames` (images), deflated.
 void WriteArray(hid_t group, const char* name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
@@ -422,6 +429,7 @@ Dataset Dataset::Open(const std::filesystem::path& file) {
     ReadIntAttr(g, "num_samples", n);
     ReadIntAttr(g, "demo", demo);
     ReadIntAttr(g, "success", success);
+    s.takeover_step = TakeoverStep(g);
     std::string env;
     if (ReadStringAttr(g, "env", env)) s.env = DemoEnv(file, name, env);
     s.num_samples = static_cast<int>(n);
@@ -487,11 +495,16 @@ void Dataset::Append(const DemoRecord& r) {
     WriteIntAttr(g, "success", r.success ? 1 : 0, file_);
     WriteStringAttr(g, "env", nlohmann::json{{"task", r.env.task}, {"seed", r.env.seed}, {"index", r.env.index}, {"params", r.env.params}}.dump(), file_);
     WriteStringAttr(g, "info", r.info.dump(), file_);
+    if (r.correction()) {
+      WriteIntAttr(g, "correction", 1, file_);
+      WriteIntAttr(g, "takeover_step", r.takeover_step, file_);
+      WriteStringAttr(g, "policy", r.policy.dump(), file_);
+    }
     WriteIntAttr(data, "total", total_samples() + static_cast<long long>(n), file_);
     Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file_, "cannot flush");
   }
   FsyncPath(file_);
-  demos_.push_back({name, r.env, r.demo, r.num_samples(), r.success});
+  demos_.push_back({name, r.env, r.demo, r.num_samples(), r.success, r.takeover_step});
   ++next_index_;
 }
 
@@ -625,6 +638,8 @@ DemoRecord Dataset::Read(const std::string& name) const {
   std::string s;
   if (ReadStringAttr(g, "env", s)) r.env = DemoEnv(file_, name, s);
   if (ReadStringAttr(g, "info", s)) r.info = DemoJson(file_, name, "info", s);
+  r.takeover_step = TakeoverStep(g);
+  if (r.correction() && ReadStringAttr(g, "policy", s)) r.policy = DemoJson(file_, name, "policy", s);
   return r;
 }
 
@@ -667,6 +682,14 @@ std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& f
       long long n = -1;
       if (!ReadIntAttr(g, "num_samples", n)) problem(name + " has no attribute 'num_samples'");
       sum += std::max(n, 0LL);
+      long long correction = 0, takeover = -1;
+      if (ReadIntAttr(g, "correction", correction) && correction != 0) {
+        if (!ReadIntAttr(g, "takeover_step", takeover)) {
+          problem(name + " is flagged a correction but has no attribute 'takeover_step'");
+        } else if (takeover < 0 || takeover > n) {
+          problem(name + "'s takeover_step " + std::to_string(takeover) + " is outside its " + std::to_string(n) + " samples");
+        }
+      }
       std::string env;
       if (ReadStringAttr(g, "env", env)) {
         try {
@@ -726,7 +749,23 @@ std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& f
   return problems;
 }
 
-DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed, double valid_fraction) {
+std::string CorrectionFilterName(CorrectionFilter f) {
+  switch (f) {
+    case CorrectionFilter::kInclude: return "include";
+    case CorrectionFilter::kExclude: return "exclude";
+    case CorrectionFilter::kOnly: return "only";
+  }
+  return "include";
+}
+
+CorrectionFilter ParseCorrectionFilter(const std::string& word) {
+  for (const auto f : {CorrectionFilter::kInclude, CorrectionFilter::kExclude, CorrectionFilter::kOnly}) {
+    if (word == CorrectionFilterName(f)) return f;
+  }
+  throw UsageError("--corrections must be include, exclude or only (not '" + word + "')");
+}
+
+DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed, double valid_fraction, CorrectionFilter corrections) {
   // Read once isolated first: a damaged file that would send HDF5 into an
   // endless loop or a crash is refused here, naming itself and the demo.
   if (const auto problems = ValidateDataset(file, /*contents=*/true); !problems.empty()) {
@@ -738,9 +777,22 @@ DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed,
   DemoSet set;
   set.name = file.string();
   set.env_args = data.env_args();
-  // Train and validation demos: the file's masks, else a seeded split.
-  std::vector<std::string> names, valid_names = data.Mask("valid"), train_names = data.Mask("train");
-  for (const auto& d : data.demos()) names.push_back(d.name);
+  // The demos split (the others, or the corrections alone with kOnly) and
+  // the corrections that only train (kInclude).
+  std::vector<std::string> names, extra_train, valid_names = data.Mask("valid"), train_names = data.Mask("train");
+  std::size_t n_corrections = 0;
+  for (const auto& d : data.demos()) {
+    n_corrections += d.correction() ? 1 : 0;
+    if (d.correction() == (corrections == CorrectionFilter::kOnly)) {
+      names.push_back(d.name);
+    } else if (corrections == CorrectionFilter::kInclude) {
+      extra_train.push_back(d.name);
+    }
+  }
+  const auto kept = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+  // A mask names demos of the file; only those this filter keeps count.
+  std::erase_if(valid_names, [&](const std::string& n) { return !kept(n); });
+  std::erase_if(train_names, [&](const std::string& n) { return !kept(n); });
   if (valid_names.empty() && names.size() >= 2) {
     Rng rng(DeriveSeed(split_seed, 0, HashString("prior-split")));
     std::vector<std::string> shuffled = names;
@@ -755,12 +807,16 @@ DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed,
   }
   if (train_names.empty()) train_names = names;  // one demo: it trains and validates
   if (valid_names.empty()) valid_names = train_names;
+  train_names.insert(train_names.end(), extra_train.begin(), extra_train.end());
+  if (valid_names.empty()) valid_names = train_names;  // corrections alone under kInclude
   for (const auto& n : train_names) set.train.push_back(data.Read(n));
   for (const auto& n : valid_names) set.valid.push_back(data.Read(n));
   std::set<std::uint64_t> seeds;
   for (const auto& d : data.demos()) seeds.insert(d.env.seed);
-  set.source = {{"path", std::filesystem::absolute(file).string()}, {"hash", HashFile(file)}, {"demos", names.size()},
+  set.source = {{"path", std::filesystem::absolute(file).string()}, {"hash", HashFile(file)}, {"demos", data.demos().size()},
                 {"env_seeds", seeds}, {"train_demos", train_names.size()}, {"valid_demos", valid_names.size()}};
+  // Only where the file has corrections: a file without any reads as before.
+  if (n_corrections > 0) set.source["corrections"] = {{"filter", CorrectionFilterName(corrections)}, {"in_file", n_corrections}};
   return set;
 }
 

@@ -6,7 +6,9 @@
 //                         observation_camera, which training and resuming check;
 //                         expert_version for the scripted expert's demos, which resuming checks)
 //   /data/demo_<k>        attrs: num_samples, env (JSON: task, seed, index,
-//                         params), demo (expert mode or -1), success, info
+//                         params), demo (expert mode or -1), success, info;
+//                         a correction also correction (1), takeover_step
+//                         (int) and policy (JSON: what was taken over)
 //     actions   float32 N x A        rewards  float32 N     dones uint8 N (1 last)
 //     states    float32 N x S (the moving bodies' poses, the robots' joints)
 //     obs/depth float32 N x H x W x 1, obs/rgb uint8 N x H x W x 3,
@@ -48,7 +50,16 @@ struct DemoSummary {
   int demo = -1;
   int num_samples = 0;
   bool success = false;
+  int takeover_step = -1;  // a correction's (DemoRecord::takeover_step); -1 otherwise
+  bool correction() const { return takeover_step >= 0; }
 };
+
+// Which demos training takes (train-prior --corrections): every one, the
+// corrections left out, or the corrections alone.
+enum class CorrectionFilter { kInclude, kExclude, kOnly };
+// "include", "exclude", "only"; ParseCorrectionFilter throws UsageError for another word.
+std::string CorrectionFilterName(CorrectionFilter f);
+CorrectionFilter ParseCorrectionFilter(const std::string& word);
 
 class Dataset {
  public:
@@ -103,6 +114,12 @@ std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& f
 // into training and validation demos by the file's masks, else by a split
 // seeded by `split_seed` (valid_fraction of the demos, at least one, to
 // validation), and every demo read. An empty file gives an empty set.
-DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed, double valid_fraction);
+// Corrections (`corrections`): with kInclude they all train and the split is
+// the one of the other demos alone, so that the demos a prior was trained
+// and validated on keep their sides when corrections are added; kExclude
+// leaves them out; kOnly takes them alone, split as any demos. The set's
+// source records the filter (a resumed training must use the same).
+DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed, double valid_fraction,
+                    CorrectionFilter corrections = CorrectionFilter::kInclude);
 
 }  // namespace pac

@@ -83,7 +83,7 @@ if(PACSTUDIO_BUILD_UI)
   add_dependencies(ui_tests pacstudio)
   target_link_libraries(ui_tests PRIVATE glfw)
 endif()
-pacstudio_test(learn_tests SOURCES learn/prior_test.cpp learn/rollout_pool_test.cpp learn/posterior_test.cpp LIBS pacstudio::learn pacstudio::datasets)
+pacstudio_test(learn_tests SOURCES learn/prior_test.cpp learn/rollout_pool_test.cpp learn/posterior_test.cpp learn/takeover_test.cpp LIBS pacstudio::learn pacstudio::datasets)
 add_dependencies(learn_tests pacstudio)
 # The headless pipeline end to end and the MPI runs (minutes): their own executable for their own time limit.
 add_executable(pipeline_tests app/pipeline_test.cpp app/mpi_test.cpp)

@@ -2,7 +2,7 @@
 # headers are torch-free; it learns from demos in memory (core/tasks/episode.h)
 # and depends on core and torch only.
 find_package(Torch REQUIRED)
-add_library(pacstudio_learn cvae.cpp rollout_pool.cpp posterior.cpp)
+add_library(pacstudio_learn cvae.cpp rollout_pool.cpp posterior.cpp takeover.cpp)
 add_library(pacstudio::learn ALIAS pacstudio_learn)
 target_include_directories(pacstudio_learn PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pacstudio_learn PUBLIC pacstudio::core nlohmann_json::nlohmann_json PRIVATE ${TORCH_LIBRARIES})

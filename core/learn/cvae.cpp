@@ -560,6 +560,7 @@ struct PriorTrainer::Impl {
   int epoch = 0;
   std::vector<EpochStats> history;
   nlohmann::json dataset_info;
+  nlohmann::json fine_tuned_from;  // null: trained from scratch
 
   // A checkpoint is three files, committed together: each is written whole
   // as NAME.next (prior.json.next last, naming the weights' hashes), then the
@@ -576,10 +577,11 @@ struct PriorTrainer::Impl {
       h.push_back({{"epoch", e.epoch}, {"reconstruction", e.reconstruction}, {"kl", e.kl},
                    {"valid_reconstruction", e.valid_reconstruction}, {"samples_per_second", e.samples_per_second}, {"seconds", e.seconds}});
     }
-    const nlohmann::json meta{{"format", kFormat}, {"arch", arch.ToJson()}, {"config", config.ToJson()},
-                              {"normalisation", norm.ToJson()}, {"dataset", dataset_info}, {"epochs_done", epoch}, {"history", h},
-                              {"weights", {{"prior.pt", HashHex(HashFile(out / "prior.pt.next"))},
-                                           {"optimizer.pt", HashHex(HashFile(out / "optimizer.pt.next"))}}}};
+    nlohmann::json meta{{"format", kFormat}, {"arch", arch.ToJson()}, {"config", config.ToJson()},
+                        {"normalisation", norm.ToJson()}, {"dataset", dataset_info}, {"epochs_done", epoch}, {"history", h},
+                        {"weights", {{"prior.pt", HashHex(HashFile(out / "prior.pt.next"))},
+                                     {"optimizer.pt", HashHex(HashFile(out / "optimizer.pt.next"))}}}};
+    if (!fine_tuned_from.is_null()) meta["fine_tuned_from"] = fine_tuned_from;
     // The metadata last: a checkpoint counts once its JSON says so.
     WriteJsonAtomically(out / "prior.json.next", meta);
     for (const char* f : {"prior.pt", "optimizer.pt", "prior.json"}) {
@@ -651,6 +653,28 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
   m.dataset_info["observation_camera"] = ObservationCameraJson(*MakeTask(task));
   m.dataset_info["task_config"] = TaskOptionsJson(TaskOptionsFromJson(demos.env_args.value("task_config", nlohmann::json::object())));
 
+  // The prior to fine-tune, where one is named: its architecture must be this task's.
+  nlohmann::json from_meta;
+  if (!config.init_from.empty()) {
+    const auto from_file = config.init_from / "prior.json";
+    if (!std::ifstream(from_file)) throw PriorError("prior to fine-tune " + from_file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
+    try {
+      std::ifstream(from_file) >> from_meta;
+    } catch (const std::exception& e) {
+      throw PriorError("prior to fine-tune " + from_file.string() + ": not JSON (" + e.what() + ")");
+    }
+    if (from_meta.value("format", std::string()) != kFormat) throw PriorError("prior to fine-tune " + from_file.string() + " is not a pacstudio prior");
+    if (from_meta.value("arch", nlohmann::json()) != m.arch.ToJson()) {
+      throw PriorError("prior to fine-tune " + from_file.string() + " is not of the " + task + " architecture the dataset " + demos.name +
+                       " needs (" + from_meta.value("arch", nlohmann::json()).dump() + ")");
+    }
+    const std::string torn = WeightsMismatch(config.init_from, from_meta, false);
+    if (!torn.empty()) throw PriorError("prior to fine-tune " + from_file.string() + ": " + torn);
+    m.fine_tuned_from = {{"path", std::filesystem::absolute(config.init_from).string()},
+                         {"prior.pt", HashHex(HashFile(config.init_from / "prior.pt"))},
+                         {"epochs_done", from_meta.value("epochs_done", 0)},
+                         {"dataset_hash", from_meta.value("dataset", nlohmann::json::object()).value("hash", nlohmann::json())}};
+  }
   const auto meta_file = out_dir / "prior.json";
   nlohmann::json meta;
   if (std::filesystem::exists(meta_file)) {
@@ -668,7 +692,22 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
                        meta.at("dataset").value("path", std::string("demos given in memory")) +
                        " as it was then): use another --out folder");
     }
+    if (meta.at("dataset").value("corrections", nlohmann::json()) != m.dataset_info.value("corrections", nlohmann::json())) {
+      throw UsageError("checkpoint " + meta_file.string() + " was trained with another choice of corrections (" +
+                       meta.at("dataset").value("corrections", nlohmann::json()).dump() + "): pass the same --corrections, or use another --out folder");
+    }
+    const nlohmann::json was = meta.value("fine_tuned_from", nlohmann::json());
+    const auto same_start = [](const nlohmann::json& a, const nlohmann::json& b) {
+      return a.is_null() == b.is_null() && (a.is_null() || a.value("prior.pt", std::string()) == b.value("prior.pt", std::string()));
+    };
+    if (!same_start(was, m.fine_tuned_from)) {
+      throw UsageError("checkpoint " + meta_file.string() + (was.is_null() ? " was trained from scratch" : " was fine-tuned from " + was.value("path", std::string()) + " as its weights were then") +
+                       (m.fine_tuned_from.is_null() ? "" : ", not from " + m.fine_tuned_from.value("path", std::string())) +
+                       ": resume it as it began, or use another --out folder");
+    }
     m.norm = Normalisation::FromJson(meta.at("normalisation"));
+  } else if (!from_meta.is_null()) {
+    m.norm = Normalisation::FromJson(from_meta.at("normalisation"));  // the coding the weights were trained with
   } else {
     m.norm = Measure(m.arch, demos.train);
   }
@@ -678,6 +717,14 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
   m.model = Cvae(m.arch);
   m.optimizer = std::make_unique<torch::optim::AdamW>(
       m.model->parameters(), torch::optim::AdamWOptions(config.learning_rate).weight_decay(config.weight_decay));
+  if (meta.is_null() && !config.init_from.empty()) {
+    try {
+      torch::load(m.model, (config.init_from / "prior.pt").string());
+    } catch (const std::exception& e) {
+      throw PriorError("prior to fine-tune " + (config.init_from / "prior.pt").string() + " does not load: " + e.what());
+    }
+    LogInfo("prior: fine-tuning " + config.init_from.string() + " (after its " + std::to_string(from_meta.value("epochs_done", 0)) + " epochs) into " + out_dir.string());
+  }
   if (!meta.is_null()) {
     const std::string torn = WeightsMismatch(out_dir, meta, true);
     if (!torn.empty()) throw PriorError("checkpoint " + meta_file.string() + ": " + torn + "; resuming would train another model: use another --out folder");

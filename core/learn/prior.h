@@ -78,6 +78,12 @@ struct PriorTrainingConfig {
   // docs/LEARNING.md). The other tasks have no such symmetry: for them it is
   // off, whatever this says, and the checkpoint records it so.
   bool rotate_augment = true;
+  // Fine-tuning (train-prior --from, the studio's retraining on corrections):
+  // a train-prior folder whose weights and normalisation the training starts
+  // from, instead of fresh ones. The optimiser starts afresh and the epochs
+  // count from 0; prior.json records the folder and its weights' hash as
+  // fine_tuned_from, and resuming must name the same. Empty: from scratch.
+  std::filesystem::path init_from;
   nlohmann::json ToJson() const;
 };
 

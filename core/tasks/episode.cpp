@@ -72,6 +72,8 @@ DemoRecord RecordHandEpisode(const Task& task, const HandEpisode& episode, Rende
   }
   r.info["source"] = kTeleoperationSource;
   r.info.update(episode.info);
+  r.takeover_step = episode.takeover_step;
+  r.policy = episode.policy;
   return r;
 }
 

@@ -30,6 +30,13 @@ struct DemoRecord {
   std::vector<DepthImage> depth;         // empty where the task has none
   std::vector<RgbImage> rgb;
   std::vector<Eigen::VectorXf> obs_state;
+  // A correction (docs/TELEOP.md, "Taking over"): a policy's episode a person
+  // took over at decision `takeover_step` (its first takeover_step actions are
+  // the policy's, the rest the person's), and the policy (`policy`: its kind,
+  // checkpoint folder, weights hash and latent). -1: not a correction.
+  int takeover_step = -1;
+  nlohmann::json policy = nullptr;
+  bool correction() const { return takeover_step >= 0; }
   int num_samples() const { return static_cast<int>(actions.size()); }
 };
 

@@ -26,6 +26,10 @@ TaskRunner::~TaskRunner() {
 void TaskRunner::Post(const TaskIntent& intent) {
   {
     std::lock_guard lock(mu_);
+    if (intent.type == TaskIntent::Type::kTakeOver) {
+      takeover_requested_ = snapshot_.policy_running;  // nothing to take over otherwise
+      return;
+    }
     intents_.push_back(intent);
   }
   cv_.notify_all();
@@ -49,6 +53,7 @@ void TaskRunner::BuildLocked(const EnvSpec& spec) {
   snapshot_.jog = env_->JogAction().size() > 0;
   recording_ = false;
   episode_ = {};
+  snapshot_.takeover_step = -1;
   PublishLocked();
   snapshot_.replay_step = -1;
   LogInfo(task_->name() + ": environment " + std::to_string(spec.index) + " of seed " + std::to_string(spec.seed));
@@ -162,7 +167,10 @@ void TaskRunner::SetTwist(const Twist& twist) {
     std::lock_guard lock(mu_);
     twist_ = twist;
     twist_time_ = Clock::now();
-    if (twist.linear.squaredNorm() + twist.angular.squaredNorm() > 0.0) moving_time_ = twist_time_;
+    if (twist.linear.squaredNorm() + twist.angular.squaredNorm() > 0.0) {
+      moving_time_ = twist_time_;
+      if (snapshot_.policy_running) takeover_requested_ = true;  // the device moved: the person takes over
+    }
   }
   cv_.notify_all();
 }
@@ -196,6 +204,7 @@ void TaskRunner::ActByHand(const Eigen::VectorXd& action, std::stop_token& stop)
       finished_.push_back(std::move(episode_));
       episode_ = {};
       recording_ = false;
+      snapshot_.takeover_step = -1;
       ++snapshot_.episodes_finished;
     }
   }
@@ -203,7 +212,7 @@ void TaskRunner::ActByHand(const Eigen::VectorXd& action, std::stop_token& stop)
 }
 
 void TaskRunner::Run(std::stop_token stop) {
-  enum class Plan { kNone, kExpert, kAct, kJog, kReplay };
+  enum class Plan { kNone, kExpert, kAct, kJog, kReplay, kPolicy };
   while (!stop.stop_requested()) {
     Plan plan = Plan::kNone;
     TaskIntent intent;
@@ -245,12 +254,29 @@ void TaskRunner::Run(std::stop_token stop) {
             snapshot_.replay_step = 0;
             plan = Plan::kReplay;
             break;
+          case TaskIntent::Type::kRunPolicy:
+            if (intent.spec.task != task_->name()) {
+              LogError("cannot run a policy of a " + intent.spec.task + " environment in the " + task_->name() + " task");
+              continue;
+            }
+            BuildLocked(intent.spec);
+            snapshot_.busy = true;
+            snapshot_.replay_step = 0;
+            snapshot_.policy_running = true;
+            takeover_requested_ = false;
+            plan = Plan::kPolicy;
+            break;
+          case TaskIntent::Type::kTakeOver: continue;  // taken in Post
           case TaskIntent::Type::kPlay: playing_ = true; continue;
           case TaskIntent::Type::kPause: playing_ = false; continue;
           case TaskIntent::Type::kSetRealTimeFactor: rtf_ = std::clamp(intent.value, 0.01, 100.0); continue;
           case TaskIntent::Type::kResetEpisode:
             env_->Reset();
             episode_.actions.clear();
+            // A correction started over is no longer one: the policy's part is gone.
+            episode_.takeover_step = -1;
+            episode_.policy = nullptr;
+            snapshot_.takeover_step = -1;
             snapshot_.done = snapshot_.success = false;
             PublishLocked();
             continue;
@@ -260,12 +286,14 @@ void TaskRunner::Run(std::stop_token stop) {
             recording_ = true;
             episode_ = {};
             episode_.spec = env_->spec();
+            snapshot_.takeover_step = -1;
             snapshot_.done = snapshot_.success = false;
             PublishLocked();
             continue;
           case TaskIntent::Type::kStopRecording:
             recording_ = false;
             episode_ = {};
+            snapshot_.takeover_step = -1;
             PublishLocked();
             continue;
           case TaskIntent::Type::kAct:
@@ -330,6 +358,16 @@ void TaskRunner::Run(std::stop_token stop) {
       env_->SetStepObserver([this, &stop] { OnStep(stop); });
       if (plan == Plan::kJog) {
         env_->Jog(twist, jog_dt);
+      } else if (plan == Plan::kPolicy) {
+        for (std::size_t t = 0; t < intent.actions.size() && !env_->done(); ++t) {
+          {
+            std::lock_guard lock(mu_);
+            if (takeover_requested_ || (intent.takeover_after >= 0 && static_cast<int>(t) >= intent.takeover_after)) break;
+          }
+          env_->Act(intent.actions[t].cast<double>());
+          std::lock_guard lock(mu_);
+          snapshot_.replay_step = static_cast<int>(t + 1);
+        }
       } else if (plan == Plan::kReplay) {
         for (std::size_t t = 0; t < intent.actions.size() && !env_->done(); ++t) {
           env_->Act(intent.actions[t].cast<double>());
@@ -347,7 +385,28 @@ void TaskRunner::Run(std::stop_token stop) {
       LogError(task_->name() + ": " + e.what());
     }
     std::lock_guard lock(mu_);
-    if (plan == Plan::kJog || plan == Plan::kAct) {
+    if (plan == Plan::kPolicy) {
+      snapshot_.policy_running = false;
+      takeover_requested_ = false;
+      const int k = std::max(snapshot_.replay_step, 0);
+      snapshot_.replay_step = -1;
+      if (env_->done()) {
+        FinishEpisodeLocked("policy, not taken over");
+      } else {
+        // The person drives from here; what the policy did is the episode's start.
+        recording_ = true;
+        episode_ = {};
+        episode_.spec = env_->spec();
+        episode_.actions.assign(intent.actions.begin(), intent.actions.begin() + k);
+        episode_.takeover_step = k;
+        episode_.policy = intent.policy;
+        snapshot_.takeover_step = k;
+        snapshot_.busy = false;
+        moving_time_ = Clock::now();  // the robot is live for the device at once
+        PublishLocked();
+        LogInfo(task_->name() + ": taken over at decision " + std::to_string(k) + "; drive it to the end to record the correction");
+      }
+    } else if (plan == Plan::kJog || plan == Plan::kAct) {
       PublishLocked();
     } else {
       snapshot_.demo = plan == Plan::kReplay ? -1 : intent.demo;

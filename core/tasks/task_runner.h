@@ -20,8 +20,16 @@ struct TaskIntent {
   // kExecute: the jogged decision (grasp: the grasp at the setpoint, from a fresh episode).
   // kRecord: a fresh episode whose decisions are recorded; kStopRecording: drop it.
   // kReplay: builds `spec`'s environment and does `actions` live (a dataset's demo).
+  // kRunPolicy: builds `spec`'s environment and does a policy's decisions
+  // `actions` live (core/learn/takeover.h) until a person takes over: a
+  // kTakeOver intent, a twist that moves, or the decisions running out
+  // (`takeover_after` of them, when not negative) before the episode ends.
+  // From that decision on the episode is recorded, its first actions the
+  // policy's, as a correction of `policy` (docs/TELEOP.md, "Taking over").
+  // kTakeOver is taken at once (not queued): it ends the policy's part after
+  // the decision in progress.
   enum class Type { kSample, kRunExpert, kPlay, kPause, kSetRealTimeFactor, kAct, kResetEpisode, kExecute,
-                    kRecord, kStopRecording, kReplay };
+                    kRecord, kStopRecording, kReplay, kRunPolicy, kTakeOver };
   Type type = Type::kSample;
   std::uint64_t seed = 0;   // kSample
   std::int64_t index = 0;   // kSample
@@ -29,7 +37,9 @@ struct TaskIntent {
   double value = 1.0;       // kSetRealTimeFactor
   Eigen::VectorXd action{};  // kAct: one action by hand (keyboard, later teleoperation)
   EnvSpec spec{};                        // kReplay
-  std::vector<Eigen::VectorXf> actions{};  // kReplay
+  std::vector<Eigen::VectorXf> actions{};  // kReplay, kRunPolicy
+  int takeover_after = -1;                 // kRunPolicy
+  nlohmann::json policy = nullptr;         // kRunPolicy: what a correction records of the policy
 };
 
 // A finished episode driven by hand: the environment and the actions done
@@ -43,6 +53,10 @@ struct HandEpisode {
   // source and attempts); empty for a person's.
   nlohmann::json info = nlohmann::json::object();
   int demo = -1;  // a person's: -1; the simulated operator's: its demo number in the environment
+  // A correction: the decision at which the person took over from `policy`
+  // (DemoRecord's fields of the same names); -1 otherwise.
+  int takeover_step = -1;
+  nlohmann::json policy = nullptr;
 };
 
 struct TaskSnapshot {
@@ -68,6 +82,8 @@ struct TaskSnapshot {
   int recorded_actions = 0;
   std::uint64_t episodes_finished = 0;        // hand episodes handed out by TakeEpisodes
   int replay_step = -1;                       // replaying: actions done so far; -1 otherwise
+  bool policy_running = false;                // kRunPolicy: the policy drives (replay_step: its decisions so far)
+  int takeover_step = -1;                     // recording a correction: the decision the person took over at
 };
 
 class TaskRunner {
@@ -109,6 +125,7 @@ class TaskRunner {
   Twist twist_;                                            // guarded by mu_
   std::chrono::steady_clock::time_point twist_time_{}, moving_time_{};  // guarded by mu_
   bool recording_ = false;                                 // guarded by mu_
+  bool takeover_requested_ = false;                        // guarded by mu_: while the policy drives
   HandEpisode episode_;                                    // guarded by mu_: the one being recorded
   std::vector<HandEpisode> finished_;                      // guarded by mu_
   std::chrono::steady_clock::time_point last_jog_{};       // runner thread only

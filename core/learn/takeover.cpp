@@ -1,0 +1,42 @@
+#include "core/learn/takeover.h"
+
+#include "core/learn/posterior.h"
+#include "core/util/rng.h"
+
+namespace pac {
+
+TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, std::uint64_t seed, std::int64_t index) {
+  TakeoverPolicy p;
+  p.prior = std::make_shared<const PriorPolicy>(PriorPolicy::Load(checkpoint));
+  p.z = EpisodeLatent(seed, index, p.prior->arch().latent_dim);
+  p.record = {{"kind", "prior"},
+              {"checkpoint", std::filesystem::absolute(checkpoint).string()},
+              {"prior.pt", HashHex(HashFile(checkpoint / "prior.pt"))},
+              {"latent", std::vector<double>(p.z.data(), p.z.data() + p.z.size())},
+              {"eps", {{"seed", seed}, {"index", index}}}};
+  return p;
+}
+
+TakeoverPolicy PosteriorTakeoverPolicy(const std::filesystem::path& posterior_dir, std::uint64_t seed, std::int64_t index) {
+  const TrainedPosterior post = LoadTrainedPosterior(posterior_dir);
+  TakeoverPolicy p = PriorTakeoverPolicy(post.prior, seed, index);
+  p.z = post.mu + (0.5 * post.log_var.array()).exp().matrix().cwiseProduct(p.z);
+  p.record["kind"] = "posterior";
+  p.record["posterior"] = std::filesystem::absolute(posterior_dir).string();
+  p.record["posterior_hash"] = post.hash;
+  p.record["latent"] = std::vector<double>(p.z.data(), p.z.data() + p.z.size());
+  return p;
+}
+
+std::vector<Eigen::VectorXf> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
+                                             Renderer& renderer, const std::atomic<bool>* cancel) {
+  auto env = task.Make(spec, &renderer);
+  std::vector<Eigen::VectorXf> out;
+  while (!env->done() && (max_decisions < 0 || static_cast<int>(out.size()) < max_decisions) && !(cancel && *cancel)) {
+    out.push_back(policy.prior->Act(env->Observe(), policy.z).cast<float>());
+    env->Act(out.back().cast<double>());
+  }
+  return out;
+}
+
+}  // namespace pac

@@ -1,0 +1,44 @@
+#pragma once
+// The policy a person takes over from (docs/TELEOP.md, "Taking over"): a
+// prior's decoder with one latent (the prior's z = eps, or a posterior's
+// sample mu + sigma eps), its decisions in one environment as the task
+// runner replays them live, and what a correction records of it.
+#include <Eigen/Core>
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/learn/prior.h"
+#include "core/tasks/task.h"
+
+namespace pac {
+
+struct TakeoverPolicy {
+  std::shared_ptr<const PriorPolicy> prior;
+  Eigen::VectorXd z;
+  // What a correction's `policy` attribute records: kind ("prior" or
+  // "posterior"), checkpoint (the prior's folder), prior.pt (its weights'
+  // hash), latent, and for a posterior its folder, hash and the eps index.
+  nlohmann::json record;
+};
+
+// The prior in `checkpoint` with z = EpisodeLatent(seed, index): the latent
+// `rollout --policy prior` gives environment `index` of stream `seed`.
+TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, std::uint64_t seed, std::int64_t index);
+// The posterior in `posterior_dir` with z = mu + sigma eps, eps =
+// EpisodeLatent(seed, index) (eval's pairing); its prior as the posterior's
+// files name it (hash-checked by LoadTrainedPosterior).
+TakeoverPolicy PosteriorTakeoverPolicy(const std::filesystem::path& posterior_dir, std::uint64_t seed, std::int64_t index);
+
+// The policy's decisions in environment `spec` from its start, each rounded
+// to float32 before it is done (as a dataset stores it and the task runner
+// replays it, so that the replay passes through the very states the policy
+// saw), up to `max_decisions` (negative: the episode's end) or `cancel`.
+// Renders with `renderer` in the calling thread's GL context.
+std::vector<Eigen::VectorXf> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
+                                             Renderer& renderer, const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace pac
