@@ -9,14 +9,38 @@
 #include <cstdio>
 
 #include "core/learn/rollout_pool.h"
+#include "core/learn/takeover.h"
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
 #include "core/util/log.h"
 #include "core/util/rng.h"
 #include "core/util/thread_priority.h"
 #include "datasets/hdf5_dataset.h"
+#include "datasets/recording.h"
 
 namespace pac {
+namespace {
+
+// The prior in `folder` on `count` validation environments (stream 3, one z
+// per episode, as 'rollout --policy prior --seed 3'), on one worker: a core
+// stays with the GUI. `each(success)` as each episode ends; returns the successes.
+int EvaluateOnValidation(const std::string& folder, int count, const TaskOptions& options, const std::string& task,
+                         const std::atomic<bool>* cancel, const std::function<void(bool)>& each = {}) {
+  RolloutPool pool(folder, kValidStream, 1, options, task);
+  std::vector<CostQuery> queries;
+  for (int i = 0; i < count; ++i) queries.push_back({i, EpisodeLatent(kValidStream, i, pool.latent_dim())});
+  std::atomic<int> successes{0};
+  EpisodeHooks hooks;
+  hooks.end = [&](std::size_t, Environment& env, Renderer&) {
+    successes += env.success() ? 1 : 0;
+    if (each) each(env.success());
+  };
+  pool.Run(queries, cancel, {}, hooks);
+  return successes;
+}
+
+}  // namespace
+
 PriorPanel::PriorPanel(const std::string& folder, TaskOptions options, std::string train_folder, int train_epochs)
     : folder_(folder), options_(std::move(options)), train_at_start_(std::move(train_folder)), train_at_start_epochs_(train_epochs),
       explore_(!folder.empty()) {}
@@ -25,38 +49,46 @@ PriorPanel::~PriorPanel() {
   // Stop and join the jobs here, while the members they use still exist.
   cancel_ = true;
   eval_cancel_ = true;
+  takeover_cancel_ = true;
   roll_thread_.request_stop();
   roll_cv_.notify_all();
-  for (std::jthread* t : {&roll_thread_, &eval_thread_, &train_thread_}) {
+  for (std::jthread* t : {&roll_thread_, &eval_thread_, &train_thread_, &takeover_thread_}) {
     if (t->joinable()) t->join();
   }
 }
 
-void PriorPanel::StartTraining(const std::string& task) {
+void PriorPanel::StartTraining(const std::string& task, const std::string& from) {
   if (training_) return;
   PriorTrainingConfig config;
-  config.epochs = epochs_;
+  config.epochs = from.empty() ? epochs_ : retrain_epochs_;
   config.seed = static_cast<std::uint64_t>(seed_);
   config.kl_weight = kl_weight_;
   config.rotate_augment = rotate_augment_;  // the trainer keeps it only for a rotation-symmetric task
   config.threads = 1;  // a core stays with the GUI and the simulation
+  if (!from.empty()) {
+    config.init_from = from;
+    config.kl_anneal_epochs = 0;  // the prior's lambda was ramped up already
+  }
   const std::string dataset = dataset_, out = out_;
+  const int compare_on = eval_count_;
   cancel_ = false;
   training_ = true;
   if (train_thread_.joinable()) train_thread_.join();
-  train_thread_ = std::jthread([this, config, dataset, out, task] {
+  train_thread_ = std::jthread([this, config, dataset, out, task, from, compare_on] {
     LowerThisThreadsPriority();  // the GUI keeps its frame rate while it trains
     try {
-      PriorTrainer t(ReadDemoSet(dataset, config.seed, config.valid_fraction), out, config);
+      const DemoSet demos = ReadDemoSet(dataset, config.seed, config.valid_fraction, CorrectionFilter::kInclude);
+      PriorTrainer t(demos, out, config);
       if (t.arch().task != task) throw PriorError("dataset " + dataset + " holds " + t.arch().task + " demos, not " + task);
       {
         std::lock_guard lock(mu_);
         history_ = t.history();
         epoch_ = t.epoch();
         target_epochs_ = t.epochs();
-        status_ = t.epoch() > 0 ? "resumed after epoch " + std::to_string(t.epoch()) : "training";
+        status_ = t.epoch() > 0 ? "resumed after epoch " + std::to_string(t.epoch()) : (from.empty() ? "training" : "retraining " + from);
+        comparison_.clear();
       }
-      LogInfo("prior: training " + out + " on " + dataset);  // (the trainer logs a resume itself)
+      LogInfo("prior: training " + out + " on " + dataset + (from.empty() ? "" : ", fine-tuning " + from));  // (the trainer logs a resume itself)
       while (!t.done() && !cancel_) {
         if (!t.RunEpoch(&cancel_)) break;
         LogInfo("prior: epoch " + std::to_string(t.epoch()) + " of " + std::to_string(t.epochs()) + " saved in " + out);
@@ -64,8 +96,22 @@ void PriorPanel::StartTraining(const std::string& task) {
         history_ = t.history();
         epoch_ = t.epoch();
       }
-      std::lock_guard lock(mu_);
-      status_ = t.done() ? "done: " + std::to_string(t.epoch()) + " epochs" : "paused after epoch " + std::to_string(t.epoch());
+      {
+        std::lock_guard lock(mu_);
+        status_ = t.done() ? "done: " + std::to_string(t.epoch()) + " epochs" : "paused after epoch " + std::to_string(t.epoch());
+      }
+      if (t.done() && !from.empty()) {
+        // The same validation environments and latents for both: the change is the retraining's.
+        const int corrections = demos.source.contains("corrections") ? demos.source["corrections"].value("in_file", 0) : 0;
+        const int before = EvaluateOnValidation(from, compare_on, options_, task, &cancel_);
+        const int after = EvaluateOnValidation(out, compare_on, options_, task, &cancel_);
+        char b[160];
+        std::snprintf(b, sizeof b, "validation success on %d environments: before %d, after %d", compare_on, before, after);
+        LogInfo("prior: retrained " + from + " into " + out + " on demos and " + std::to_string(corrections) + " corrections; " + b);
+        std::lock_guard lock(mu_);
+        comparison_ = b;
+        switch_to_ = out;
+      }
     } catch (const std::exception& e) {
       std::lock_guard lock(mu_);
       status_ = e.what();
@@ -73,6 +119,92 @@ void PriorPanel::StartTraining(const std::string& task) {
     }
     training_ = false;
   });
+}
+
+void PriorPanel::StartTakeover(const EnvSpec& spec) {
+  if (takeover_computing_ || !policy_) return;
+  Eigen::VectorXd z(static_cast<Eigen::Index>(z_.size()));
+  for (std::size_t d = 0; d < z_.size(); ++d) z[static_cast<Eigen::Index>(d)] = z_[d];
+  const std::string folder = out_;
+  const int after = takeover_after_;
+  takeover_computing_ = true;
+  takeover_cancel_ = false;
+  if (takeover_thread_.joinable()) takeover_thread_.join();
+  takeover_thread_ = std::jthread([this, spec, z, folder, after] {
+    LowerThisThreadsPriority();
+    try {
+      EglContext context;  // this thread's own GL context and renderer
+      Renderer renderer;
+      const TakeoverPolicy policy = PriorTakeoverPolicy(folder, z);
+      const auto task = MakeTask(spec.task, options_);
+      TaskIntent in;
+      in.type = TaskIntent::Type::kRunPolicy;
+      in.spec = spec;
+      in.actions = PolicyDecisions(policy, *task, spec, after, renderer, &takeover_cancel_);
+      in.takeover_after = after;
+      in.policy = policy.record;
+      std::lock_guard lock(takeover_mu_);
+      takeover_status_ = "the prior's " + std::to_string(in.actions.size()) + " decisions: watch, and take over when you will";
+      takeover_ready_ = std::move(in);
+    } catch (const std::exception& e) {
+      std::lock_guard lock(takeover_mu_);
+      takeover_status_ = std::string("cannot run the prior here: ") + e.what();
+      LogError("prior: " + takeover_status_);
+    }
+    takeover_computing_ = false;
+  });
+}
+
+void PriorPanel::Update(TaskRunner& runner) {
+  {
+    std::lock_guard lock(takeover_mu_);
+    if (takeover_ready_) {
+      runner.Post(*takeover_ready_);
+      LogInfo("prior: the policy drives environment " + std::to_string(takeover_ready_->spec.index) +
+              (takeover_ready_->takeover_after >= 0 ? " until decision " + std::to_string(takeover_ready_->takeover_after) : std::string()) +
+              "; a device's motion or 'Take over now' hands it to you");
+      takeover_ready_.reset();
+    }
+  }
+  for (const HandEpisode& e : runner.TakeEpisodes(TaskRunner::Which::kCorrections)) {
+    const std::string where = "environment " + std::to_string(e.spec.index) + " (taken over at decision " + std::to_string(e.takeover_step) + ")";
+    if (!e.success) {
+      LogInfo("prior: the correction in " + where + " failed; not kept, as no failed hand demo is");
+      continue;
+    }
+    if (dataset_[0] == '\0') {
+      LogError("prior: the correction in " + where + " has no file: open the Prior section, whose dataset field names it");
+      continue;
+    }
+    try {
+      RecordingPlan plan;
+      plan.task = runner.task().name();
+      plan.options = options_;
+      plan.seed = e.spec.seed;
+      plan.env_begin = e.spec.index;
+      plan.env_end = e.spec.index + 1;
+      plan.per_env = 1000000;  // corrections have no quota
+      plan.file = dataset_;
+      plan.resume = true;
+      DemoRecorder recorder(plan);
+      if (!save_renderer_) save_renderer_.emplace();
+      recorder.Save(runner.task(), e, *save_renderer_);
+      ++corrections_saved_;
+      const auto& demos = recorder.dataset().demos();
+      const auto held = std::count_if(demos.begin(), demos.end(), [](const DemoSummary& d) { return d.correction(); });
+      LogInfo("prior: correction saved to " + std::string(dataset_) + " as " + demos.back().name + ", " + where + "; the file holds " +
+              std::to_string(held) + " corrections");
+      if (retrain_at_start_ > 0 && !training_) {
+        retrain_epochs_ = retrain_at_start_;
+        retrain_at_start_ = 0;
+        const std::string from = out_;
+        std::snprintf(out_, sizeof out_, "%s", (from + "-corrected").c_str());
+        StartTraining(runner.task().name(), from);
+      }
+    } catch (const std::exception& ex) {
+      LogError("prior: the correction in " + where + " could not be saved: " + ex.what());
+    }
+  }
 }
 
 void PriorPanel::LoadPolicy() {
@@ -102,15 +234,10 @@ void PriorPanel::StartEvaluation(const std::string& task) {
       // validation stream (where a person chooses settings, never the test
       // stream), one z per episode, the prior's options unless the studio
       // names others; on the studio's task (the prior's, or one it can run on).
-      RolloutPool pool(out, kValidStream, 1, options_, task);  // one worker: a core stays with the GUI
-      std::vector<CostQuery> queries;
-      for (int i = 0; i < count; ++i) queries.push_back({i, EpisodeLatent(kValidStream, i, pool.latent_dim())});
-      EpisodeHooks hooks;  // the count as each episode ends, for the bar
-      hooks.end = [&](std::size_t, Environment& env, Renderer&) {
-        eval_success_ += env.success() ? 1 : 0;
+      EvaluateOnValidation(out, count, options_, task, &eval_cancel_, [&](bool success) {
+        eval_success_ += success ? 1 : 0;
         ++eval_done_;
-      };
-      pool.Run(queries, &eval_cancel_, {}, hooks);
+      });
       LogInfo("prior: " + std::to_string(eval_success_.load()) + " of " + std::to_string(eval_done_.load()) +
               " validation environments succeeded (stream 3, one z per episode, as 'rollout --policy prior')");
     } catch (const std::exception& e) {
@@ -120,7 +247,7 @@ void PriorPanel::StartEvaluation(const std::string& task) {
   });
 }
 
-void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_default) {
+void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
   const std::string task = runner.task().name();
   if (task != task_) {
     std::snprintf(dataset_, sizeof dataset_, "%s", dataset_default.c_str());
@@ -136,6 +263,16 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
     if (train_at_start_epochs_ > 0) epochs_ = std::clamp(train_at_start_epochs_, 1, 100000);
     train_at_start_.clear();
     StartTraining(task);
+  }
+  {
+    // A retraining finished: the section shows the retrained prior.
+    std::lock_guard lock(mu_);
+    if (!switch_to_.empty() && !training_) {
+      std::snprintf(out_, sizeof out_, "%s", switch_to_.c_str());
+      switch_to_.clear();
+      policy_.reset();
+      loaded_epoch_ = ~0ull;
+    }
   }
   const bool busy = training_;
   if (busy) ImGui::BeginDisabled();
@@ -218,6 +355,27 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
     std::snprintf(label, sizeof label, "%d / %d, success %d", eval_done_.load(), eval_count_, eval_success_.load());
     ImGui::ProgressBar(static_cast<float>(eval_done_) / static_cast<float>(eval_count_), ImVec2(-1, 0), label);
   }
+  // Retraining on demos plus the corrections taken over (docs/TELEOP.md).
+  const bool retrain_blocked = !have_checkpoint || training_;
+  if (retrain_blocked) ImGui::BeginDisabled();
+  ImGui::SetNextItemWidth(60);
+  ImGui::InputInt("##retrain_epochs", &retrain_epochs_, 0);
+  retrain_epochs_ = std::clamp(retrain_epochs_, 1, 100000);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("epochs of fine-tuning");
+  ImGui::SameLine();
+  if (ImGui::Button("Retrain on demos + corrections", ImVec2(-1, 0))) {
+    const std::string from = out_;
+    std::snprintf(out_, sizeof out_, "%s", (from + "-corrected").c_str());
+    StartTraining(task, from);
+  }
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip("fine-tunes this checkpoint into FOLDER-corrected on the dataset's demos and corrections, then compares the success on the validation environments before and after");
+  }
+  if (retrain_blocked) ImGui::EndDisabled();
+  {
+    std::lock_guard lock(mu_);
+    if (!comparison_.empty()) ImGui::TextWrapped("retrained: %s", comparison_.c_str());
+  }
   // The latent explorer.
   ImGui::Checkbox("latent explorer", &explore_);
   if (explore_) {
@@ -239,6 +397,37 @@ void PriorPanel::Draw(const TaskRunner& runner, const std::string& dataset_defau
         ImGui::SliderFloat(("z" + std::to_string(d)).c_str(), &z_[d], -3.0f, 3.0f, "%.2f");
       }
       if (!one_decision_) {
+        // Taking over: the policy live in the environment on screen, until a device moves.
+        TaskSnapshot snap;
+        runner.Sync(snap);
+        if (takeover_at_start_ >= 0 && !snap.busy && snap.pending_intents == 0) {
+          // The latent 'teleop --takeover-at' and 'rollout --policy prior' give this environment.
+          const Eigen::VectorXd z = EpisodeLatent(snap.spec.seed, snap.spec.index, static_cast<int>(z_.size()));
+          for (std::size_t d = 0; d < z_.size(); ++d) z_[d] = static_cast<float>(z[static_cast<Eigen::Index>(d)]);
+          takeover_after_ = takeover_at_start_;
+          takeover_at_start_ = -1;
+          StartTakeover(snap.spec);
+        }
+        if (snap.policy_running) {
+          ImGui::TextWrapped("the prior drives: decision %d. Move the SpaceMouse or a jog key, or:", snap.replay_step);
+          if (ImGui::Button("Take over now", ImVec2(-1, 0))) runner.Post({TaskIntent::Type::kTakeOver});
+        } else if (snap.takeover_step >= 0 && snap.recording) {
+          ImGui::TextWrapped("you drive (taken over at decision %d): a success is saved to %s as a correction", snap.takeover_step, dataset_);
+        } else {
+          const bool computing = takeover_computing_;
+          if (computing) ImGui::BeginDisabled();
+          if (ImGui::Button("Run it here; take over", ImVec2(-1, 0))) {
+            takeover_after_ = -1;
+            StartTakeover(snap.spec);
+          }
+          if (ImGui::IsItemHovered()) ImGui::SetTooltip("the prior with this z drives the environment on screen live; a device's motion takes over, and a success is saved as a correction");
+          if (computing) ImGui::EndDisabled();
+        }
+        {
+          std::lock_guard lock(takeover_mu_);
+          if (!takeover_status_.empty()) ImGui::TextDisabled("%s", takeover_status_.c_str());
+        }
+        if (corrections_saved_ > 0) ImGui::Text("%d corrections saved this session", corrections_saved_);
         std::lock_guard lock(roll_mu_);
         const bool rolling = roll_done_ != roll_wanted_;
         ImGui::TextWrapped("%s%s", roll_status_.empty() ? "" : roll_status_.c_str(), rolling ? (roll_status_.empty() ? "rolling out..." : " (rolling out...)") : "");

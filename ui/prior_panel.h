@@ -6,7 +6,12 @@
 // explorer: z from N(0, I) or set by sliders, decoded live for the
 // environment on screen (grasp: a gripper marker in the viewport; push and
 // nav: the prior rolled out from the environment's start in a worker thread,
-// its path drawn green on success, red on failure).
+// its path drawn green on success, red on failure). Taking over (push, nav;
+// docs/TELEOP.md): the explorer's policy runs live in the environment on
+// screen until a device moves or the button is pressed; a correction that
+// ends in success is saved into the section's dataset, and retraining
+// fine-tunes the checkpoint on demos plus corrections, then compares the
+// validation success before and after.
 #include <Eigen/Core>
 #include <atomic>
 #include <condition_variable>
@@ -20,6 +25,7 @@
 #include <vector>
 
 #include "core/learn/prior.h"
+#include "core/render/renderer.h"
 #include "core/tasks/task_runner.h"
 
 namespace pac {
@@ -41,10 +47,20 @@ class PriorPanel {
   // Starts the evaluation on `count` validation environments as soon as the
   // folder holds a checkpoint, as the button would (tests, scripts).
   void EvaluateAtStart(int count) { evaluate_at_start_ = count; }
+  // Runs the explorer's policy here once a checkpoint is loaded and takes
+  // over after `decisions` of them (as the button, with the takeover
+  // automatic); with retrain_epochs > 0, a saved correction starts the
+  // retraining at once, for that many epochs (tests, scripts).
+  void TakeOverAtStart(int decisions, int retrain_epochs) {
+    takeover_at_start_ = decisions;
+    retrain_at_start_ = retrain_epochs;
+  }
   ~PriorPanel();
   bool open_at_start() const { return !folder_.empty() || !train_at_start_.empty(); }
 
-  void Draw(const TaskRunner& runner, const std::string& dataset_default);
+  void Draw(TaskRunner& runner, const std::string& dataset_default);
+  // Every frame, open or not: posts a computed takeover, saves finished corrections.
+  void Update(TaskRunner& runner);
   // The explorer's view for the environment on screen: `observation` is the
   // task camera's images as the policy sees them (grasp decodes it at once;
   // push and nav roll out `snap.spec` in the worker and return its last path).
@@ -53,8 +69,12 @@ class PriorPanel {
   std::string folder() const { return out_; }  // the checkpoint folder in the section
 
  private:
-  void StartTraining(const std::string& task);
+  // Trains into out_ (from scratch or resuming); with `from`, fine-tunes that
+  // folder's prior into out_ on demos plus corrections, then evaluates both
+  // on the validation environments and switches the section to out_.
+  void StartTraining(const std::string& task, const std::string& from = "");
   void StartEvaluation(const std::string& task);
+  void StartTakeover(const EnvSpec& spec);
   void LoadPolicy();
   // The explorer's rollouts (push, nav): a thread with its own GL context.
   void RolloutWorker(std::stop_token stop);
@@ -82,6 +102,9 @@ class PriorPanel {
   std::string status_;               // guarded by mu_
   int epoch_ = 0, target_epochs_ = 0;  // guarded by mu_
   std::uint64_t loaded_epoch_ = ~0ull;
+  int retrain_epochs_ = 20;
+  std::string switch_to_;            // guarded by mu_: the folder the section shows once retraining ends
+  std::string comparison_;           // guarded by mu_: validation success before and after retraining
 
   // Evaluation job.
   std::jthread eval_thread_;
@@ -113,6 +136,18 @@ class PriorPanel {
   std::uint64_t roll_wanted_ = 0, roll_done_ = 0;  // request generations
   ExplorerView roll_view_;
   std::string roll_status_;
+  // Taking over: the policy's decisions computed in a thread (its own GL
+  // context), posted to the runner by the GUI thread (takeover_ready_).
+  std::jthread takeover_thread_;
+  std::atomic<bool> takeover_computing_{false}, takeover_cancel_{false};
+  std::mutex takeover_mu_;
+  std::optional<TaskIntent> takeover_ready_;  // guarded by takeover_mu_
+  std::string takeover_status_;               // guarded by takeover_mu_
+  int takeover_after_ = -1;                    // decisions before the automatic takeover; -1: a device or the button
+  int takeover_at_start_ = -1, retrain_at_start_ = 0;
+  int corrections_saved_ = 0;
+  std::optional<Renderer> save_renderer_;      // the GUI thread's, for re-simulating corrections
+
   std::jthread roll_thread_;  // last: joined before the members it uses go
 };
 

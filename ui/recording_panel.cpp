@@ -105,7 +105,7 @@ void RecordingPanel::Update(TaskRunner& runner, const TaskSnapshot& snap, std::u
     start_pending_ = false;
     Start(runner, seed, options);
   }
-  for (const HandEpisode& e : runner.TakeEpisodes()) {
+  for (const HandEpisode& e : runner.TakeEpisodes(TaskRunner::Which::kOthers)) {
     if (!recorder_) continue;
     bool saved = false;
     try {

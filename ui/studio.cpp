@@ -153,6 +153,7 @@ class Studio {
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
       prior_ = std::make_unique<PriorPanel>(options.prior_folder, task_options_, options.train_prior_folder, options.prior_epochs);
       if (options.evaluate_prior > 0) prior_->EvaluateAtStart(options.evaluate_prior);
+      if (options.takeover_at >= 0) prior_->TakeOverAtStart(options.takeover_at, options.retrain_epochs);
       posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options_, options.find_hard_begin, options.find_hard_end,
                                                     options.fine_tune_folder, options.nes_envs, options.nes_epochs);
       plan_ = std::make_unique<PlanPanel>(options.plan_target);
@@ -192,6 +193,7 @@ class Studio {
         }
       }
       recording_->Update(*task_runner_, task_snap_, static_cast<std::uint64_t>(seed_), OptionsFor(task_runner_->task().name()));
+      prior_->Update(*task_runner_);
     }
     const Layout l = Layout::For(width, height);
     SimulationPanel(l);
@@ -633,6 +635,17 @@ class Studio {
     draw->AddText(ImVec2(origin.x + 8, origin.y + static_cast<float>(h) - 20), IM_COL32(220, 220, 220, 200),
                   gizmo ? "drag a gizmo handle: move the gripper   left drag: orbit   right drag: pan   wheel: zoom   H: keys"
                         : "left drag: orbit   right drag: pan   wheel: zoom");
+    // Taking over: who drives, in the viewport where the user looks.
+    if (task_runner_ && (task_snap_.policy_running || (task_snap_.takeover_step >= 0 && task_snap_.recording))) {
+      char b[160];
+      if (task_snap_.policy_running) {
+        std::snprintf(b, sizeof b, "the prior drives: decision %d   move the SpaceMouse or a jog key to take over", task_snap_.replay_step);
+      } else {
+        std::snprintf(b, sizeof b, "you drive, from decision %d: a success is saved as a correction", task_snap_.takeover_step);
+      }
+      draw->AddText(ImGui::GetFont(), ImGui::GetFontSize() * 1.2f, ImVec2(origin.x + 8, origin.y + 36),
+                    task_snap_.policy_running ? IM_COL32(255, 210, 90, 255) : IM_COL32(120, 230, 255, 255), b);
+    }
     if (show_help_) KeysOverlay(ImVec2(origin.x + 8, origin.y + 40));
     ImGui::End();
   }

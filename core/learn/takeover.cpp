@@ -5,15 +5,25 @@
 
 namespace pac {
 
-TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, std::uint64_t seed, std::int64_t index) {
+TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, const Eigen::VectorXd& z) {
   TakeoverPolicy p;
   p.prior = std::make_shared<const PriorPolicy>(PriorPolicy::Load(checkpoint));
-  p.z = EpisodeLatent(seed, index, p.prior->arch().latent_dim);
+  if (z.size() != p.prior->arch().latent_dim) {
+    throw PriorError("prior " + checkpoint.string() + " takes a latent of " + std::to_string(p.prior->arch().latent_dim) +
+                     " dimensions, not " + std::to_string(z.size()));
+  }
+  p.z = z;
   p.record = {{"kind", "prior"},
               {"checkpoint", std::filesystem::absolute(checkpoint).string()},
               {"prior.pt", HashHex(HashFile(checkpoint / "prior.pt"))},
-              {"latent", std::vector<double>(p.z.data(), p.z.data() + p.z.size())},
-              {"eps", {{"seed", seed}, {"index", index}}}};
+              {"latent", std::vector<double>(p.z.data(), p.z.data() + p.z.size())}};
+  return p;
+}
+
+TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, std::uint64_t seed, std::int64_t index) {
+  const int dim = PriorPolicy::Load(checkpoint).arch().latent_dim;
+  TakeoverPolicy p = PriorTakeoverPolicy(checkpoint, EpisodeLatent(seed, index, dim));
+  p.record["eps"] = {{"seed", seed}, {"index", index}};
   return p;
 }
 

@@ -25,6 +25,8 @@ struct TakeoverPolicy {
   nlohmann::json record;
 };
 
+// The prior in `checkpoint` with latent z (the studio's latent explorer's).
+TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, const Eigen::VectorXd& z);
 // The prior in `checkpoint` with z = EpisodeLatent(seed, index): the latent
 // `rollout --policy prior` gives environment `index` of stream `seed`.
 TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, std::uint64_t seed, std::int64_t index);

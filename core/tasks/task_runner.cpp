@@ -175,10 +175,14 @@ void TaskRunner::SetTwist(const Twist& twist) {
   cv_.notify_all();
 }
 
-std::vector<HandEpisode> TaskRunner::TakeEpisodes() {
+std::vector<HandEpisode> TaskRunner::TakeEpisodes(Which which) {
   std::lock_guard lock(mu_);
-  std::vector<HandEpisode> out;
-  out.swap(finished_);
+  std::vector<HandEpisode> out, kept;
+  for (auto& e : finished_) {
+    const bool take = which == Which::kAll || (which == Which::kCorrections) == (e.takeover_step >= 0);
+    (take ? out : kept).push_back(std::move(e));
+  }
+  finished_ = std::move(kept);
   return out;
 }
 

@@ -99,8 +99,11 @@ class TaskRunner {
   // Teleoperation: the latest twist (world frame) replaces the previous one;
   // one older than 0.3 s counts as zero (a stalled sender stops the robot).
   void SetTwist(const Twist& twist);
-  // Recorded episodes that ended since the last call, oldest first.
-  std::vector<HandEpisode> TakeEpisodes();
+  // Recorded episodes that ended since the last call, oldest first: all, or
+  // only the corrections (the Prior section saves them), or only the others
+  // (the Recording section's).
+  enum class Which { kAll, kCorrections, kOthers };
+  std::vector<HandEpisode> TakeEpisodes(Which which = Which::kAll);
   const Task& task() const { return *task_; }
 
  private:

@@ -341,6 +341,37 @@ TEST(StudioTest, TheGuaranteePlannerGivesThePlanVerbsAnswer) {
   EXPECT_FALSE(cv::imread(shot).empty()) << shot;
 }
 
+// Taking over in the studio: the Prior section's policy drives environment
+// 5 (the latent 'teleop --takeover-at' gives it) until decision 3 or the
+// scripted W key, whichever comes first; W pushes the box home; the success
+// is saved into the section's dataset as a correction, which retrains the
+// prior from its checkpoint and compares validation success before and after.
+TEST(StudioTest, ATakeoverIsSavedAsACorrectionAndRetrainsThePrior) {
+  const auto dir = test::OutputDir("studio_takeover");
+  std::string error;
+  const auto prior = test::TrainSmallPrior(dir, "push-easy", 3, &error);
+  ASSERT_FALSE(prior.empty()) << error;
+  const auto demos = dir / "demos.hdf5", keys = dir / "keys.txt";
+  std::ofstream(keys) << "3 100000 w\n";
+  const auto shot = (dir / "takeover.png").string();
+  const auto r = test::RunPacstudio("gui --task push-easy --env 5 --prior '" + prior.string() + "' --dataset '" + demos.string() + "' --keys '" +
+                                    keys.string() + "' --takeover-at 3 --retrain-epochs 1 --evaluate-prior 2 --quit-when-logged 'prior: retrained .* before' " +
+                                    "--quit-after 900 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("prior: correction saved to " + demos.string() + " as demo_4"), std::string::npos) << r.err;
+  const Dataset d = Dataset::Open(demos);
+  ASSERT_EQ(d.demos().size(), 5u);
+  ASSERT_TRUE(d.demos()[4].correction());
+  EXPECT_GE(d.demos()[4].takeover_step, 0);
+  EXPECT_LE(d.demos()[4].takeover_step, 3);
+  EXPECT_TRUE(d.demos()[4].success);
+  const auto meta = test::ReadJson(dir / "prior-corrected" / "prior.json");
+  EXPECT_EQ(meta["fine_tuned_from"]["epochs_done"].get<int>(), 3);
+  EXPECT_EQ(meta["dataset"]["corrections"]["in_file"].get<int>(), 1);
+  EXPECT_NE(r.err.find("on demos and 1 corrections; validation success on 2 environments: before "), std::string::npos) << r.err;
+  EXPECT_FALSE(cv::imread(shot).empty()) << shot;
+}
+
 // DIR/prior, a push prior of a few demos, and DIR/post, one NES epoch of it on 2 environments.
 void SmallPushPosteriorIn(const std::filesystem::path& dir) {
   std::string error;
