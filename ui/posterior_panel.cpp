@@ -15,7 +15,6 @@
 #include "core/util/log.h"
 #include "core/util/progress_line.h"
 #include "core/util/rng.h"
-#include "core/util/thread_priority.h"
 
 namespace pac {
 
@@ -31,26 +30,18 @@ PosteriorPanel::PosteriorPanel(const std::string& folder, TaskOptions options, s
 }
 
 PosteriorPanel::~PosteriorPanel() {
-  cancel_ = true;
-  quit_ = true;
-  scan_cancel_ = true;
-  for (std::jthread* t : {&samples_thread_, &train_thread_, &scan_thread_}) {
-    if (t->joinable()) t->join();
-  }
+  for (BackgroundJob* j : {&samples_job_, &train_job_, &scan_job_}) j->Stop();
 }
 
 void PosteriorPanel::StartTraining(const std::string& prior) {
-  if (training_) return;
+  if (train_job_.running()) return;
   NesConfig config;
   config.n_envs = n_envs_;
   config.epochs = epochs_;
   const std::string out = out_;
-  cancel_ = false;
-  training_ = true;
-  if (train_thread_.joinable()) train_thread_.join();
   const std::string task = task_;  // the studio's task: the prior's own, or one it can run on (its demonstrations' apart)
-  train_thread_ = std::jthread([this, config, prior, out, task] {
-    LowerThisThreadsPriority();  // and so do its pool's worker, created from here
+  // Its thread's lowered priority passes to its pool's worker, created from there.
+  train_job_.Start([this, config, prior, out, task](BackgroundJob::Control& job) {
     try {
       RolloutPool pool(prior, kTrainStream, 1, options_, task);  // one worker: a core stays with the GUI
       NesTrainer t(pool.latent_dim(), config, out, PosteriorMetadata(pool, prior));
@@ -63,11 +54,14 @@ void PosteriorPanel::StartTraining(const std::string& prior) {
       }
       const auto cost = [&](const std::vector<CostQuery>& q, const std::atomic<bool>* cancel) {
         rollouts_total_ = q.size();
-        return pool.Costs(q, cancel, [&](std::size_t done, std::size_t) { rollouts_done_ = done; });
+        return pool.Costs(q, cancel, [&](std::size_t done, std::size_t total) {
+          rollouts_done_ = done;
+          job.Progress(static_cast<double>(done), static_cast<double>(total));
+        });
       };
       LogInfo("posterior: fine-tuning " + prior + " into " + out + (t.epoch() > 0 ? ", resumed after epoch " + std::to_string(t.epoch()) : ""));
-      while (!t.done() && !cancel_) {
-        if (!t.RunEpoch(cost, &cancel_)) break;
+      while (!t.done() && !job.cancelled()) {
+        if (!t.RunEpoch(cost, job.cancel_flag())) break;
         LogInfo("posterior: epoch " + std::to_string(t.epoch()) + " of " + std::to_string(t.epochs()) + " saved in " + out);
         std::lock_guard lock(mu_);
         history_ = t.history();
@@ -81,28 +75,21 @@ void PosteriorPanel::StartTraining(const std::string& prior) {
       status_ = e.what();
       LogError(std::string("posterior: ") + e.what());
     }
-    training_ = false;
   });
 }
 
 void PosteriorPanel::StartSamples(const TaskSnapshot& snap) {
-  if (sampling_) return;
-  sampling_ = true;
-  if (samples_thread_.joinable()) samples_thread_.join();
+  if (samples_job_.running()) return;
   const EnvSpec spec = snap.spec;
   const std::string out = out_;
   const int k = k_;
-  samples_thread_ = std::jthread([this, spec, out, k] {
+  samples_job_.Start([this, spec, out, k](BackgroundJob::Control& job) {
     std::vector<SampleDraw> draws;
     std::string status;
     try {
       const TrainedPosterior post = LoadTrainedPosterior(out);
-      SampleSet set = RollOutSamples(post, spec, k, 1, options_, &quit_);
-      if (set.k == 0) {  // the studio is closing
-        std::lock_guard lock(mu_);
-        sampling_ = false;
-        return;
-      }
+      SampleSet set = RollOutSamples(post, spec, k, 1, options_, job.cancel_flag());
+      if (set.k == 0) return;  // the studio is closing
       draws = std::move(set.draws);
       char b[160];
       std::snprintf(b, sizeof b, "environment %lld of seed %llu: prior %d / %d succeed, posterior %d / %d", static_cast<long long>(spec.index),
@@ -116,30 +103,26 @@ void PosteriorPanel::StartSamples(const TaskSnapshot& snap) {
     std::lock_guard lock(mu_);
     samples_ = std::move(draws);
     samples_status_ = status;
-    sampling_ = false;
   });
 }
 
 void PosteriorPanel::StartScan() {
-  if (scanning_) return;
-  scanning_ = true;
-  scan_cancel_ = false;
+  if (scan_job_.running()) return;
   scan_done_ = 0;
   scan_total_ = 0;
-  if (scan_thread_.joinable()) scan_thread_.join();
   const std::string out = out_, task = task_;
   const int k = k_, begin = scan_begin_, end = scan_end_;
   const bool open_hardest = open_hardest_;
   open_hardest_ = false;
-  scan_thread_ = std::jthread([this, out, task, k, begin, end, open_hardest] {
-    LowerThisThreadsPriority();
+  scan_job_.Start([this, out, task, k, begin, end, open_hardest](BackgroundJob::Control& job) {
     std::vector<EnvComparison> envs;
     std::string status;
     try {
       const TrainedPosterior post = LoadTrainedPosterior(out, task);
-      envs = CompareEnvironments(post, kTestStream, begin, end, k, 1, options_, &scan_cancel_, [this](std::size_t done, std::size_t total) {
+      envs = CompareEnvironments(post, kTestStream, begin, end, k, 1, options_, job.cancel_flag(), [&](std::size_t done, std::size_t total) {
         scan_done_ = done;
         scan_total_ = total;
+        job.Progress(static_cast<double>(done), static_cast<double>(total));
       });
       if (envs.empty()) {
         status = "cancelled";
@@ -167,7 +150,6 @@ void PosteriorPanel::StartScan() {
       if (open_hardest) env_request_ = hard_.front().env;
     }
     scan_status_ = status;
-    scanning_ = false;
   });
 }
 
@@ -182,7 +164,7 @@ std::optional<std::int64_t> PosteriorPanel::TakeEnvironmentRequest() {
 // the Samples view), and what the posterior does there; a row opens one.
 void PosteriorPanel::DrawFinder() {
   ImGui::TextUnformatted("hard environments (test stream)");
-  const bool busy = scanning_;
+  const bool busy = scan_job_.running();
   if (busy) ImGui::BeginDisabled();
   ImGui::TextUnformatted("from");
   ImGui::SameLine();
@@ -202,9 +184,9 @@ void PosteriorPanel::DrawFinder() {
   } else if (!busy) {
     if (ImGui::Button("Find hard environments", ImVec2(-1, 0))) StartScan();
   } else if (ImGui::Button("Cancel##scan", ImVec2(-1, 0))) {
-    scan_cancel_ = true;
+    scan_job_.Cancel();
   }
-  if (scanning_) {
+  if (scan_job_.running()) {
     const std::size_t total = scan_total_, done = scan_done_;
     char label[64];
     std::snprintf(label, sizeof label, "%zu / %zu rollouts", done, total);
@@ -242,7 +224,7 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   if (task != task_) {
     std::snprintf(out_, sizeof out_, "%s", folder_.empty() || !task_.empty() ? ("posterior_" + task).c_str() : folder_.c_str());
     task_ = task;
-    scan_cancel_ = true;  // the finder's environments were another task's
+    scan_job_.Cancel();  // the finder's environments were another task's
     std::lock_guard lock(mu_);
     hard_.clear();
     scan_status_.clear();
@@ -255,7 +237,7 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     fine_tune_at_start_.clear();
     StartTraining(prior_folder);
   }
-  const bool busy = training_;
+  const bool busy = train_job_.running();
   if (busy) ImGui::BeginDisabled();
   ImGui::TextWrapped("prior: %s", prior_folder.c_str());
   ImGui::SetNextItemWidth(-60);
@@ -271,7 +253,7 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
   if (!busy) {
     if (ImGui::Button("Fine-tune / resume", ImVec2(-1, 0))) StartTraining(prior_folder);
   } else if (ImGui::Button("Pause##post", ImVec2(-1, 0))) {
-    cancel_ = true;  // the epoch in flight is dropped; resuming starts it again
+    train_job_.Cancel();  // the epoch in flight is dropped; resuming starts it again
   }
   // A folder's curves, when no job of this panel writes it.
   if (!busy && history_watch_.Changed(std::filesystem::path(out_) / "posterior.json")) {
@@ -355,7 +337,7 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     ImGui::Checkbox("posterior (thick)", &show_posterior_);
     {
       std::lock_guard lock(mu_);
-      ImGui::TextWrapped("%s%s", samples_status_.c_str(), sampling_ ? " (rolling out...)" : "");
+      ImGui::TextWrapped("%s%s", samples_status_.c_str(), samples_job_.running() ? " (rolling out...)" : "");
     }
     DrawFinder();
   }
@@ -368,7 +350,7 @@ std::vector<SampleDraw> PosteriorPanel::Samples(const TaskSnapshot& snap) {
     std::lock_guard lock(mu_);
     epoch = epoch_;
   }
-  if (!sampling_ && (samples_scene_ != snap.scene_version || samples_epoch_ != epoch || samples_k_ != k_)) {
+  if (!samples_job_.running() && (samples_scene_ != snap.scene_version || samples_epoch_ != epoch || samples_k_ != k_)) {
     samples_scene_ = snap.scene_version;
     samples_epoch_ = epoch;
     samples_k_ = k_;

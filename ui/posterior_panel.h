@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "ui/background_job.h"
 #include "ui/file_watch.h"
 #include <vector>
 
@@ -59,8 +60,7 @@ class PosteriorPanel {
   char out_[512] = {};
   int n_envs_ = 100, epochs_ = 20;
 
-  std::jthread train_thread_;
-  std::atomic<bool> cancel_{false}, training_{false};
+  BackgroundJob train_job_{"posterior fine-tuning"};  // ui/background_job.h
   std::atomic<std::size_t> rollouts_done_{0}, rollouts_total_{0};
   std::mutex mu_;
   FileWatch history_watch_;  // the folder's posterior.json, reloaded when it changes and no job of ours runs
@@ -77,8 +77,7 @@ class PosteriorPanel {
   // Samples view.
   bool samples_on_ = false, show_prior_ = true, show_posterior_ = true;
   int k_ = 10;
-  std::jthread samples_thread_;
-  std::atomic<bool> sampling_{false}, quit_{false};
+  BackgroundJob samples_job_{"samples view"};
   std::vector<SampleDraw> samples_;  // guarded by mu_
   std::string samples_status_;       // guarded by mu_
   std::uint64_t samples_scene_ = ~0ull;
@@ -87,8 +86,7 @@ class PosteriorPanel {
   // Hard-environment finder.
   int scan_begin_ = 0, scan_end_ = 50;
   bool scan_at_start_ = false, open_hardest_ = false;
-  std::jthread scan_thread_;
-  std::atomic<bool> scanning_{false}, scan_cancel_{false};
+  BackgroundJob scan_job_{"hard-environment finder"};
   std::atomic<std::size_t> scan_done_{0}, scan_total_{0};
   std::vector<EnvComparison> hard_;  // guarded by mu_
   int hard_k_ = 0;                   // guarded by mu_: the K they were counted with

@@ -14,7 +14,6 @@
 #include "core/render/renderer.h"
 #include "core/util/log.h"
 #include "core/util/rng.h"
-#include "core/util/thread_priority.h"
 #include "datasets/hdf5_dataset.h"
 #include "datasets/recording.h"
 
@@ -47,18 +46,16 @@ PriorPanel::PriorPanel(const std::string& folder, TaskOptions options, std::stri
 
 PriorPanel::~PriorPanel() {
   // Stop and join the jobs here, while the members they use still exist.
-  cancel_ = true;
-  eval_cancel_ = true;
-  takeover_cancel_ = true;
+  for (BackgroundJob* j : {&train_job_, &eval_job_, &takeover_job_, &save_job_}) j->Stop();
   roll_thread_.request_stop();
   roll_cv_.notify_all();
-  for (std::jthread* t : {&roll_thread_, &eval_thread_, &train_thread_, &takeover_thread_}) {
+  for (std::jthread* t : {&roll_thread_}) {
     if (t->joinable()) t->join();
   }
 }
 
 void PriorPanel::StartTraining(const std::string& task, const std::string& from) {
-  if (training_) return;
+  if (train_job_.running()) return;
   PriorTrainingConfig config;
   config.epochs = from.empty() ? epochs_ : retrain_epochs_;
   config.seed = static_cast<std::uint64_t>(seed_);
@@ -71,11 +68,7 @@ void PriorPanel::StartTraining(const std::string& task, const std::string& from)
   }
   const std::string dataset = dataset_, out = out_;
   const int compare_on = eval_count_;
-  cancel_ = false;
-  training_ = true;
-  if (train_thread_.joinable()) train_thread_.join();
-  train_thread_ = std::jthread([this, config, dataset, out, task, from, compare_on] {
-    LowerThisThreadsPriority();  // the GUI keeps its frame rate while it trains
+  train_job_.Start([this, config, dataset, out, task, from, compare_on](BackgroundJob::Control& job) {
     try {
       const DemoSet demos = ReadDemoSet(dataset, config.seed, config.valid_fraction, CorrectionFilter::kInclude);
       PriorTrainer t(demos, out, config);
@@ -89,8 +82,9 @@ void PriorPanel::StartTraining(const std::string& task, const std::string& from)
         comparison_.clear();
       }
       LogInfo("prior: training " + out + " on " + dataset + (from.empty() ? "" : ", fine-tuning " + from));  // (the trainer logs a resume itself)
-      while (!t.done() && !cancel_) {
-        if (!t.RunEpoch(&cancel_)) break;
+      while (!t.done() && !job.cancelled()) {
+        job.Progress(t.epoch(), t.epochs(), "epoch " + std::to_string(t.epoch() + 1) + " of " + std::to_string(t.epochs()));
+        if (!t.RunEpoch(job.cancel_flag())) break;
         LogInfo("prior: epoch " + std::to_string(t.epoch()) + " of " + std::to_string(t.epochs()) + " saved in " + out);
         std::lock_guard lock(mu_);
         history_ = t.history();
@@ -103,8 +97,9 @@ void PriorPanel::StartTraining(const std::string& task, const std::string& from)
       if (t.done() && !from.empty()) {
         // The same validation environments and latents for both: the change is the retraining's.
         const int corrections = demos.source.contains("corrections") ? demos.source["corrections"].value("in_file", 0) : 0;
-        const int before = EvaluateOnValidation(from, compare_on, options_, task, &cancel_);
-        const int after = EvaluateOnValidation(out, compare_on, options_, task, &cancel_);
+        job.Progress(t.epochs(), t.epochs(), "validation success before and after");
+        const int before = EvaluateOnValidation(from, compare_on, options_, task, job.cancel_flag());
+        const int after = EvaluateOnValidation(out, compare_on, options_, task, job.cancel_flag());
         char b[160];
         std::snprintf(b, sizeof b, "validation success on %d environments: before %d, after %d", compare_on, before, after);
         LogInfo("prior: retrained " + from + " into " + out + " on demos and " + std::to_string(corrections) + " corrections; " + b);
@@ -117,21 +112,16 @@ void PriorPanel::StartTraining(const std::string& task, const std::string& from)
       status_ = e.what();
       LogError(std::string("prior: ") + e.what());
     }
-    training_ = false;
   });
 }
 
 void PriorPanel::StartTakeover(const EnvSpec& spec) {
-  if (takeover_computing_ || !policy_) return;
+  if (takeover_job_.running() || !policy_) return;
   Eigen::VectorXd z(static_cast<Eigen::Index>(z_.size()));
   for (std::size_t d = 0; d < z_.size(); ++d) z[static_cast<Eigen::Index>(d)] = z_[d];
   const std::string folder = out_;
   const int after = takeover_after_;
-  takeover_computing_ = true;
-  takeover_cancel_ = false;
-  if (takeover_thread_.joinable()) takeover_thread_.join();
-  takeover_thread_ = std::jthread([this, spec, z, folder, after] {
-    LowerThisThreadsPriority();
+  takeover_job_.Start([this, spec, z, folder, after](BackgroundJob::Control& job) {
     try {
       EglContext context;  // this thread's own GL context and renderer
       Renderer renderer;
@@ -140,7 +130,7 @@ void PriorPanel::StartTakeover(const EnvSpec& spec) {
       TaskIntent in;
       in.type = TaskIntent::Type::kRunPolicy;
       in.spec = spec;
-      in.actions = PolicyDecisions(policy, *task, spec, after, renderer, &takeover_cancel_);
+      in.actions = PolicyDecisions(policy, *task, spec, after, renderer, job.cancel_flag());
       in.takeover_after = after;
       in.policy = policy.record;
       std::lock_guard lock(takeover_mu_);
@@ -151,7 +141,6 @@ void PriorPanel::StartTakeover(const EnvSpec& spec) {
       takeover_status_ = std::string("cannot run the prior here: ") + e.what();
       LogError("prior: " + takeover_status_);
     }
-    takeover_computing_ = false;
   });
 }
 
@@ -166,45 +155,56 @@ void PriorPanel::Update(TaskRunner& runner) {
       takeover_ready_.reset();
     }
   }
-  for (const HandEpisode& e : runner.TakeEpisodes(TaskRunner::Which::kCorrections)) {
+  for (HandEpisode& e : runner.TakeEpisodes(TaskRunner::Which::kCorrections)) {
     const std::string where = "environment " + std::to_string(e.spec.index) + " (taken over at decision " + std::to_string(e.takeover_step) + ")";
     if (!e.success) {
       LogInfo("prior: the correction in " + where + " failed; not kept, as no failed hand demo is");
-      continue;
-    }
-    if (dataset_[0] == '\0') {
+    } else if (dataset_[0] == '\0') {
       LogError("prior: the correction in " + where + " has no file: open the Prior section, whose dataset field names it");
-      continue;
+    } else {
+      corrections_.push_back(std::move(e));
     }
+  }
+  // A saved correction, and the retraining --retrain-epochs asked for.
+  if (!save_job_.running() && correction_saved_.exchange(false)) {
+    ++corrections_saved_;
+    if (retrain_at_start_ > 0 && !train_job_.running()) {
+      retrain_epochs_ = retrain_at_start_;
+      retrain_at_start_ = 0;
+      const std::string from = out_;
+      std::snprintf(out_, sizeof out_, "%s", (from + "-corrected").c_str());
+      StartTraining(runner.task().name(), from);
+    }
+  }
+  if (save_job_.running() || corrections_.empty()) return;
+  // Re-simulated with observations and written off the GUI thread, one at a time.
+  RecordingPlan plan;
+  const HandEpisode e = std::move(corrections_.front());
+  corrections_.pop_front();
+  plan.task = runner.task().name();
+  plan.options = options_;
+  plan.seed = e.spec.seed;
+  plan.env_begin = e.spec.index;
+  plan.env_end = e.spec.index + 1;
+  plan.per_env = 1000000;  // corrections have no quota
+  plan.file = dataset_;
+  plan.resume = true;
+  save_job_.Start([this, plan, e](BackgroundJob::Control&) {
+    const std::string where = "environment " + std::to_string(e.spec.index) + " (taken over at decision " + std::to_string(e.takeover_step) + ")";
     try {
-      RecordingPlan plan;
-      plan.task = runner.task().name();
-      plan.options = options_;
-      plan.seed = e.spec.seed;
-      plan.env_begin = e.spec.index;
-      plan.env_end = e.spec.index + 1;
-      plan.per_env = 1000000;  // corrections have no quota
-      plan.file = dataset_;
-      plan.resume = true;
+      EglContext context;
+      Renderer renderer;
       DemoRecorder recorder(plan);
-      if (!save_renderer_) save_renderer_.emplace();
-      recorder.Save(runner.task(), e, *save_renderer_);
-      ++corrections_saved_;
+      recorder.Save(*MakeTask(plan.task, plan.options), e, renderer);
       const auto& demos = recorder.dataset().demos();
       const auto held = std::count_if(demos.begin(), demos.end(), [](const DemoSummary& d) { return d.correction(); });
-      LogInfo("prior: correction saved to " + std::string(dataset_) + " as " + demos.back().name + ", " + where + "; the file holds " +
+      LogInfo("prior: correction saved to " + plan.file.string() + " as " + demos.back().name + ", " + where + "; the file holds " +
               std::to_string(held) + " corrections");
-      if (retrain_at_start_ > 0 && !training_) {
-        retrain_epochs_ = retrain_at_start_;
-        retrain_at_start_ = 0;
-        const std::string from = out_;
-        std::snprintf(out_, sizeof out_, "%s", (from + "-corrected").c_str());
-        StartTraining(runner.task().name(), from);
-      }
+      correction_saved_ = true;
     } catch (const std::exception& ex) {
       LogError("prior: the correction in " + where + " could not be saved: " + ex.what());
     }
-  }
+  });
 }
 
 void PriorPanel::LoadPolicy() {
@@ -219,31 +219,27 @@ void PriorPanel::LoadPolicy() {
 }
 
 void PriorPanel::StartEvaluation(const std::string& task) {
-  if (evaluating_) return;
+  if (eval_job_.running()) return;
   const std::string out = out_;
   const int count = eval_count_;
-  evaluating_ = true;
   eval_done_ = 0;
   eval_success_ = 0;
-  if (eval_thread_.joinable()) eval_thread_.join();
-  eval_cancel_ = false;
-  eval_thread_ = std::jthread([this, out, count, task] {
-    LowerThisThreadsPriority();  // and so does its pool's worker, created from here
+  // Its thread's lowered priority passes to its pool's worker, created from there.
+  eval_job_.Start([this, out, count, task](BackgroundJob::Control& job) {
     try {
       // The one rollout path, as 'rollout --policy prior --seed 3': the
       // validation stream (where a person chooses settings, never the test
       // stream), one z per episode, the prior's options unless the studio
       // names others; on the studio's task (the prior's, or one it can run on).
-      EvaluateOnValidation(out, count, options_, task, &eval_cancel_, [&](bool success) {
+      EvaluateOnValidation(out, count, options_, task, job.cancel_flag(), [&](bool success) {
         eval_success_ += success ? 1 : 0;
-        ++eval_done_;
+        job.Progress(++eval_done_, count);
       });
       LogInfo("prior: " + std::to_string(eval_success_.load()) + " of " + std::to_string(eval_done_.load()) +
               " validation environments succeeded (stream 3, one z per episode, as 'rollout --policy prior')");
     } catch (const std::exception& e) {
       LogError(std::string("prior evaluation: ") + e.what());
     }
-    evaluating_ = false;
   });
 }
 
@@ -267,14 +263,14 @@ void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
   {
     // A retraining finished: the section shows the retrained prior.
     std::lock_guard lock(mu_);
-    if (!switch_to_.empty() && !training_) {
+    if (!switch_to_.empty() && !train_job_.running()) {
       std::snprintf(out_, sizeof out_, "%s", switch_to_.c_str());
       switch_to_.clear();
       policy_.reset();
       loaded_epoch_ = ~0ull;
     }
   }
-  const bool busy = training_;
+  const bool busy = train_job_.running();
   if (busy) ImGui::BeginDisabled();
   ImGui::SetNextItemWidth(-60);
   ImGui::InputText("dataset", dataset_, sizeof dataset_);
@@ -295,7 +291,7 @@ void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
   if (!busy) {
     if (ImGui::Button("Train / resume", ImVec2(-1, 0))) StartTraining(task);
   } else if (ImGui::Button("Pause", ImVec2(-1, 0))) {
-    cancel_ = true;  // the epoch in flight is dropped; Resume starts from the last checkpoint
+    train_job_.Cancel();  // the epoch in flight is dropped; Resume starts from the last checkpoint
   }
   // A folder's curves, when no job of this panel writes it.
   if (!busy && history_watch_.Changed(std::filesystem::path(out_) / "prior.json")) {
@@ -336,13 +332,13 @@ void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
   }
   // Evaluation on held-out environments.
   const bool have_checkpoint = std::filesystem::exists(std::filesystem::path(out_) / "prior.json");
-  if (evaluate_at_start_ > 0 && have_checkpoint && !evaluating_) {
+  if (evaluate_at_start_ > 0 && have_checkpoint && !eval_job_.running()) {
     eval_count_ = evaluate_at_start_;
     evaluate_at_start_ = 0;
     StartEvaluation(task);
   }
-  // Decided once: the click below starts the job and changes evaluating_.
-  const bool eval_blocked = !have_checkpoint || evaluating_;
+  // Decided once: the click below starts the job and changes eval_job_.running().
+  const bool eval_blocked = !have_checkpoint || eval_job_.running();
   if (eval_blocked) ImGui::BeginDisabled();
   ImGui::SetNextItemWidth(60);
   ImGui::InputInt("##evaln", &eval_count_, 0);
@@ -350,13 +346,13 @@ void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
   ImGui::SameLine();
   if (ImGui::Button("Evaluate on validation envs", ImVec2(-1, 0))) StartEvaluation(task);
   if (eval_blocked) ImGui::EndDisabled();
-  if (eval_done_ > 0 || evaluating_) {
+  if (eval_done_ > 0 || eval_job_.running()) {
     char label[64];
     std::snprintf(label, sizeof label, "%d / %d, success %d", eval_done_.load(), eval_count_, eval_success_.load());
     ImGui::ProgressBar(static_cast<float>(eval_done_) / static_cast<float>(eval_count_), ImVec2(-1, 0), label);
   }
   // Retraining on demos plus the corrections taken over (docs/TELEOP.md).
-  const bool retrain_blocked = !have_checkpoint || training_;
+  const bool retrain_blocked = !have_checkpoint || train_job_.running();
   if (retrain_blocked) ImGui::BeginDisabled();
   ImGui::SetNextItemWidth(60);
   ImGui::InputInt("##retrain_epochs", &retrain_epochs_, 0);
@@ -414,7 +410,7 @@ void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
         } else if (snap.takeover_step >= 0 && snap.recording) {
           ImGui::TextWrapped("you drive (taken over at decision %d): a success is saved to %s as a correction", snap.takeover_step, dataset_);
         } else {
-          const bool computing = takeover_computing_;
+          const bool computing = takeover_job_.running();
           if (computing) ImGui::BeginDisabled();
           if (ImGui::Button("Run it here; take over", ImVec2(-1, 0))) {
             takeover_after_ = -1;

@@ -15,12 +15,14 @@
 #include <Eigen/Core>
 #include <atomic>
 #include <condition_variable>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "ui/background_job.h"
 #include "ui/file_watch.h"
 #include <vector>
 
@@ -93,9 +95,8 @@ class PriorPanel {
   // than a path rolled out (push, nav).
   bool rotation_symmetric_ = false, one_decision_ = false;
 
-  // Training job (its thread owns the trainer).
-  std::jthread train_thread_;
-  std::atomic<bool> cancel_{false}, training_{false};
+  // Training job (its thread owns the trainer; ui/background_job.h).
+  BackgroundJob train_job_{"prior training"};
   mutable std::mutex mu_;
   FileWatch history_watch_;  // the folder's prior.json, reloaded when it changes and no job of ours runs
   std::vector<EpochStats> history_;  // guarded by mu_
@@ -107,9 +108,8 @@ class PriorPanel {
   std::string comparison_;           // guarded by mu_: validation success before and after retraining
 
   // Evaluation job.
-  std::jthread eval_thread_;
+  BackgroundJob eval_job_{"prior evaluation"};
   std::atomic<int> eval_done_{0}, eval_success_{0};
-  std::atomic<bool> evaluating_{false}, eval_cancel_{false};
   int eval_count_ = 20;
   int evaluate_at_start_ = 0;  // cleared once started
 
@@ -138,15 +138,16 @@ class PriorPanel {
   std::string roll_status_;
   // Taking over: the policy's decisions computed in a thread (its own GL
   // context), posted to the runner by the GUI thread (takeover_ready_).
-  std::jthread takeover_thread_;
-  std::atomic<bool> takeover_computing_{false}, takeover_cancel_{false};
+  BackgroundJob takeover_job_{"prior takeover"};
   std::mutex takeover_mu_;
   std::optional<TaskIntent> takeover_ready_;  // guarded by takeover_mu_
   std::string takeover_status_;               // guarded by takeover_mu_
   int takeover_after_ = -1;                    // decisions before the automatic takeover; -1: a device or the button
   int takeover_at_start_ = -1, retrain_at_start_ = 0;
   int corrections_saved_ = 0;
-  std::optional<Renderer> save_renderer_;      // the GUI thread's, for re-simulating corrections
+  std::deque<HandEpisode> corrections_;        // finished, successful, waiting for save_job_ (GUI thread)
+  std::atomic<bool> correction_saved_{false};  // set by save_job_
+  BackgroundJob save_job_{"correction"};
 
   std::jthread roll_thread_;  // last: joined before the members it uses go
 };

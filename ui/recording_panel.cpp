@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/render/gl_context.h"
 #include "core/util/error.h"
 #include "core/util/log.h"
 
@@ -56,6 +57,8 @@ void RecordingPanel::Start(TaskRunner& runner, std::uint64_t seed, const TaskOpt
 }
 
 void RecordingPanel::Stop(TaskRunner& runner) {
+  save_job_.Stop();  // a save in flight ends first (it is not cancelled: a demo is written whole)
+  FinishSave();
   runner.Post({TaskIntent::Type::kStopRecording});
   if (recorder_) {
     LogInfo("recording stopped: " + std::to_string(recorder_->saved_this_session()) + " demos saved to " + std::string(file_));
@@ -105,24 +108,66 @@ void RecordingPanel::Update(TaskRunner& runner, const TaskSnapshot& snap, std::u
     start_pending_ = false;
     Start(runner, seed, options);
   }
-  for (const HandEpisode& e : runner.TakeEpisodes(TaskRunner::Which::kOthers)) {
-    if (!recorder_) continue;
-    bool saved = false;
-    try {
-      saved = recorder_->Save(runner.task(), e, renderer_);
-    } catch (const std::exception& ex) {
-      error_ = ex.what();
-      LogError("recording: " + error_);
+  // A save in flight owns the recorder; the next episode waits for it.
+  if (save_job_.running()) return;
+  if (FinishSave()) {
+    if (!error_.empty()) {
       Stop(runner);
       return;
     }
-    ++file_version_;
-    last_success_ = e.success;
-    last_ = "environment " + std::to_string(e.spec.index) + ": " + (e.success ? "success" : "failure") + ", " +
-            std::to_string(e.actions.size()) + " actions, " + (saved ? "saved" : "not kept");
-    LogInfo("recording: " + last_);
     Next(runner, snap);
   }
+  if (!recorder_) {
+    (void)runner.TakeEpisodes(TaskRunner::Which::kOthers);  // no session: hand episodes are not kept
+    return;
+  }
+  if (pending_.empty()) {
+    for (HandEpisode& e : runner.TakeEpisodes(TaskRunner::Which::kOthers)) pending_.push_back(std::move(e));
+  }
+  if (pending_.empty()) return;
+  // The re-simulation with observations and the write, off the GUI thread
+  // (its own GL context); the recorder is the job's until it ends.
+  HandEpisode e = std::move(pending_.front());
+  pending_.pop_front();
+  save_job_.Start([this, e = std::move(e)](BackgroundJob::Control& job) {
+    job.Progress(0, 1, "saving the demo of environment " + std::to_string(e.spec.index));
+    SaveResult r;
+    r.episode = "environment " + std::to_string(e.spec.index) + ": " + (e.success ? "success" : "failure") + ", " +
+                std::to_string(e.actions.size()) + " actions, ";
+    r.success = e.success;
+    try {
+      EglContext context;
+      Renderer renderer;
+      // The job's own task (the studio may change its runner meanwhile), built as the recording's plan says.
+      const auto task = MakeTask(recorder_->plan().task, recorder_->plan().options);
+      r.saved = recorder_->Save(*task, e, renderer);
+    } catch (const std::exception& ex) {
+      r.error = ex.what();
+    }
+    job.Progress(1, 1);
+    std::lock_guard lock(save_mu_);
+    save_result_ = std::move(r);
+  });
+}
+
+// The GUI thread takes the ended save's result (true if there was one).
+bool RecordingPanel::FinishSave() {
+  std::optional<SaveResult> r;
+  {
+    std::lock_guard lock(save_mu_);
+    r.swap(save_result_);
+  }
+  if (!r) return false;
+  if (!r->error.empty()) {
+    error_ = r->error;
+    LogError("recording: " + error_);
+    return true;
+  }
+  ++file_version_;
+  last_success_ = r->success;
+  last_ = r->episode + (r->saved ? "saved" : "not kept");
+  LogInfo("recording: " + last_);
+  return true;
 }
 
 void RecordingPanel::Draw(TaskRunner& runner, const TaskSnapshot& snap, std::uint64_t seed, const TaskOptions& options) {
@@ -154,7 +199,13 @@ void RecordingPanel::Draw(TaskRunner& runner, const TaskSnapshot& snap, std::uin
     ImGui::SameLine();
     if (ImGui::Button("Stop", ImVec2(-1, 0))) Stop(runner);
   }
-  if (on) {
+  const bool saving = save_job_.running();
+  if (saving) {
+    // The recorder is the save's until it ends: its controls wait.
+    const BackgroundJob::State js = save_job_.state();
+    ImGui::ProgressBar(static_cast<float>(js.fraction()), ImVec2(-1, 0), js.status.c_str());
+  }
+  if (on && !saving) {
     const bool any = recorder_->saved_this_session() > 0;
     if (!any) ImGui::BeginDisabled();
     if (ImGui::Button("Discard last", ImVec2(110, 0)) && recorder_->DiscardLast()) {
@@ -175,7 +226,7 @@ void RecordingPanel::Draw(TaskRunner& runner, const TaskSnapshot& snap, std::uin
       Next(runner, snap);
     }
   }
-  if (on && recorder_) {
+  if (on && recorder_ && !saving) {
     const int kept = recorder_->kept(), target = recorder_->target();
     const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() / 60.0;
     const auto env = recorder_->current_env();

@@ -4,15 +4,20 @@
 // stop, discard the last, re-record it, skip to the next environment;
 // progress, elapsed time, demos per minute; an existing file is resumed.
 // Finished episodes come from the TaskRunner and are re-simulated with
-// observations (this panel's own Renderer) before they are written.
+// observations and written by a background job (ui/background_job.h) with
+// its own GL context, one at a time, the GUI thread drawing on meanwhile.
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 
 #include "core/render/renderer.h"
 #include "core/tasks/task_runner.h"
 #include "datasets/recording.h"
+#include "ui/background_job.h"
 
 namespace pac {
 
@@ -44,18 +49,28 @@ class RecordingPanel {
   void Start(TaskRunner& runner, std::uint64_t seed, const TaskOptions& options);
   void Stop(TaskRunner& runner);
   void Next(TaskRunner& runner, const TaskSnapshot& snap);
+  bool FinishSave();
 
   char file_[512] = {};
   int begin_ = 0, end_ = 10, per_env_ = 0;
   bool keep_failed_ = false, start_pending_ = false;
   std::string task_;  // the task the fields were filled for
   std::unique_ptr<DemoRecorder> recorder_;
-  Renderer renderer_;
   std::chrono::steady_clock::time_point started_;
   std::string last_, error_;
   bool last_success_ = false;
   std::uint64_t file_version_ = 0;
   std::int64_t posted_env_ = -1;  // the environment the last kSample asked for
+  // Saving: finished episodes wait in pending_ (GUI thread); the job's
+  // result comes back through save_result_.
+  struct SaveResult {
+    std::string episode, error;
+    bool success = false, saved = false;
+  };
+  std::deque<HandEpisode> pending_;
+  std::mutex save_mu_;
+  std::optional<SaveResult> save_result_;  // guarded by save_mu_
+  BackgroundJob save_job_{"recording"};     // last: joined before the recorder it uses goes
 };
 
 }  // namespace pac
