@@ -3,8 +3,6 @@
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-#include <backends/imgui_impl_glfw.h>
-#include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
 #include <algorithm>
@@ -14,7 +12,6 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <string>
 #include <thread>
 #include <utility>
@@ -30,7 +27,11 @@
 #include "core/util/log.h"
 #include "datasets/image_io.h"
 #include "devices/keyboard_jog.h"
+#include "ui/camera_panel.h"
 #include "ui/dataset_panel.h"
+#include "ui/frame_loop.h"
+#include "ui/log_panel.h"
+#include "ui/panel_layout.h"
 #include "ui/gizmo.h"
 #include "ui/gl_texture.h"
 #include "ui/prior_panel.h"
@@ -40,7 +41,6 @@
 #include "ui/recording_panel.h"
 #include "ui/teleop_input.h"
 #include "ui/orbit_camera.h"
-#include "ui/window.h"
 
 namespace pac {
 namespace {
@@ -61,80 +61,13 @@ TaskOptions StudioTaskOptions(const StudioOptions& o) {
 }
 
 }  // namespace
-namespace {
-
-// Reads the bound framebuffer (colour attachment 0 or the back buffer) into a PNG, row 0 at the top.
-void SaveFramebufferPng(int width, int height, const std::string& path) {
-  RgbaImage image;
-  image.Resize(width, height);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.data.data());
-  FlipRows(image.data, static_cast<std::size_t>(width) * 4, height);
-  for (std::size_t i = 3; i < image.data.size(); i += 4) image.data[i] = 255;
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) EnsureWritableDir(p.parent_path());
-  WritePng(p, image);
-  LogInfo("screenshot saved to " + p.string());
-}
-
-// Panel rectangles for a window of the given size: a fixed studio layout.
-struct Layout {
-  ImVec2 sim_pos, sim_size, view_pos, view_size, cam_pos, cam_size, log_pos, log_size, status_pos, status_size;
-
-  static Layout For(float w, float h) {
-    constexpr float kLeft = 300.0f, kRight = 330.0f, kLog = 160.0f, kStatus = 26.0f;
-    const float top_h = std::max(100.0f, h - kLog - kStatus);
-    Layout l;
-    l.sim_pos = {0, 0};
-    l.sim_size = {kLeft, top_h};
-    l.view_pos = {kLeft, 0};
-    l.view_size = {std::max(100.0f, w - kLeft - kRight), top_h};
-    l.cam_pos = {w - kRight, 0};
-    l.cam_size = {kRight, top_h};
-    l.log_pos = {0, top_h};
-    l.log_size = {w, kLog};
-    l.status_pos = {0, h - kStatus};
-    l.status_size = {w, kStatus};
-    return l;
-  }
-};
-
-constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
-
-void BeginPanel(const char* name, ImVec2 pos, ImVec2 size, ImGuiWindowFlags extra = 0) {
-  ImGui::SetNextWindowPos(pos, ImGuiCond_Always);
-  ImGui::SetNextWindowSize(size, ImGuiCond_Always);
-  ImGui::Begin(name, nullptr, kPanelFlags | extra);
-}
-
-}  // namespace
-
-// Key presses and repeats as GLFW reports them, in order (GUI thread only):
-// ImGui sees only the key state at each frame and misses taps between frames.
-std::vector<int>& PressedKeys() {
-  static std::vector<int> keys;
-  return keys;
-}
-
-void QueueKey(GLFWwindow* /*window*/, int key, int /*scancode*/, int action, int /*mods*/) {
-  if (action == GLFW_PRESS || action == GLFW_REPEAT) PressedKeys().push_back(key);
-}
-
 // The studio's state and panels. GUI thread only; the simulation runs on
 // SimRunner's thread and is read through snapshots and driven by intents.
-class Studio {
+class Studio : public FrameClient {
  public:
   Studio(const StudioOptions& options, std::string gl_description)
-      : gl_description_(std::move(gl_description)), stats_every_s_(options.stats_every_s), seed_(static_cast<int>(options.seed)),
-        env_index_(static_cast<int>(options.env)) {
-    for (const auto& p : options.quit_when_logged) {
-      try {
-        quit_when_logged_.emplace_back(p, std::regex(p));
-      } catch (const std::regex_error& e) {
-        throw UsageError("--quit-when-logged '" + p + "' is not a regular expression: " + e.what());
-      }
-    }
+      : gl_description_(std::move(gl_description)), stats_every_s_(options.stats_every_s), log_panel_(options.quit_when_logged),
+        seed_(static_cast<int>(options.seed)), env_index_(static_cast<int>(options.env)) {
     if (options.task.empty()) {
       sim_ = std::make_unique<SimRunner>(LoadScene(options.scene), !options.start_paused);
       SetScene(sim_->scene());
@@ -177,7 +110,7 @@ class Studio {
 
   // Builds one frame's panels (between ImGui::NewFrame and ImGui::Render) and
   // renders the 3D views they show into their offscreen targets.
-  void Frame(float width, float height) {
+  void Frame(float width, float height) override {
     if (sim_) {
       sim_->Sync(snap_);
     } else {
@@ -195,11 +128,20 @@ class Studio {
       recording_->Update(*task_runner_, task_snap_, static_cast<std::uint64_t>(seed_), OptionsFor(task_runner_->task().name()));
       prior_->Update(*task_runner_);
     }
-    const Layout l = Layout::For(width, height);
+    const PanelLayout l = PanelLayout::For(width, height);
     SimulationPanel(l);
     ViewportPanel(l);
-    CameraPanel(l);
-    LogPanel(l);
+    CameraView camera;
+    if (task_runner_) task_camera_ = task_snap_.task_camera;
+    camera.camera = task_camera_;
+    camera.poses = &snap_.poses;
+    camera.options = task_runner_ ? task_snap_.observation_options : RenderOptions{};
+    camera.bodies = &visual_bodies_;
+    camera.map = task_runner_ && task_snap_.has_map ? &task_snap_.map : nullptr;
+    camera.replay = task_runner_ ? dataset_->replaying(task_snap_) : nullptr;
+    camera.replay_step = task_snap_.replay_step;
+    camera_.Draw(l.cam_pos, l.cam_size, renderer_, camera);
+    log_panel_.Draw(l.log_pos, l.log_size, frames_drawn_);
     StatusBar(l);
     ++frames_drawn_;
     LogStats();
@@ -207,10 +149,10 @@ class Studio {
     if (task_runner_) Teleoperate();
   }
 
-  bool quit_requested() const { return quit_; }
+  bool quit_requested() const override { return quit_; }
   // --quit-when-logged: its line was logged, and the frames since have drawn what it says.
-  bool quit_when_ready() const { return quit_when_frame_ >= 0 && frames_drawn_ >= quit_when_frame_ + kFramesAfterQuitWhen; }
-  std::string quit_when_awaited() const { return quit_when_next_ < quit_when_logged_.size() ? quit_when_logged_[quit_when_next_].first : std::string(); }
+  bool quit_when_ready() const override { return log_panel_.quit_when_ready(frames_drawn_, kFramesAfterQuitWhen); }
+  std::string quit_when_awaited() const override { return log_panel_.quit_when_awaited(); }
 
  private:
   enum class ViewMode { kFree, kFollow, kTop };
@@ -443,7 +385,7 @@ class Studio {
     ImGui::Separator();
   }
 
-  void SimulationPanel(const Layout& l) {
+  void SimulationPanel(const PanelLayout& l) {
     BeginPanel("Simulation", l.sim_pos, l.sim_size);
     ImGui::Text("Scene: %s", scene_.name.c_str());
     ImGui::Separator();
@@ -535,7 +477,7 @@ class Studio {
     ImGui::End();
   }
 
-  void ViewportPanel(const Layout& l) {
+  void ViewportPanel(const PanelLayout& l) {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
     BeginPanel("Viewport", l.view_pos, l.view_size, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
     ImGui::PopStyleVar();
@@ -614,7 +556,7 @@ class Studio {
     ExplorerView ex;
     if (task_runner_ && prior_->exploring()) {
       Observation seen;  // the task camera's depth as last drawn: the policy's view (arm out of it)
-      seen.depth = task_images_.depth;
+      seen.depth = camera_.images().depth;
       ex = prior_->Explore(task_snap_, seen);
     }
     const auto px = [&](const Eigen::Vector3d& q) {
@@ -671,114 +613,6 @@ class Studio {
     ImGui::End();
   }
 
-  void CameraPanel(const Layout& l) {
-    BeginPanel("Camera", l.cam_pos, l.cam_size);
-    // What the network sees: the task camera's images from this snapshot.
-    if (task_runner_) task_camera_ = task_snap_.task_camera;
-    RenderCameraImages(renderer_, task_target_, task_camera_, snap_.poses, task_images_,
-                       task_runner_ ? task_snap_.observation_options : RenderOptions{});
-    depth_min_ = depth_max_ = 0.0;
-    ColorizeDepth(task_images_.depth, depth_min_, depth_max_, depth_rgba_);
-    depth_texture_.Upload(depth_rgba_);
-
-    ImGui::Text("task camera %d x %d, fov %.0f deg", task_camera_.width, task_camera_.height,
-                task_camera_.fov_y_rad * 180.0 / 3.14159265358979);
-    const bool map = task_runner_ && task_snap_.has_map;
-    const float avail_w = ImGui::GetContentRegionAvail().x;
-    const bool replaying = task_runner_ && dataset_->replaying(task_snap_) != nullptr;
-    // Replaying leaves room below for the stored observation beside the drawn one.
-    const float avail_h = (replaying ? 0.62f : 1.0f) * ImGui::GetContentRegionAvail().y - 4.0f * ImGui::GetTextLineHeightWithSpacing();
-    // With a map (nav), RGB and depth sit side by side above it.
-    const float side = map ? 0.5f * avail_w - 4.0f : std::max(32.0f, std::min(avail_w, 0.5f * avail_h));
-    const float scale_y = side / static_cast<float>(task_camera_.height);
-    const ImVec2 size(static_cast<float>(task_camera_.width) * scale_y, side);
-    ImGui::TextUnformatted(map ? "RGB | depth" : "RGB");
-    ImGui::Image(ToImTexture(task_target_.color_texture()), size, ImVec2(0, 1), ImVec2(1, 0));
-    if (map) {
-      ImGui::SameLine();
-    } else {
-      ImGui::Text("Depth %.3f m (bright) to %.3f m (dark)", depth_min_, depth_max_);
-    }
-    const ImVec2 depth_origin = ImGui::GetCursorScreenPos();
-    ImGui::Image(ToImTexture(depth_texture_.id()), size);
-    if (map) ImGui::Text("Depth %.3f m (bright) to %.3f m (dark)", depth_min_, depth_max_);
-    if (ImGui::IsItemHovered()) {
-      const ImVec2 m = ImGui::GetIO().MousePos;
-      const int u = std::clamp(static_cast<int>((m.x - depth_origin.x) / scale_y), 0, task_camera_.width - 1);
-      const int v = std::clamp(static_cast<int>((m.y - depth_origin.y) / scale_y), 0, task_camera_.height - 1);
-      hover_u_ = u;
-      hover_v_ = v;
-    }
-    if (hover_u_ >= 0) {
-      const float d = task_images_.depth.at(hover_u_, hover_v_);
-      const std::uint32_t id = task_images_.mask.at(hover_u_, hover_v_);
-      const char* body = id == 0 || id > visual_bodies_.size() ? "(none)" : visual_bodies_[id - 1].name.c_str();
-      ImGui::Text("pixel (%d, %d): %.4f m, %s", hover_u_, hover_v_, d, body);
-    } else {
-      ImGui::TextDisabled("hover the depth image for values");
-    }
-    if (const DemoRecord* r = task_runner_ ? dataset_->replaying(task_snap_) : nullptr) {
-      // Replaying: the stored observation of this step beside the one drawn now.
-      // After k actions the state is the one observation k was taken in.
-      const std::size_t n = std::max(r->depth.size(), r->rgb.size());
-      const auto step = std::min(static_cast<std::size_t>(task_snap_.replay_step), n - 1);
-      ImGui::Separator();
-      ImGui::Text("stored in the file (step %zu) | drawn now", step);
-      const float half = 0.5f * ImGui::GetContentRegionAvail().x - 4.0f;
-      if (step < r->rgb.size()) {
-        stored_texture_.Upload(ToRgba(r->rgb[step]));
-      } else if (step < r->depth.size()) {
-        stored_texture_.Upload(ToRgba(r->depth[step]));
-      }
-      ImGui::Image(ToImTexture(stored_texture_.id()), ImVec2(half, half));
-      ImGui::SameLine();
-      ImGui::Image(ToImTexture(r->rgb.empty() ? depth_texture_.id() : task_target_.color_texture()), ImVec2(half, half),
-                   r->rgb.empty() ? ImVec2(0, 0) : ImVec2(0, 1), r->rgb.empty() ? ImVec2(1, 1) : ImVec2(1, 0));
-      if (step > 0 && !replay_compared_logged_) {  // once per replay: a re-simulated observation is on screen
-        LogInfo("replay: step " + std::to_string(step) + " drawn beside its stored observation");
-        replay_compared_logged_ = true;
-      }
-    } else {
-      replay_compared_logged_ = false;
-    }
-    if (map) {
-      // The room from above: obstacles, the expert's margin, the target, the trajectory.
-      map_rgba_ = ToRgba(task_snap_.map);
-      map_texture_.Upload(map_rgba_);
-      ImGui::Separator();
-      ImGui::TextUnformatted("Map (from above, +x right)");
-      const float mw = ImGui::GetContentRegionAvail().x;
-      const float mh = mw * static_cast<float>(map_rgba_.height) / static_cast<float>(std::max(1, map_rgba_.width));
-      ImGui::Image(ToImTexture(map_texture_.id()), ImVec2(mw, mh));
-    }
-    ImGui::End();
-  }
-
-  void LogPanel(const Layout& l) {
-    for (auto& e : Log::Get().Since(last_log_seq_)) {
-      last_log_seq_ = e.seq;
-      if (quit_when_next_ < quit_when_logged_.size() && std::regex_search(e.message, quit_when_logged_[quit_when_next_].second) &&
-          ++quit_when_next_ == quit_when_logged_.size()) {
-        quit_when_frame_ = frames_drawn_;
-      }
-      log_.push_back(std::move(e));
-      scroll_log_ = true;
-    }
-    if (log_.size() > 1000) log_.erase(log_.begin(), log_.begin() + static_cast<std::ptrdiff_t>(log_.size() - 1000));
-    BeginPanel("Log", l.log_pos, l.log_size);
-    for (const auto& e : log_) {
-      const ImVec4 color = e.level == LogLevel::kError     ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f)
-                           : e.level == LogLevel::kWarning ? ImVec4(1.0f, 0.8f, 0.35f, 1.0f)
-                                                           : ImVec4(0.85f, 0.85f, 0.85f, 1.0f);
-      ImGui::TextColored(color, "[%8.3f] %-7s %s", e.time_s, LogLevelName(e.level), e.message.c_str());
-    }
-    if (scroll_log_) {
-      ImGui::SetScrollHereY(1.0f);
-      scroll_log_ = false;
-    }
-    ImGui::End();
-  }
-
   // --stats-every: the frame rate over the last period and the resident
   // memory, as a log line (the soak reads them; docs/PERFORMANCE.md).
   void LogStats() {
@@ -801,7 +635,7 @@ class Studio {
     LogInfo(line);
   }
 
-  void StatusBar(const Layout& l) {
+  void StatusBar(const PanelLayout& l) {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
     BeginPanel("##status", l.status_pos, l.status_size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
     ImGui::PopStyleVar();
@@ -814,6 +648,8 @@ class Studio {
   std::string gl_description_;
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   double stats_every_s_ = 0.0;
+  LogPanel log_panel_;
+  CameraPanel camera_;
   std::chrono::steady_clock::time_point stats_since_ = std::chrono::steady_clock::now();
   long long stats_frames_ = 0;
   // Teleoperation, recording and datasets (task mode).
@@ -842,149 +678,31 @@ class Studio {
   SimSnapshot snap_;
   Renderer renderer_;
   RenderTarget viewport_target_;
-  RenderTarget task_target_;
-  CameraImages task_images_;
-  RgbaImage depth_rgba_;
-  GlTexture depth_texture_;
-  RgbaImage map_rgba_;
-  GlTexture map_texture_;
-  GlTexture stored_texture_;
   ViewMode view_mode_ = ViewMode::kFree;
   TaskOptions task_options_;
   std::string first_task_;
-  double depth_min_ = 0.0, depth_max_ = 0.0;
-  int hover_u_ = -1, hover_v_ = -1;
   OrbitCamera orbit_, home_;
   float rtf_ = 1.0f;
-  std::vector<LogEntry> log_;
-  std::uint64_t last_log_seq_ = 0;
-  bool scroll_log_ = false;
   bool quit_ = false;
   static constexpr int kFramesAfterQuitWhen = 20;
   int frames_drawn_ = 0;
-  std::vector<std::pair<std::string, std::regex>> quit_when_logged_;
-  std::size_t quit_when_next_ = 0;  // the first of them not logged yet
-  bool replay_compared_logged_ = false;
-  int quit_when_frame_ = -1;  // the frame that saw the --quit-when-logged line
 };
 
-namespace {
-
-void SetupImGuiStyle() {
-  ImGui::StyleColorsDark();
-  ImGuiStyle& s = ImGui::GetStyle();
-  s.WindowRounding = 0.0f;
-  s.FrameRounding = 3.0f;
-  s.WindowBorderSize = 1.0f;
-  // One title colour for every panel, focused or not: the studio is tiled.
-  const ImVec4 title(0.16f, 0.29f, 0.48f, 1.0f);
-  s.Colors[ImGuiCol_TitleBg] = title;
-  s.Colors[ImGuiCol_TitleBgActive] = title;
-  s.Colors[ImGuiCol_TitleBgCollapsed] = title;
-}
-
-int RunWindowed(const StudioOptions& o) {
-  GlfwWindow window(o.width, o.height, "pacstudio", /*visible=*/true);
-  glfwSwapInterval(1);
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;
-  SetupImGuiStyle();
-  glfwSetKeyCallback(window.get(), QueueKey);  // ImGui's callback (installed next) calls it too
-  ImGui_ImplGlfw_InitForOpenGL(window.get(), true);
-  ImGui_ImplOpenGL3_Init("#version 330 core");
-  int frame = 0, exit_code = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  {
-    Studio studio(o, "GLFW window: " + CurrentGlDescription());
-    while (!window.ShouldClose() && !studio.quit_requested()) {
-      glfwPollEvents();
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      ImGui::NewFrame();
-      const ImVec2 display = ImGui::GetIO().DisplaySize;
-      studio.Frame(display.x, display.y);
-      ImGui::Render();
-      int fb_w = 0, fb_h = 0;
-      window.FramebufferSize(fb_w, fb_h);
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      glViewport(0, 0, fb_w, fb_h);
-      glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      ++frame;
-      const bool out_of_time = o.quit_after_s > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(o.quit_after_s);
-      if (out_of_time && !o.quit_when_logged.empty() && !studio.quit_when_ready()) {
-        std::fprintf(stderr, "pacstudio: error: gui: '%s' was not logged within --quit-after %g s\n", studio.quit_when_awaited().c_str(), o.quit_after_s);
-        exit_code = 1;
-      }
-      const bool last = (o.frames > 0 && frame >= o.frames) || out_of_time || studio.quit_when_ready();
-      if (last && !o.screenshot.empty()) {
-        glReadBuffer(GL_BACK);
-        SaveFramebufferPng(fb_w, fb_h, o.screenshot);
-      }
-      glfwSwapBuffers(window.get());
-      if (last) break;
-    }
-  }
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext();
-  return exit_code;
-}
-
-// The same frames drawn into an offscreen framebuffer of an EGL context,
-// with no input: for screenshots on machines without a display.
-int RunOffscreen(const StudioOptions& o) {
-  if (o.frames <= 0) {
+int RunStudio(const StudioOptions& options) {
+  if (options.gfx != GraphicsMode::kWindow && options.frames <= 0) {
     throw UsageError(
         "no display for the studio (DISPLAY is not set): run it where a display exists, or headless use "
         "'pacstudio render --out DIR', or 'pacstudio gui --gfx egl --frames N --screenshot FILE.png'");
   }
-  EglContext context;
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;
-  io.DisplaySize = ImVec2(static_cast<float>(o.width), static_cast<float>(o.height));
-  SetupImGuiStyle();
-  ImGui_ImplOpenGL3_Init("#version 330 core");
-  {
-    RenderTarget screen;
-    screen.Resize(o.width, o.height);
-    Studio studio(o, context.description());
-    for (int frame = 1; frame <= o.frames; ++frame) {
-      io.DeltaTime = 1.0f / 60.0f;
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui::NewFrame();
-      studio.Frame(io.DisplaySize.x, io.DisplaySize.y);
-      ImGui::Render();
-      glBindFramebuffer(GL_FRAMEBUFFER, screen.framebuffer());
-      const GLenum color_only = GL_COLOR_ATTACHMENT0;
-      glDrawBuffers(1, &color_only);
-      glViewport(0, 0, o.width, o.height);
-      glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      if (frame == o.frames && !o.screenshot.empty()) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, screen.framebuffer());
-        glReadBuffer(GL_COLOR_ATTACHMENT0);
-        SaveFramebufferPng(o.width, o.height, o.screenshot);
-      }
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      // Let the simulation thread advance between frames as it would at 60 Hz.
-      std::this_thread::sleep_for(std::chrono::milliseconds(16));
-    }
-  }
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui::DestroyContext();
-  return 0;
-}
-
-}  // namespace
-
-int RunStudio(const StudioOptions& options) {
-  return options.gfx == GraphicsMode::kWindow ? RunWindowed(options) : RunOffscreen(options);
+  FrameLoopOptions loop;
+  loop.gfx = options.gfx;
+  loop.width = options.width;
+  loop.height = options.height;
+  loop.frames = options.frames;
+  loop.quit_after_s = options.quit_after_s;
+  loop.awaits_log = !options.quit_when_logged.empty();
+  loop.screenshot = options.screenshot;
+  return RunFrameLoop(loop, [&](const std::string& gl) { return std::make_unique<Studio>(options, gl); });
 }
 
 }  // namespace pac
