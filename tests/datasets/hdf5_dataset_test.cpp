@@ -134,12 +134,16 @@ TEST(DatasetTest, AKilledCollectLeavesAValidFileWithEveryCompletedDemo) {
   const auto file = dir / "killed.hdf5";
   const auto log = dir / "collect.log";
   std::filesystem::remove(file);
-  // Kill -9 once at least 5 demos are reported written, whatever is in flight.
+  // Kill -9 once a progress line reports at least 5 demos written, whatever is
+  // in flight. (Into a file, collect writes its progress line at once, then
+  // at most every 30 s: the line to wait for is the first that says 5 or more.)
   const auto script = dir / "kill.sh";
   std::ofstream(script) << "env -u DISPLAY '" << test::PacstudioBinary() << "' collect --expert --task push-easy --envs 0:1000 --out '"
                         << file.string() << "' 2> '" << log.string() << "' &\n"
                         << "P=$!\n"
-                        << "while [ \"$(tr '\\r' '\\n' < '" << log.string() << "' | grep -c 'demos in the file')\" -lt 5 ]; do\n"
+                        << "while :; do\n"
+                        << "  N=$(tr '\\r' '\\n' < '" << log.string() << "' | grep -o '[0-9]* demos in the file' | tail -n 1 | cut -d ' ' -f 1)\n"
+                        << "  [ \"${N:-0}\" -ge 5 ] && break\n"
                         << "  kill -0 $P || exit 1\n  sleep 0.02\ndone\n"
                         << "sleep 0.05\nkill -9 $P\nwait $P\nexit 0\n";
   ASSERT_EQ(std::system(("sh '" + script.string() + "'").c_str()), 0) << "collect ended before it could be killed";
