@@ -779,14 +779,17 @@ DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed,
   set.env_args = data.env_args();
   // The demos split (the others, or the corrections alone with kOnly) and
   // the corrections that only train (kInclude).
-  std::vector<std::string> names, extra_train, valid_names = data.Mask("valid"), train_names = data.Mask("train");
+  std::vector<std::string> names, extra_train, extra_valid, valid_names = data.Mask("valid"), train_names = data.Mask("train");
+  const std::vector<std::string> valid_mask = valid_names;
   std::size_t n_corrections = 0;
   for (const auto& d : data.demos()) {
     n_corrections += d.correction() ? 1 : 0;
     if (d.correction() == (corrections == CorrectionFilter::kOnly)) {
       names.push_back(d.name);
     } else if (corrections == CorrectionFilter::kInclude) {
-      extra_train.push_back(d.name);
+      // A correction the file's mask/valid names validates, as the user marked it.
+      const bool marked_valid = std::find(valid_mask.begin(), valid_mask.end(), d.name) != valid_mask.end();
+      (marked_valid ? extra_valid : extra_train).push_back(d.name);
     }
   }
   const auto kept = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
@@ -808,6 +811,7 @@ DemoSet ReadDemoSet(const std::filesystem::path& file, std::uint64_t split_seed,
   if (train_names.empty()) train_names = names;  // one demo: it trains and validates
   if (valid_names.empty()) valid_names = train_names;
   train_names.insert(train_names.end(), extra_train.begin(), extra_train.end());
+  valid_names.insert(valid_names.end(), extra_valid.begin(), extra_valid.end());
   if (valid_names.empty()) valid_names = train_names;  // corrections alone under kInclude
   for (const auto& n : train_names) set.train.push_back(data.Read(n));
   for (const auto& n : valid_names) set.valid.push_back(data.Read(n));

@@ -114,8 +114,9 @@ std::vector<std::string> ValidateDatasetInProcess(const std::filesystem::path& f
 // into training and validation demos by the file's masks, else by a split
 // seeded by `split_seed` (valid_fraction of the demos, at least one, to
 // validation), and every demo read. An empty file gives an empty set.
-// Corrections (`corrections`): with kInclude they all train and the split is
-// the one of the other demos alone, so that the demos a prior was trained
+// Corrections (`corrections`): with kInclude they all train (but those the
+// file's mask/valid names, which validate) and the split is the one of the
+// other demos alone, so that the demos a prior was trained
 // and validated on keep their sides when corrections are added; kExclude
 // leaves them out; kOnly takes them alone, split as any demos. The set's
 // source records the filter (a resumed training must use the same).
