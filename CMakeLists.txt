@@ -95,3 +95,30 @@ endif()
 if(PACSTUDIO_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# Install (docs/INSTALL.md): the binary, the assets where it finds them from
+# its own location (PREFIX/share/pacstudio/assets, core/util/assets.h), the
+# docs, a desktop file and an icon. CPack makes a .deb of the same files,
+# its dependencies the run-time packages dpkg-shlibdeps finds for the binary.
+include(GNUInstallDirs)
+install(TARGETS pacstudio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pacstudio/assets)
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(FILES app/desktop/pacstudio.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES app/desktop/pacstudio.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME pacstudio)
+set(CPACK_PACKAGE_VENDOR "the pacstudio authors")
+set(CPACK_PACKAGE_CONTACT "the pacstudio authors <pacstudio@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "imitation learning with PAC-Bayes generalization guarantees: a studio and a command line")
+set(CPACK_PACKAGE_INSTALL_DIRECTORY pacstudio)
+set(CPACK_RESOURCE_FILE_LICENSE "${CMAKE_CURRENT_SOURCE_DIR}/LICENSE")
+set(CPACK_STRIP_FILES ON)  # the debug information stays in the build
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "spacenavd, xvfb")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)

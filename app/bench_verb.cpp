@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "app/verbs.h"
+#include "core/util/log.h"
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
 #include "core/tasks/task.h"
@@ -347,7 +348,7 @@ double PeakMemoryMb() {
 nlohmann::json BenchSuite(const BenchVerbOptions& o) {
   nlohmann::json j{{"machine", {{"cpu", CpuModel()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
                    {"seconds_per_figure", o.seconds}};
-  const auto step = [](const std::string& what) { std::fprintf(stderr, "bench: %s\n", what.c_str()); };
+  const auto step = [](const std::string& what) { Say("bench: %s\n", what.c_str()); };
   step("render");
   j["render"] = BenchRender(o.seconds);
   step("physics");

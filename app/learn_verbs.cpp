@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "app/verbs.h"
+#include "core/util/log.h"
 #include "core/learn/prior.h"
 #include "core/render/renderer.h"
 #include "core/util/error.h"
@@ -41,7 +42,7 @@ int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
   if (!o.task.empty() && trainer->arch().task != o.task) {
     throw UsageError("dataset " + o.dataset + " holds " + trainer->arch().task + " demos, not " + o.task);
   }
-  std::fprintf(stderr, "train-prior %s: %zu training and %zu validation samples, epochs %d to %d%s -> %s\n",
+  Say("train-prior %s: %zu training and %zu validation samples, epochs %d to %d%s -> %s\n",
                trainer->arch().task.c_str(), trainer->train_samples(), trainer->valid_samples(), trainer->epoch() + 1,
                trainer->epochs(), config.init_from.empty() ? "" : (", fine-tuning " + config.init_from.string()).c_str(), o.out.c_str());
   g_cancel = false;
@@ -54,7 +55,7 @@ int RunTrainPriorVerb(const TrainPriorVerbOptions& o) {
     }
     const EpochStats& e = trainer->history().back();
     const double left = e.seconds * (trainer->epochs() - trainer->epoch());
-    std::fprintf(stderr, "epoch %3d/%d  reconstruction %.4f  kl %.3f  valid %.4f  %.0f samples/s  %s left\n", e.epoch,
+    Say("epoch %3d/%d  reconstruction %.4f  kl %.3f  valid %.4f  %.0f samples/s  %s left\n", e.epoch,
                  trainer->epochs(), e.reconstruction, e.kl, e.valid_reconstruction, e.samples_per_second, FormatDuration(left).c_str());
   }
   std::signal(SIGINT, previous);

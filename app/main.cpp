@@ -110,7 +110,7 @@ static void AddBatchOption(CLI::App* cmd) {
 static void PassiveOpenMpWaitsForTraining(int argc, char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
   bool trains = false;
-  for (int i = 1; i < argc && i < 4; ++i) {
+  for (int i = 1; i < argc && i < 8; ++i) {  // the verb, after --gfx and --log-level and their values
     const std::string a = argv[i];
     trains = trains || a == "train-prior" || a == "pipeline" || a == "bench";
   }
@@ -132,6 +132,10 @@ int main(int argc, char** argv) {
   app.add_option("--gfx", gfx_name, "graphics context: window (needs a display) or egl (headless); "
                                     "default: window when a display exists, else egl")
       ->check(CLI::IsMember({"window", "egl"}));
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "what goes to the terminal: quiet (warnings and errors; no progress), info, debug (also where the assets come from)")
+      ->check(CLI::IsMember({"quiet", "info", "debug"}))
+      ->capture_default_str();
 
   pac::StudioOptions studio;
   auto* gui = app.add_subcommand("gui", "the desktop studio");
@@ -408,6 +412,7 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+    pac::SetTerminalLevel(log_level);
     if (g_batch > 0) pac::SetDefaultRolloutBatch(g_batch);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -222,7 +222,7 @@ class TaskPipeline {
       const nlohmann::json key = StageKey(stages, i);
       const bool done = !redo_rest && std::filesystem::exists(marker) && std::filesystem::exists(s.output) && MarkerMatches(marker, key);
       if (done) {
-        std::fprintf(stderr, "pipeline %s: stage %zu/%zu %s: done (%s)\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(), marker.c_str());
+        Say("pipeline %s: stage %zu/%zu %s: done (%s)\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(), marker.c_str());
         continue;
       }
       if (std::filesystem::exists(marker)) {
@@ -233,7 +233,7 @@ class TaskPipeline {
       if (redo_rest) MoveAsideFrom(stages, i);
       ran_ = true;
       const bool joined = mpi_ != nullptr && s.every_rank;
-      std::fprintf(stderr, "pipeline %s: stage %zu/%zu %s%s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(),
+      Say("pipeline %s: stage %zu/%zu %s%s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(),
                    joined ? (" on " + std::to_string(mpi_->size()) + " MPI ranks").c_str() : "");
       if (joined) mpi_->ShareFromRoot(JoinCode(task_index_, i));  // after the move aside: the ranks read what rank 0 left
       const auto t0 = Clock::now();
@@ -409,7 +409,7 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
       one.preset = r.file().string();
       one.task = r.tasks().front();
       if (!o.regimes.empty()) one.out = (std::filesystem::path(o.out) / r.file().stem()).string();
-      std::fprintf(stderr, "pipeline: regime %s (%s) into %s\n", r.file().stem().c_str(), one.task.c_str(), one.out.c_str());
+      Say("pipeline: regime %s (%s) into %s\n", r.file().stem().c_str(), one.task.c_str(), one.out.c_str());
       const int rc = RunPipelineVerb(one);
       if (rc != 0) return rc;
     }
@@ -481,7 +481,7 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     const int rc = pipeline.Run();
     if (rc != 0) {
       if (rc == 130) std::fprintf(stderr, "pipeline: cancelled in %s; run the same command again to resume\n", task.c_str());
-      if (reported > 0) std::fprintf(stderr, "pipeline: %s has the report of %s\n", (out / "index.html").c_str(), joined(tasks, 0, reported).c_str());
+      if (reported > 0) Say("pipeline: %s has the report of %s\n", (out / "index.html").c_str(), joined(tasks, 0, reported).c_str());
       return finish(rc);
     }
     // A task just finished and others are to come: the report now, rather
@@ -489,11 +489,11 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     // One that fails costs the tasks still to come nothing: it is said, and
     // the final report tries again (and fails the run if it fails too).
     if (k + 1 < tasks.size() && pipeline.ran()) {
-      std::fprintf(stderr, "pipeline: report of %s (%s still to come)\n", joined(tasks, 0, k + 1).c_str(), joined(tasks, k + 1, tasks.size()).c_str());
+      Say("pipeline: report of %s (%s still to come)\n", joined(tasks, 0, k + 1).c_str(), joined(tasks, k + 1, tasks.size()).c_str());
       try {
         report(k + 1);
         reported = k + 1;
-        std::fprintf(stderr, "pipeline: report: %s\n", (out / "index.html").c_str());
+        Say("pipeline: report: %s\n", (out / "index.html").c_str());
       } catch (const std::exception& e) {
         std::fprintf(stderr, "pipeline: warning: the report of %s failed (%s); going on with %s\n", joined(tasks, 0, k + 1).c_str(), e.what(),
                      tasks[k + 1].c_str());
@@ -501,7 +501,7 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     }
   }
   finish(0);  // the report is rank 0's alone
-  std::fprintf(stderr, "pipeline: report\n");
+  Say("pipeline: report\n");
   report(tasks.size());
   std::printf("%s", [&] {
     std::ifstream in(out / "results.md");

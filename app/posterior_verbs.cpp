@@ -11,6 +11,7 @@
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
+#include "core/util/log.h"
 #include "core/learn/posterior.h"
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
@@ -61,7 +62,7 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
   trainer = std::make_unique<NesTrainer>(pool->latent_dim(), o.config, o.out, PosteriorMetadata(*pool, o.checkpoint));
   trainer->set_saving(root);
   if (root) {
-    std::fprintf(stderr, "train-posterior %s%s: N = %lld training environments (stream %llu), epochs %d to %d, %d rollout threads%s -> %s\n",
+    Say("train-posterior %s%s: N = %lld training environments (stream %llu), epochs %d to %d, %d rollout threads%s -> %s\n",
                  pool->task().c_str(), pool->prior_task() != pool->task() ? (" (a prior of " + pool->prior_task() + " demonstrations)").c_str() : "", o.config.n_envs, static_cast<unsigned long long>(kTrainStream), trainer->epoch() + 1,
                  trainer->epochs(), pool->threads(), mpi ? (" on each of " + std::to_string(mpi->size()) + " MPI ranks").c_str() : "",
                  o.out.c_str());
@@ -93,7 +94,7 @@ int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& o) {
     const std::size_t k = std::min<std::size_t>(5, h.size());
     for (std::size_t i = h.size() - k; i < h.size(); ++i) recent += h[i].seconds / static_cast<double>(k);
     const std::string left = trainer->done() ? "" : ", " + FormatDuration(recent * (trainer->epochs() - trainer->epoch())) + " left";
-    if (root) std::fprintf(stderr, "epoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s%s\n", e.epoch,
+    if (root) Say("epoch %3d/%d  1 - cost %.3f  KL %.3f  R %.5f  Maurer %.4f  bound estimate %.4f%s  %.0f s%s\n", e.epoch,
                  trainer->epochs(), 1.0 - e.empirical_cost, e.kl, e.R, e.maurer, e.bound_estimate(),
                  trainer->best_epoch() == e.epoch ? "  (best)" : "", e.seconds, left.c_str());
   }
@@ -208,7 +209,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
   };
   for (std::size_t i = 0; i < cert.attempts.size(); ++i) {
     if (same_attempt(cert.attempts[i])) {
-      if (root) std::fprintf(stderr, "bound: %s already holds this attempt (finished %s)\n", cert_file.c_str(), cert.attempts[i].finished.c_str());
+      if (root) Say("bound: %s already holds this attempt (finished %s)\n", cert_file.c_str(), cert.attempts[i].finished.c_str());
       return report(cert.attempts[i], i);
     }
   }
@@ -225,7 +226,7 @@ int RunPosteriorBoundVerb(const BoundVerbOptions& o) {
     }
     if (saved.value("posterior_hash", std::string()) == p.hash && saved.value("seed", ~0ull) == seed && saved.value("rollouts", -1LL) == plan.rollouts()) {
       state = saved;
-      if (root) std::fprintf(stderr, "bound: resuming %s after %lld of %lld rollouts\n", file.c_str(), state["rollouts_done"].get<long long>(),
+      if (root) Say("bound: resuming %s after %lld of %lld rollouts\n", file.c_str(), state["rollouts_done"].get<long long>(),
                    plan.rollouts());
     }
   }
@@ -445,7 +446,7 @@ int RunEvalVerb(const EvalVerbOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("%s\n%s", table.c_str(), paired_line.c_str());
-    if (!note.empty()) std::fprintf(stderr, "eval: %s", note.c_str());
+    if (!note.empty()) Say("eval: %s", note.c_str());
   }
   return 0;
 }
@@ -457,7 +458,7 @@ int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
   const TrainedPosterior p = LoadPosterior(o.posterior, o.task);
   const EnvRange range = ParseEnvRange(o.envs);
   const std::int64_t n = range.end - range.begin;
-  std::fprintf(stderr, "hard-envs: %s posterior %s, %d prior and %d posterior policies in each of test environments %lld..%lld of stream %llu\n",
+  Say("hard-envs: %s posterior %s, %d prior and %d posterior policies in each of test environments %lld..%lld of stream %llu\n",
                p.task.c_str(), o.posterior.c_str(), o.samples, o.samples, static_cast<long long>(range.begin),
                static_cast<long long>(range.end - 1), static_cast<unsigned long long>(kTestStream));
   g_cancel = false;

@@ -110,3 +110,8 @@ gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${pipeline_p
 # core/learn free of datasets/ (docs/ARCHITECTURE.md).
 add_test(NAME Layering.TaskNamesStayInTasksAndLearnSkipsDatasets COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/layering.sh" "${CMAKE_SOURCE_DIR}")
 set_tests_properties(Layering.TaskNamesStayInTasksAndLearnSkipsDatasets PROPERTIES LABELS core TIMEOUT 60)
+
+# The installed binary runs from its prefix, found its assets there, and names no build folder (docs/INSTALL.md).
+add_test(NAME Install.TheInstalledBinaryRunsFromItsPrefix
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install.sh" "${CMAKE_COMMAND}" "${CMAKE_BINARY_DIR}" "${PROJECT_VERSION}")
+set_tests_properties(Install.TheInstalledBinaryRunsFromItsPrefix PROPERTIES LABELS app TIMEOUT 300)

@@ -1,12 +1,17 @@
 #include "core/util/log.h"
 
+#include <atomic>
 #include <chrono>
 #include <algorithm>
+#include <cstdarg>
 #include <cstdio>
+
+#include "core/util/error.h"
 
 namespace pac {
 namespace {
 constexpr std::size_t kRingSize = 2000;
+std::atomic<bool> g_quiet{false};
 const auto kStart = std::chrono::steady_clock::now();
 }  // namespace
 
@@ -42,6 +47,29 @@ std::vector<LogEntry> Log::Since(std::uint64_t after_seq) const {
 void Log::SetEchoLevel(LogLevel level) {
   std::lock_guard lock(mu_);
   echo_level_ = level;
+}
+
+void SetTerminalLevel(const std::string& level) {
+  if (level == "quiet") {
+    Log::Get().SetEchoLevel(LogLevel::kWarning);
+  } else if (level == "info") {
+    Log::Get().SetEchoLevel(LogLevel::kInfo);
+  } else if (level == "debug") {
+    Log::Get().SetEchoLevel(LogLevel::kDebug);
+  } else {
+    throw UsageError("--log-level must be quiet, info or debug (not '" + level + "')");
+  }
+  g_quiet = level == "quiet";
+}
+
+bool TerminalQuiet() { return g_quiet; }
+
+void Say(const char* format, ...) {
+  if (g_quiet) return;
+  va_list args;
+  va_start(args, format);
+  std::vfprintf(stderr, format, args);
+  va_end(args);
 }
 
 void LogDebug(std::string_view m) { Log::Get().Write(LogLevel::kDebug, m); }

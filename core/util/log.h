@@ -36,6 +36,19 @@ class Log {
   LogLevel echo_level_ = LogLevel::kInfo;  // guarded by mu_
 };
 
+// How much goes to the terminal (--log-level): quiet, warnings and errors
+// only (no log lines below them, no progress lines, no per-epoch or stage
+// summaries: Say and ProgressLine write nothing); info, the default; debug,
+// the debug lines too (where the assets come from, ...). A verb's result on
+// stdout and its error messages come whatever the level. Parses "quiet",
+// "info", "debug"; anything else throws UsageError.
+void SetTerminalLevel(const std::string& level);
+// Whether the terminal is quiet (SetTerminalLevel("quiet")).
+bool TerminalQuiet();
+// A verb's line for the person at the terminal (a stage begun, an epoch's
+// summary), printf-style, to stderr unless quiet.
+void Say(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 void LogDebug(std::string_view message);
 void LogInfo(std::string_view message);
 void LogWarning(std::string_view message);

@@ -1,5 +1,7 @@
 #include "core/util/progress_line.h"
 
+#include "core/util/log.h"
+
 #include <unistd.h>
 
 #include <cstdarg>
@@ -17,6 +19,7 @@ ProgressLine::ProgressLine(std::FILE* out, bool terminal, double interval_s)
     : out_(out), terminal_(terminal), interval_s_(interval_s) {}
 
 void ProgressLine::Update(const std::string& text, bool last) {
+  if (TerminalQuiet()) return;  // --log-level quiet
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_write_).count();
   if (wrote_ && (text == text_ || (!last && since < interval_s_))) return;
