@@ -51,6 +51,30 @@ TEST(CliTest, VersionPrintsTheOneVersion) {
   EXPECT_EQ(r.out, std::string("pacstudio ") + SoftwareVersion() + "\n");
 }
 
+// --log-level: quiet leaves the result on stdout and nothing on stderr (no
+// progress, no log lines); info shows the progress line; debug names where
+// the assets came from; another word is a usage error.
+TEST(CliTest, LogLevelsSayWhatTheyPromise) {
+  const auto dir = test::OutputDir("log_level");
+  const auto collect = [&](const std::string& level, const std::string& name) {
+    return RunPacstudio("--log-level " + level + " collect --task push-easy --expert --envs 0:1 --out '" + (dir / name).string() + "'",
+                        "env -u DISPLAY -u PACSTUDIO_ASSETS");
+  };
+  std::filesystem::remove(dir / "quiet.hdf5");
+  const auto quiet = collect("quiet", "quiet.hdf5");
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_NE(quiet.out.find("1 demos"), std::string::npos) << quiet.out;
+  std::filesystem::remove(dir / "info.hdf5");
+  const auto info = collect("info", "info.hdf5");
+  EXPECT_NE(info.err.find("demos in the file"), std::string::npos) << info.err;
+  EXPECT_EQ(info.err.find("debug"), std::string::npos) << info.err;
+  std::filesystem::remove(dir / "debug.hdf5");
+  const auto debug = collect("debug", "debug.hdf5");
+  EXPECT_NE(debug.err.find("debug   assets: "), std::string::npos) << debug.err;
+  EXPECT_EQ(RunPacstudio("--log-level loud rollout").exit_code, 2);
+}
+
 TEST(CliTest, APresetFileIsCheckedBeforeAnyStageRuns) {
   const auto dir = test::OutputDir("preset_bad");
   nlohmann::json smoke;
