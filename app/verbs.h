@@ -163,7 +163,7 @@ struct TrainPosteriorVerbOptions {
 };
 int RunTrainPosteriorVerb(const TrainPosteriorVerbOptions& options);
 
-// The PAC-Bayes calculator (SPEC.md, Bounds); defaults are the paper's deltas.
+// The PAC-Bayes calculator (docs/PACBAYES.md); defaults are the paper's deltas.
 struct BoundVerbOptions {
   double kl = 0.0;            // KL(P || P0)
   double emp_cost = 0.0;      // C_hat, the mean of `samples` independent costs

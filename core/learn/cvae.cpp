@@ -41,7 +41,7 @@ torch::Tensor SpatialSoftmax(const torch::Tensor& x) {
 
 // Convolutions then a spatial softmax: an image's keypoint features. Nav's
 // RGB-D goes through two such branches, one for depth and one for RGB
-// (SPEC.md: separate CNNs), whose keypoints are concatenated.
+// (the paper's separate CNNs, docs/LEARNING.md), whose keypoints are concatenated.
 struct ImageNetImpl : nn::Module {
   explicit ImageNetImpl(const PriorArch& a) {
     int first = 0;
@@ -407,7 +407,7 @@ double StepLossL2Weight(const std::string& loss) {
   return end == w.c_str() + w.size() && std::isfinite(v) && v >= 0.0 ? v : -1.0;
 }
 
-// Reconstruction loss per step [N] (SPEC.md): L1 + w L2 of the action, or cross-entropy of the primitive.
+// Reconstruction loss per step [N] (docs/LEARNING.md): L1 + w L2 of the action, or cross-entropy of the primitive.
 torch::Tensor StepLoss(const PriorArch& a, const torch::Tensor& pred, const torch::Tensor& target) {
   if (a.loss == "cross-entropy") return -(torch::log_softmax(pred, 1) * target).sum(1);
   const double w = StepLossL2Weight(a.loss);

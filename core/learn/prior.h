@@ -1,5 +1,5 @@
 #pragma once
-// The cVAE prior over policies (SPEC.md, the paper's appendix A5): for each
+// The cVAE prior over policies (the paper's appendix A5; docs/LEARNING.md): for each
 // task an encoder q_phi(z | o_1:T, a_1:T) and a decoder pi_theta(o, z), the
 // policy. Trained on a dataset's demonstrations; checkpoints are the weights
 // plus JSON metadata and load back to outputs equal to the bit. libtorch
@@ -63,7 +63,7 @@ void RequireDeployable(const PriorArch& prior, const std::string& task);
 struct PriorTrainingConfig {
   int epochs = 200;
   int batch_size = 32;          // samples (grasp) or demos (push, nav windows)
-  double learning_rate = 1e-3;  // AdamW, SPEC.md
+  double learning_rate = 1e-3;  // AdamW, the paper's (docs/LEARNING.md)
   double weight_decay = 1e-5;
   // The learning rate falls along a half cosine from learning_rate to
   // final_lr_fraction x learning_rate over the epochs (1: constant).

@@ -205,7 +205,7 @@ bool NesTrainer::RunEpoch(const CostFunction& cost, const std::atomic<bool>* can
   s.log_var = log_var_;
 
   // The per-sample ES cost: the rollout's cost plus the score-function term of
-  // sqrt(R), log(N_psi(z) / N_0(z)) / (4 N sqrt(R)) (SPEC.md, the chain rule).
+  // sqrt(R), log(N_psi(z) / N_0(z)) / (4 N sqrt(R)) (docs/PACBAYES.md, the chain rule).
   Eigen::MatrixXd e(n, dim_);  // each sample's eps (the antithetic one's is -eps)
   Eigen::VectorXd c(n);
   for (Eigen::Index s_i = 0; s_i < n; ++s_i) {

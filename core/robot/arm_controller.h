@@ -14,8 +14,8 @@ namespace pac {
 class World;
 
 struct ResolvedRateConfig {
-  double k_p = 20.0;          // 1/s, position error gain (SPEC.md)
-  double k_o = 5.0;           // 1/s, orientation error gain (SPEC.md)
+  double k_p = 20.0;          // 1/s, position error gain (the paper's; docs/TASKS.md)
+  double k_o = 5.0;           // 1/s, orientation error gain (the paper's; docs/TASKS.md)
   double k_null = 2.0;        // 1/s, pull towards the posture in the null space
   double damping = 1e-4;      // damped least-squares lambda^2, for near-singular poses
   double limit_margin = 0.01; // rad or m kept clear of each joint limit
@@ -56,7 +56,7 @@ class ArmController {
     Eigen::VectorXd q_posture;      // default: the robot's configuration at construction
     ResolvedRateConfig rate;
     double gripper_speed_mps = 0.1;  // per finger
-    double gripper_force_n = 20.0;   // per finger, SPEC.md
+    double gripper_force_n = 20.0;   // per finger, the paper's (docs/TASKS.md)
   };
 
   ArmController(const World& world, Config config);

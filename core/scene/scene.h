@@ -16,7 +16,7 @@
 
 namespace pac {
 
-// Physics settings. SPEC.md: 240 Hz, 150 solver iterations, lateral friction
+// Physics settings. The paper's: 240 Hz, 150 solver iterations, lateral friction
 // 0.3 and spinning friction 0.01 on fingers, table and objects.
 struct WorldConfig {
   double time_step_s = 1.0 / 240.0;

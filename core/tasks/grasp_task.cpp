@@ -22,9 +22,9 @@ namespace pac {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kLiftRequired_m = 0.10;  // SPEC.md
+constexpr double kLiftRequired_m = 0.10;  // the paper's (docs/TASKS.md)
 constexpr double kLift_m = 0.15;
-constexpr double kApproachAbove_m = 0.05;  // SPEC.md
+constexpr double kApproachAbove_m = 0.05;  // the paper's (docs/TASKS.md)
 // The overhead view spans 0.58 m of table (4.5 mm a pixel; a mug 19 to 29
 // pixels across). The mug, wherever it stands and however the rotation
 // augmentation turns it, stays inside the image's inscribed circle.
@@ -225,7 +225,7 @@ EnvSpec GraspTask::Sample(std::uint64_t seed, std::int64_t index) const {
     spec.params["object"] = {{"file", mine[static_cast<std::size_t>(k)]}, {"scale", options_.object_scale},
                              {"mass_kg", rng.Uniform(0.1, 0.5)}};
   }
-  // SE(2) pose of the mug frame, SPEC.md: x in [0.45, 0.55], y in [-0.05, 0.05], yaw in [-pi, pi].
+  // SE(2) pose of the mug frame, the paper's ranges (docs/TASKS.md): x in [0.45, 0.55], y in [-0.05, 0.05], yaw in [-pi, pi].
   spec.params["pose"] = {rng.Uniform(0.45, 0.55), rng.Uniform(-0.05, 0.05), rng.Uniform(-kPi, kPi)};
   return spec;
 }

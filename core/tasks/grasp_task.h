@@ -1,5 +1,5 @@
 #pragma once
-// Grasping mugs (open loop, T = 1), SPEC.md: one 128 x 128 overhead depth
+// Grasping mugs (open loop, T = 1), as the paper sets it up (docs/TASKS.md): one 128 x 128 overhead depth
 // image (arm out of view), action (x, y, z, yaw) of the grasp; the arm moves
 // 5 cm above, opens, descends, closes and lifts. Success (cost 0): the mug's
 // centre of mass rises 10 cm and the palm never touched the mug.

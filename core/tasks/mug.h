@@ -19,7 +19,7 @@ struct MugParams {
   double handle_height_m = 0.05;   // height of the handle's centre above the bottom
   double mass_kg = 0.3;
 
-  static MugParams Sample(Rng& rng);  // SPEC.md's ranges
+  static MugParams Sample(Rng& rng);  // the paper's ranges (docs/TASKS.md)
   nlohmann::json ToJson() const;
   static MugParams FromJson(const nlohmann::json& j);
 };

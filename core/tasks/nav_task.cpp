@@ -789,7 +789,7 @@ nlohmann::json NavTask::prior_architecture() const {
           {"sequence", true},
           {"window", 3},
           {"loss", "cross-entropy"},
-          {"image_branches", {"1:16x5/2,32x3/2,32x3", "3:16x5/2,32x3/2,32x3"}},  // depth, RGB: separate CNNs (SPEC.md)
+          {"image_branches", {"1:16x5/2,32x3/2,32x3", "3:16x5/2,32x3/2,32x3"}},  // depth, RGB: separate CNNs, as the paper's (docs/LEARNING.md)
           {"decoder_hidden", {128, 128}}};
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Vision-based indoor navigation (closed loop), SPEC.md: a round mobile base
+// Vision-based indoor navigation (closed loop), as the paper sets it up (docs/TASKS.md): a round mobile base
 // with a front RGB-D camera (200 x 200) among one table and one chair placed
 // between a fixed start and a target region marked by a red box. Actions: four
 // motion primitives (the arg max of a 4-vector of scores). The base moves

@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kFingerZ = 0.025;        // tool point height above the table, m
-constexpr double kGripperOpening = 0.03;  // SPEC.md
+constexpr double kGripperOpening = 0.03;  // the paper's (docs/TASKS.md)
 constexpr double kMaxStep = 0.02;         // per action (5 Hz): at most 10 cm/s
 constexpr int kStepsPerAction = 48;       // 240 Hz / 5 Hz
 constexpr double kDecision_s = 0.2;       // 5 Hz

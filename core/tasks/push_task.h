@@ -1,5 +1,5 @@
 #pragma once
-// Planar box pushing (closed loop, 5 Hz), SPEC.md. Observation: the 150 x 150
+// Planar box pushing (closed loop, 5 Hz), as the paper sets it up (docs/TASKS.md). Observation: the 150 x 150
 // overhead depth image and the tool's x, y with a 5-step history; action: a
 // relative (dx, dy) of the tool, tracked by the arm at a fixed finger height
 // with the gripper 3 cm open. Success: the box's centre inside the target

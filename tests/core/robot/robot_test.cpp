@@ -60,7 +60,7 @@ TEST(KinematicsTest, ForwardKinematicsMatchesThePublishedPanda) {
   const KinematicChain chain(m, "panda_link0", "panda_link8");
   ASSERT_EQ(chain.dof(), 7);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
-  // Zero configuration: the flange at x = 0.088, z = 0.926 (SPEC.md).
+  // Zero configuration: the flange at x = 0.088, z = 0.926 (docs/TASKS.md).
   EXPECT_TRUE(chain.Forward(q).translation().isApprox(Eigen::Vector3d(0.088, 0, 0.926), 1e-9));
   for (const Eigen::VectorXd& qc : {Eigen::VectorXd((Eigen::VectorXd(7) << 0, -0.785, 0, -2.356, 0, 1.571, 0.785).finished()),
                                     Eigen::VectorXd((Eigen::VectorXd(7) << 0.5, 0.3, -0.7, -1.9, 1.1, 2.2, -0.4).finished())}) {
