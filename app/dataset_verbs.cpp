@@ -87,6 +87,13 @@ int CollectOperatorDemos(const CollectVerbOptions& o, const Task& task, const En
   }
   line.Finish();
   const int saved = recorder.saved_this_session();
+  if (o.json) {
+    std::printf("%s\n", nlohmann::json{{"file", o.out}, {"task", o.task}, {"source", kOperatorSource}, {"envs", o.envs}, {"seed", o.seed},
+                                       {"demos", recorder.dataset().demos().size()}, {"samples", recorder.dataset().total_samples()},
+                                       {"saved", saved}, {"attempts", attempts}, {"given_up", given_up},
+                                       {"person_seconds", person_s}}.dump(2).c_str());
+    return 0;
+  }
   std::printf("%s: %zu demos, %d samples (operator: %d saved now, %lld attempts, %lld environments given up after %d attempts; "
               "%.1f minutes of the person's time, %.1f s a saved demo)\n",
               o.out.c_str(), recorder.dataset().demos().size(), recorder.dataset().total_samples(), saved, attempts, given_up,
@@ -141,6 +148,12 @@ int RunCollectVerb(const CollectVerbOptions& o) {
     }
   }
   line.Finish();
+  if (o.json) {
+    std::printf("%s\n", nlohmann::json{{"file", o.out}, {"task", o.task}, {"source", "scripted expert"}, {"envs", o.envs}, {"seed", o.seed},
+                                       {"demos", data.demos().size()}, {"samples", data.total_samples()}, {"episodes", todo},
+                                       {"failed", failed}, {"failed_kept", o.keep_failed}}.dump(2).c_str());
+    return 0;
+  }
   std::printf("%s: %zu demos, %d samples (%lld episodes failed%s)\n", o.out.c_str(), data.demos().size(),
               data.total_samples(), failed, o.keep_failed ? ", kept" : ", not kept");
   return 0;
@@ -149,8 +162,19 @@ int RunCollectVerb(const CollectVerbOptions& o) {
 int RunDatasetVerb(const DatasetVerbOptions& o) {
   if (o.action == "validate") {
     const auto problems = ValidateDataset(o.file, /*contents=*/true);
+    if (o.json) {
+      // Every problem in the JSON (and on stderr), so that a script reads them without parsing messages.
+      nlohmann::json j{{"file", o.file}, {"valid", problems.empty()}, {"problems", problems}};
+      if (problems.empty()) {
+        const Dataset d = Dataset::Open(o.file);
+        j["demos"] = d.demos().size();
+        j["samples"] = d.total_samples();
+      }
+      std::printf("%s\n", j.dump(2).c_str());
+    }
     for (const auto& p : problems) std::fprintf(stderr, "pacstudio: error: %s\n", p.c_str());
     if (!problems.empty()) return 1;
+    if (o.json) return 0;
     const Dataset d = Dataset::Open(o.file);
     std::printf("%s: valid, %zu demos, %d samples\n", o.file.c_str(), d.demos().size(), d.total_samples());
     return 0;

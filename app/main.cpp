@@ -245,12 +245,13 @@ int main(int argc, char** argv) {
   collect_cmd->add_flag("--resume", collect.resume, "add to an existing dataset, skipping the demos it holds");
   collect_cmd->add_flag("--keep-failed", collect.keep_failed, "keep failed episodes too (success = 0)");
   AddTaskOptions(collect_cmd, collect.task_options);
+  collect_cmd->add_flag("--json", collect.json, "print the summary as one JSON object");
 
   pac::DatasetVerbOptions dataset;
   auto* dataset_cmd = app.add_subcommand("dataset", "a dataset: info, validate, replay (re-simulate and compare), delete demos, split into mask/train and mask/valid");
   dataset_cmd->add_option("action", dataset.action, "info | validate | replay | delete | split")->required();
   dataset_cmd->add_option("file", dataset.file, "the dataset file")->required();
-  dataset_cmd->add_flag("--json", dataset.json, "info, replay: JSON");
+  dataset_cmd->add_flag("--json", dataset.json, "info, validate, replay: JSON");
   dataset_cmd->add_option("--valid-fraction", dataset.valid_fraction, "split: the share of demos in mask/valid")->capture_default_str();
   dataset_cmd->add_option("--seed", dataset.seed, "split: which demos go to mask/valid")->capture_default_str();
   dataset_cmd->add_option("--demo", dataset.demos, "replay: only these demos; delete: the demos to remove (indices, repeatable)");
@@ -367,6 +368,7 @@ int main(int argc, char** argv) {
   pipeline_cmd->add_option("--out", pipeline.out, "the run's folder (created; an existing one is resumed)")->required();
   auto* regime_opt = pipeline_cmd->add_option("--regime", pipeline.regime, "a regime (assets/regimes/NAME.json or a file): its task and sizes, fixed before it runs (docs/RESULTS.md)");
   auto* regimes_opt = pipeline_cmd->add_option("--regimes", pipeline.regimes, "all, or NAME,NAME...: each regime in turn into OUT/NAME");
+  pipeline_cmd->add_flag("--json", pipeline.json, "print the results (results.json, the report's path, the seconds) as one JSON object instead of the table");
   pipeline_cmd->add_flag("--list", pipeline.list, "with --regime or --regimes: print each regime's settings (JSON) and run nothing");
   regime_opt->excludes(regimes_opt);
   regime_opt->excludes("--task")->excludes("--preset");

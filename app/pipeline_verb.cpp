@@ -17,6 +17,8 @@
 #include <functional>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "app/mpi_job.h"
 #include "app/verbs.h"
 #include "core/tasks/operator.h"
@@ -389,11 +391,40 @@ std::vector<Preset> Regimes(const PipelineVerbOptions& o) {
 
 }  // namespace
 
+namespace {
+// While it lives (and `on`), what is written to stdout goes to stderr.
+class StdoutToStderr {
+ public:
+  explicit StdoutToStderr(bool on) {
+    if (!on) return;
+    std::fflush(stdout);
+    saved_ = ::dup(STDOUT_FILENO);
+    if (saved_ >= 0) ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  }
+  ~StdoutToStderr() { Restore(); }
+  StdoutToStderr(const StdoutToStderr&) = delete;
+  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+  void Restore() {
+    if (saved_ < 0) return;
+    std::fflush(stdout);
+    ::dup2(saved_, STDOUT_FILENO);
+    ::close(saved_);
+    saved_ = -1;
+  }
+
+ private:
+  int saved_ = -1;
+};
+}  // namespace
+
 int RunPipelineVerb(const PipelineVerbOptions& o) {
   if (o.list && o.regime.empty() && o.regimes.empty()) throw UsageError("--list lists regimes: pass --regime NAME or --regimes all");
   if (!o.regime.empty() || !o.regimes.empty()) {
     // Every regime is read and checked before the first one runs.
     const std::vector<Preset> regimes = Regimes(o);
+    if (o.json && !o.list && regimes.size() > 1) {
+      throw UsageError("pipeline --json prints one run's results: with --regimes, each regime's are in OUT/NAME/results.json (or run them one by one with --regime NAME --json)");
+    }
     if (o.list) {
       nlohmann::json j = nlohmann::json::array();
       for (const Preset& r : regimes) {
@@ -416,6 +447,8 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
     return 0;
   }
   const Preset preset(o.preset);
+  // --json: stdout holds the one JSON object; meanwhile the stages' own summary lines (each verb's) go to stderr.
+  StdoutToStderr stages_to_stderr(o.json);
   std::vector<std::string> tasks;
   if (o.task == "all") {
     tasks = PaperTasks();
@@ -503,6 +536,16 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
   finish(0);  // the report is rank 0's alone
   Say("pipeline: report\n");
   report(tasks.size());
+  if (o.json) {
+    // results.json as the report has it, with where the report is and how long this run took.
+    stages_to_stderr.Restore();
+    nlohmann::json j;
+    std::ifstream(out / "results.json") >> j;
+    j["report"] = (out / "index.html").string();
+    j["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
   std::printf("%s", [&] {
     std::ifstream in(out / "results.md");
     return std::string(std::istreambuf_iterator<char>(in), {});

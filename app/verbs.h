@@ -78,6 +78,7 @@ struct CollectVerbOptions {
   bool resume = false;       // add to an existing file, skipping what it holds
   bool keep_failed = false;  // failed episodes too (marked success = 0)
   TaskOptions task_options;
+  bool json = false;         // the summary as one JSON object on stdout
 };
 int RunCollectVerb(const CollectVerbOptions& options);
 
@@ -249,6 +250,7 @@ struct PipelineVerbOptions {
   std::string regime;
   std::string regimes;
   bool list = false;  // with --regime(s): print what each would run, as JSON, and run nothing
+  bool json = false;  // the results (results.json, the report's path, the seconds) as one JSON object on stdout
 };
 // Demos, prior, posterior, bound, evaluation per task, each stage resumed or
 // skipped when done; then OUT/results.json, results.md, figures/, index.html.

@@ -1,5 +1,7 @@
 #include "datasets/recording.h"
 
+#include "core/util/version.h"
+
 #include "core/sim/world.h"
 #include "core/util/error.h"
 #include "core/util/log.h"
@@ -17,7 +19,16 @@ nlohmann::json RecordingEnvArgs(const RecordingPlan& p) {
                       {"per_env", p.per_env},
                       {"source", p.source},
                       {"observation_camera", ObservationCameraJson(*task)},
-                      {"software", "pacstudio 0.1.0"}};
+                      {"software", std::string("pacstudio ") + SoftwareVersion()}};
+  // robomimic's environment metadata (its FileUtils.get_env_metadata_from_dataset
+  // returns this JSON; EnvUtils reads env_name, type and env_kwargs): type 2,
+  // robomimic's EnvType.GYM_TYPE, the closest of its kinds (reset, step,
+  // observations as a dict), under the name a gym registration of pacstudio's
+  // task would carry. robomimic trains on the file with its rollouts off; a
+  // rollout would ask gym for that name, which pacstudio does not register.
+  args["env_name"] = "pacstudio/" + p.task;
+  args["type"] = 2;
+  args["env_kwargs"] = {{"task", p.task}, {"task_config", TaskOptionsJson(p.options)}, {"seed", p.seed}};
   // Demos the scripted expert made say which version of it (Task::expert_version).
   if (ExpertSource(p.source)) args["expert_version"] = task->expert_version();
   if (p.source == kOperatorSource) args["operator"] = p.operator_args;

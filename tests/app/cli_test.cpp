@@ -75,6 +75,31 @@ TEST(CliTest, LogLevelsSayWhatTheyPromise) {
   EXPECT_EQ(RunPacstudio("--log-level loud rollout").exit_code, 2);
 }
 
+// --json on collect and dataset validate: one object a script reads, the
+// same facts as the text (a damaged file: valid false, its problem, exit 1).
+TEST(CliTest, CollectAndValidateSpeakJson) {
+  const auto dir = test::OutputDir("json_verbs");
+  const auto file = dir / "demos.hdf5";
+  std::filesystem::remove(file);
+  const auto c = RunPacstudio("collect --task push-easy --expert --envs 0:2 --json --out '" + file.string() + "'", "env -u DISPLAY");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto cj = nlohmann::json::parse(c.out);
+  EXPECT_EQ(cj["demos"].get<int>(), 2);
+  EXPECT_EQ(cj["source"], "scripted expert");
+  const auto v = RunPacstudio("dataset validate --json '" + file.string() + "'");
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  const auto vj = nlohmann::json::parse(v.out);
+  EXPECT_TRUE(vj["valid"].get<bool>());
+  EXPECT_EQ(vj["samples"].get<int>(), cj["samples"].get<int>());
+  std::ofstream(dir / "cut.hdf5") << "not an HDF5 file";
+  const auto bad = RunPacstudio("dataset validate --json '" + (dir / "cut.hdf5").string() + "'");
+  EXPECT_EQ(bad.exit_code, 1);
+  const auto bj = nlohmann::json::parse(bad.out);
+  EXPECT_FALSE(bj["valid"].get<bool>());
+  ASSERT_EQ(bj["problems"].size(), 1u);
+  EXPECT_NE(bj["problems"][0].get<std::string>().find("cut.hdf5"), std::string::npos);
+}
+
 TEST(CliTest, APresetFileIsCheckedBeforeAnyStageRuns) {
   const auto dir = test::OutputDir("preset_bad");
   nlohmann::json smoke;

@@ -93,6 +93,14 @@ TEST(DatasetTest, H5pyReadsTheRobomimicLayout) {
       "assert g['obs/depth'].shape == (n, 150, 150, 1) and g['obs/depth'].chunks == (1, 150, 150, 1)\n"
       "assert g['obs/depth'].compression == 'gzip'\n"
       "assert json.loads(g.attrs['env'])['index'] == 0\n"
+      "# robomimic's readers, as its FileUtils has them: the env metadata's three keys,\n"
+      "# the action dimension from data/<first demo>/actions, every obs key's shape.\n"
+      "meta = json.loads(d.attrs['env_args'])\n"
+      "assert meta['env_name'] == 'pacstudio/push-easy' and meta['type'] == 2 and meta['env_kwargs']['task'] == 'push-easy', meta\n"
+      "first = list(d.keys())[0]\n"
+      "assert d[first + '/actions'].shape[1] == 2\n"
+      "shapes = {k: d[first + '/obs/' + k].shape[1:] for k in d[first + '/obs']}\n"
+      "assert shapes == {'depth': (150, 150, 1), 'state': (12,)}, shapes\n"
       "print('h5py ok', n)\n";
   const auto py = file.parent_path() / "check.py";
   std::ofstream(py) << script;
