@@ -7,6 +7,7 @@
 
 #include "core/render/gl_context.h"
 #include "core/render/renderer.h"
+#include "core/util/assets.h"
 #include "core/util/atomic_file.h"
 #include "datasets/image_io.h"
 
@@ -60,7 +61,47 @@ Renderer& FigureCanvas::renderer() {
   return *impl_->renderer;
 }
 
+namespace {
+
+std::string Base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) | static_cast<unsigned char>(bytes[i + 2]);
+    out += {k[(v >> 18) & 63], k[(v >> 12) & 63], k[(v >> 6) & 63], k[v & 63]};
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    out += {k[(v >> 18) & 63], k[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
+    out += {k[(v >> 18) & 63], k[(v >> 12) & 63], k[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+std::filesystem::path Beside(const std::filesystem::path& png, const char* extension) {
+  std::filesystem::path p = png;
+  return p.replace_extension(extension);
+}
+
+}  // namespace
+
 void FigureCanvas::Save(const std::filesystem::path& png, int width, int height, const std::function<void(ImDrawList*, ImVec2)>& draw) {
+  Draw(png, width, height, draw);
+  // The SVG of a picture (a render with overlays): the PNG itself, embedded,
+  // so that every figure has its SVG; plots get vector ones (SavePlots).
+  const std::string bytes = ReadTextFile(png);
+  char head[256];
+  std::snprintf(head, sizeof head,
+                "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
+                "<image width=\"%d\" height=\"%d\" href=\"data:image/png;base64,",
+                width, height, width, height, width, height);
+  WriteTextAtomically(Beside(png, ".svg"), std::string(head) + Base64(bytes) + "\"/>\n</svg>\n");
+}
+
+void FigureCanvas::Draw(const std::filesystem::path& png, int width, int height, const std::function<void(ImDrawList*, ImVec2)>& draw) {
   impl_->context.MakeCurrent();
   ImGuiContext* previous = ImGui::GetCurrentContext();
   ImGui::SetCurrentContext(impl_->imgui);
@@ -98,13 +139,23 @@ void FigureCanvas::SavePlot(const std::filesystem::path& png, int width, int hei
 
 void FigureCanvas::SavePlots(const std::filesystem::path& png, int width, int height, const std::vector<PlotSpec>& specs) {
   const int n = std::max<int>(1, static_cast<int>(specs.size()));
-  Save(png, width * n, height, [&](ImDrawList* d, ImVec2) {
+  constexpr float kInset = 8.0f;
+  std::string svg;
+  Draw(png, width * n, height, [&](ImDrawList* d, ImVec2) {
     for (int i = 0; i < static_cast<int>(specs.size()); ++i) {
       const float x0 = static_cast<float>(i * width);
-      DrawPlot(d, ImVec2(x0 + 8.0f, 8.0f), ImVec2(x0 + static_cast<float>(width) - 8.0f, static_cast<float>(height) - 8.0f),
+      DrawPlot(d, ImVec2(x0 + kInset, kInset), ImVec2(x0 + static_cast<float>(width) - kInset, static_cast<float>(height) - kInset),
                specs[static_cast<std::size_t>(i)], PlotTheme::kLight);
     }
+    // The same plots as vectors, measured with the same font in the same frame.
+    // ImGui sizes a font by its ascent to descent (SizePixels), CSS by its em:
+    // DejaVu Sans's ascent and descent are 1901 and 483 of its 2048 units an em.
+    const bool dejavu = std::filesystem::exists(kFontFile);
+    svg = PlotsSvg(specs, width, height, kInset, PlotTheme::kLight, dejavu ? "DejaVu Sans" : "sans-serif",
+                   dejavu ? kFontPixels * 2048.0f / (1901.0f + 483.0f) : kFontPixels);
   });
+  WriteTextAtomically(Beside(png, ".svg"), svg);
+  WriteTextAtomically(Beside(png, ".csv"), PlotsCsv(specs));
 }
 
 }  // namespace pac

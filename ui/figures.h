@@ -23,16 +23,20 @@ class FigureCanvas {
   FigureCanvas& operator=(const FigureCanvas&) = delete;
 
   // One frame of width x height pixels: `draw` fills it through the draw list
-  // (white background, origin top left); then it is written to `png`.
+  // (white background, origin top left); then it is written to `png`, and
+  // beside it NAME.svg, the PNG embedded (a picture has no vectors).
   void Save(const std::filesystem::path& png, int width, int height, const std::function<void(ImDrawList*, ImVec2)>& draw);
   // A plot alone, in the light theme.
   void SavePlot(const std::filesystem::path& png, int width, int height, const PlotSpec& spec);
-  // Plots side by side, each a `width` x `height` panel.
+  // Plots side by side, each a `width` x `height` panel; beside the PNG,
+  // NAME.svg (the same plots as vectors) and NAME.csv (every curve's points:
+  // plot, series, x, y) for redrawing them elsewhere.
   void SavePlots(const std::filesystem::path& png, int width, int height, const std::vector<PlotSpec>& specs);
   // A renderer in this canvas's context (scene images to draw into figures).
   Renderer& renderer();
 
  private:
+  void Draw(const std::filesystem::path& png, int width, int height, const std::function<void(ImDrawList*, ImVec2)>& draw);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -118,13 +118,13 @@ Axes Layout(const PlotSpec& s, ImVec2 min, ImVec2 max, std::vector<double>& xt, 
   return a;
 }
 
-void DashedLine(ImDrawList* d, ImVec2 p, ImVec2 q, ImU32 c, float w) {
+void DashedLine(PlotPainter& d, ImVec2 p, ImVec2 q, ImU32 c, float w) {
   const float len = std::hypot(q.x - p.x, q.y - p.y);
   const float dash = 7.0f, gap = 5.0f;
   for (float t = 0.0f; t < len; t += dash + gap) {
     const float e = std::min(len, t + dash);
-    d->AddLine(ImVec2(p.x + (q.x - p.x) * t / len, p.y + (q.y - p.y) * t / len),
-               ImVec2(p.x + (q.x - p.x) * e / len, p.y + (q.y - p.y) * e / len), c, w);
+    d.Line(ImVec2(p.x + (q.x - p.x) * t / len, p.y + (q.y - p.y) * t / len),
+           ImVec2(p.x + (q.x - p.x) * e / len, p.y + (q.y - p.y) * e / len), c, w);
   }
 }
 
@@ -152,41 +152,41 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
   return ticks;
 }
 
-void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotTheme theme) {
+void DrawPlot(PlotPainter& draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotTheme theme) {
   const Theme c = ThemeColours(theme);
   const float fs = ImGui::GetFontSize();
   std::vector<double> xt, yt;
   const Axes a = Layout(s, min, max, xt, yt);
-  draw->AddRectFilled(min, max, c.background);
+  draw.RectFilled(min, max, c.background);
   float row = min.y + 2.0f;
   if (!s.title.empty()) {
     const float w = ImGui::CalcTextSize(s.title.c_str()).x;
-    draw->AddText(ImVec2(0.5f * (a.min.x + a.max.x - w), row), c.text, s.title.c_str());
+    draw.Text(ImVec2(0.5f * (a.min.x + a.max.x - w), row), c.text, s.title);
     row += fs + 4.0f;
   }
-  if (!s.y_label.empty()) draw->AddText(ImVec2(min.x + 4.0f, row), c.text, s.y_label.c_str());
+  if (!s.y_label.empty()) draw.Text(ImVec2(min.x + 4.0f, row), c.text, s.y_label);
   // Grid and ticks.
   const double ystep = yt.size() >= 2 ? yt[1] - yt[0] : 1.0, xstep = xt.size() >= 2 ? xt[1] - xt[0] : 1.0;
   for (const double v : yt) {
     const ImVec2 p = a.At(a.x.lo, v);
-    draw->AddLine(ImVec2(a.min.x, p.y), ImVec2(a.max.x, p.y), c.grid, 1.0f);
-    draw->AddLine(ImVec2(a.min.x - 4.0f, p.y), ImVec2(a.min.x, p.y), c.frame, 1.0f);
+    draw.Line(ImVec2(a.min.x, p.y), ImVec2(a.max.x, p.y), c.grid, 1.0f);
+    draw.Line(ImVec2(a.min.x - 4.0f, p.y), ImVec2(a.min.x, p.y), c.frame, 1.0f);
     const std::string t = TickLabel(v, ystep);
-    draw->AddText(ImVec2(a.min.x - 6.0f - ImGui::CalcTextSize(t.c_str()).x, p.y - 0.5f * fs), c.text, t.c_str());
+    draw.Text(ImVec2(a.min.x - 6.0f - ImGui::CalcTextSize(t.c_str()).x, p.y - 0.5f * fs), c.text, t);
   }
   for (const double v : xt) {
     const ImVec2 p = a.At(v, a.y.lo);
-    draw->AddLine(ImVec2(p.x, a.min.y), ImVec2(p.x, a.max.y), c.grid, 1.0f);
-    draw->AddLine(ImVec2(p.x, a.max.y), ImVec2(p.x, a.max.y + 4.0f), c.frame, 1.0f);
+    draw.Line(ImVec2(p.x, a.min.y), ImVec2(p.x, a.max.y), c.grid, 1.0f);
+    draw.Line(ImVec2(p.x, a.max.y), ImVec2(p.x, a.max.y + 4.0f), c.frame, 1.0f);
     const std::string t = TickLabel(v, s.integer_x ? std::max(1.0, xstep) : xstep);
-    draw->AddText(ImVec2(p.x - 0.5f * ImGui::CalcTextSize(t.c_str()).x, a.max.y + 5.0f), c.text, t.c_str());
+    draw.Text(ImVec2(p.x - 0.5f * ImGui::CalcTextSize(t.c_str()).x, a.max.y + 5.0f), c.text, t);
   }
   if (!s.x_label.empty()) {
     const float w = ImGui::CalcTextSize(s.x_label.c_str()).x;
-    draw->AddText(ImVec2(0.5f * (a.min.x + a.max.x - w), a.max.y + fs + 6.0f), c.text, s.x_label.c_str());
+    draw.Text(ImVec2(0.5f * (a.min.x + a.max.x - w), a.max.y + fs + 6.0f), c.text, s.x_label);
   }
   // The series, clipped to the axes.
-  draw->PushClipRect(a.min, a.max, true);
+  draw.PushClip(a.min, a.max);
   for (const auto& series : s.series) {
     std::vector<ImVec2> run;
     const auto flush = [&] {
@@ -194,7 +194,7 @@ void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotT
         if (series.dashed) {
           for (std::size_t i = 1; i < run.size(); ++i) DashedLine(draw, run[i - 1], run[i], series.colour, series.thickness);
         } else {
-          draw->AddPolyline(run.data(), static_cast<int>(run.size()), series.colour, ImDrawFlags_None, series.thickness);
+          draw.Polyline(run, series.colour, series.thickness);
         }
       }
       run.clear();
@@ -207,12 +207,12 @@ void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotT
       }
       const ImVec2 p = a.At(series.x[i], series.y[i]);
       run.push_back(p);
-      if (series.markers || n == 1) draw->AddCircleFilled(p, series.thickness + 1.5f, series.colour);
+      if (series.markers || n == 1) draw.CircleFilled(p, series.thickness + 1.5f, series.colour);
     }
     flush();
   }
-  draw->PopClipRect();
-  draw->AddRect(a.min, a.max, c.frame, 0.0f, 0, 1.0f);
+  draw.PopClip();
+  draw.Rect(a.min, a.max, c.frame, 1.0f);
   // Legend: top right inside the axes, or in rows below them.
   const float sample = 2.0f * fs, pad = 4.0f;
   const auto entry = [&](const PlotSeries& series, ImVec2 at) {
@@ -220,9 +220,9 @@ void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotT
     if (series.dashed) {
       DashedLine(draw, p, q, series.colour, series.thickness);
     } else {
-      draw->AddLine(p, q, series.colour, series.thickness);
+      draw.Line(p, q, series.colour, series.thickness);
     }
-    draw->AddText(ImVec2(q.x + 2.0f * pad, at.y), c.text, series.label.c_str());
+    draw.Text(ImVec2(q.x + 2.0f * pad, at.y), c.text, series.label);
   };
   if (a.legend_below) {
     ImVec2 at(a.min.x, a.legend_top);
@@ -273,14 +273,166 @@ void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotT
       lmax = ImVec2(corner.x + bw, corner.y + bh);
     }
   }
-  draw->AddRectFilled(lmin, lmax, c.legend_bg);
-  draw->AddRect(lmin, lmax, c.grid);
+  draw.RectFilled(lmin, lmax, c.legend_bg);
+  draw.Rect(lmin, lmax, c.grid, 1.0f);
   float y = lmin.y + pad;
   for (const auto& series : s.series) {
     if (series.label.empty()) continue;
     entry(series, ImVec2(lmin.x + pad, y));
     y += fs + 2.0f;
   }
+}
+
+namespace {
+// Dear ImGui's draw list.
+class DrawListPainter : public PlotPainter {
+ public:
+  explicit DrawListPainter(ImDrawList* d) : d_(d) {}
+  void RectFilled(ImVec2 a, ImVec2 b, ImU32 c) override { d_->AddRectFilled(a, b, c); }
+  void Rect(ImVec2 a, ImVec2 b, ImU32 c, float w) override { d_->AddRect(a, b, c, 0.0f, 0, w); }
+  void Line(ImVec2 a, ImVec2 b, ImU32 c, float w) override { d_->AddLine(a, b, c, w); }
+  void Polyline(const std::vector<ImVec2>& p, ImU32 c, float w) override {
+    d_->AddPolyline(p.data(), static_cast<int>(p.size()), c, ImDrawFlags_None, w);
+  }
+  void CircleFilled(ImVec2 p, float r, ImU32 c) override { d_->AddCircleFilled(p, r, c); }
+  void Text(ImVec2 at, ImU32 c, const std::string& t) override { d_->AddText(at, c, t.c_str()); }
+  void PushClip(ImVec2 a, ImVec2 b) override { d_->PushClipRect(a, b, true); }
+  void PopClip() override { d_->PopClipRect(); }
+
+ private:
+  ImDrawList* d_;
+};
+
+std::string Escape(const std::string& t) {
+  std::string out;
+  for (const char ch : t) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+// An SVG document's elements, in the draw list's pixels.
+class SvgPainter : public PlotPainter {
+ public:
+  SvgPainter(std::string& out, std::string font_family, float font_pixels) : out_(out), font_(std::move(font_family)), px_(font_pixels) {}
+  void RectFilled(ImVec2 a, ImVec2 b, ImU32 c) override {
+    Add("<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" %s/>", a.x, a.y, b.x - a.x, b.y - a.y, Fill(c).c_str());
+  }
+  void Rect(ImVec2 a, ImVec2 b, ImU32 c, float w) override {
+    Add("<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"none\" %s/>", a.x + 0.5f, a.y + 0.5f, b.x - a.x - 1.0f,
+        b.y - a.y - 1.0f, Stroke(c, w).c_str());
+  }
+  void Line(ImVec2 a, ImVec2 b, ImU32 c, float w) override {
+    Add("<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" %s/>", a.x, a.y, b.x, b.y, Stroke(c, w).c_str());
+  }
+  void Polyline(const std::vector<ImVec2>& p, ImU32 c, float w) override {
+    std::string pts;
+    char b[48];
+    for (const ImVec2& q : p) {
+      std::snprintf(b, sizeof b, "%.2f,%.2f ", q.x, q.y);
+      pts += b;
+    }
+    out_ += "<polyline points=\"" + pts + "\" fill=\"none\" stroke-linejoin=\"round\" " + Stroke(c, w) + "/>\n";
+  }
+  void CircleFilled(ImVec2 p, float r, ImU32 c) override { Add("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" %s/>", p.x, p.y, r, Fill(c).c_str()); }
+  void Text(ImVec2 at, ImU32 c, const std::string& t) override {
+    // ImGui places text by its top; SVG by its baseline: the font's ascent below the top.
+    const float ascent = ImGui::GetFont() ? ImGui::GetFont()->Ascent : 0.8f * px_;
+    char b[160];
+    std::snprintf(b, sizeof b, "<text x=\"%.2f\" y=\"%.2f\" font-family=\"%s\" font-size=\"%.1f\" %s>", at.x, at.y + ascent,
+                  font_.c_str(), px_, Fill(c).c_str());
+    out_ += b + Escape(t) + "</text>\n";
+  }
+  void PushClip(ImVec2 a, ImVec2 b) override {
+    const int id = ++clips_;
+    Add("<clipPath id=\"clip%d\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath>", id, a.x, a.y, b.x - a.x, b.y - a.y);
+    Add("<g clip-path=\"url(#clip%d)\">", id);
+  }
+  void PopClip() override { out_ += "</g>\n"; }
+
+ private:
+  template <typename... A>
+  void Add(const char* format, A... args) {
+    char b[512];
+    std::snprintf(b, sizeof b, format, args...);
+    out_ += b;
+    out_ += "\n";
+  }
+  static std::string Colour(ImU32 c, const char* what) {
+    char b[96];
+    const unsigned r = c & 0xFF, g = (c >> 8) & 0xFF, bl = (c >> 16) & 0xFF, a = (c >> 24) & 0xFF;
+    std::snprintf(b, sizeof b, "%s=\"#%02x%02x%02x\"", what, r, g, bl);
+    std::string s = b;
+    if (a < 255) {
+      std::snprintf(b, sizeof b, " %s-opacity=\"%.3f\"", what, a / 255.0);
+      s += b;
+    }
+    return s;
+  }
+  static std::string Fill(ImU32 c) { return Colour(c, "fill"); }
+  static std::string Stroke(ImU32 c, float w) {
+    char b[48];
+    std::snprintf(b, sizeof b, " stroke-width=\"%.2f\"", w);
+    return Colour(c, "stroke") + b;
+  }
+  std::string& out_;
+  std::string font_;
+  float px_;
+  int clips_ = 0;
+};
+}  // namespace
+
+void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& s, PlotTheme theme) {
+  DrawListPainter p(draw);
+  DrawPlot(p, min, max, s, theme);
+}
+
+std::string PlotsSvg(const std::vector<PlotSpec>& specs, int width, int height, float inset, PlotTheme theme, const std::string& font_family,
+                     float font_pixels) {
+  const int total = width * std::max(1, static_cast<int>(specs.size()));
+  std::string out;
+  char b[256];
+  std::snprintf(b, sizeof b, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n",
+                total, height, total, height);
+  out += b;
+  SvgPainter painter(out, font_family, font_pixels);
+  painter.RectFilled(ImVec2(0, 0), ImVec2(static_cast<float>(total), static_cast<float>(height)), IM_COL32(255, 255, 255, 255));
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const float x0 = static_cast<float>(k) * static_cast<float>(width);
+    DrawPlot(painter, ImVec2(x0 + inset, inset), ImVec2(x0 + static_cast<float>(width) - inset, static_cast<float>(height) - inset), specs[k], theme);
+  }
+  out += "</svg>\n";
+  return out;
+}
+
+std::string PlotsCsv(const std::vector<PlotSpec>& specs) {
+  const auto field = [](const std::string& t) {
+    std::string q = "\"";
+    for (const char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+  };
+  std::string out = "plot,series,x,y\n";
+  char b[96];
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const std::string plot = field(specs[k].title.empty() ? std::to_string(k + 1) : specs[k].title);
+    for (const auto& series : specs[k].series) {
+      for (std::size_t i = 0; i < std::min(series.x.size(), series.y.size()); ++i) {
+        if (std::isfinite(series.y[i])) {
+          std::snprintf(b, sizeof b, ",%.17g,%.17g\n", series.x[i], series.y[i]);
+        } else {
+          std::snprintf(b, sizeof b, ",%.17g,\n", series.x[i]);
+        }
+        out += plot + "," + field(series.label) + b;
+      }
+    }
+  }
+  return out;
 }
 
 void PlotWidget(const char* id, const PlotSpec& spec, float height) {

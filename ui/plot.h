@@ -34,9 +34,35 @@ enum class PlotTheme { kDark, kLight };  // the studio's panels; the reports' wh
 // At most about `target` round tick values (1, 2 or 5 times a power of ten) in [lo, hi].
 std::vector<double> NiceTicks(double lo, double hi, int target);
 
-// Draws the plot into the rectangle [min, max] of `draw` (frame, grid, ticks,
-// labels, the series clipped to the axes, the legend in the top-right corner).
+// What a plot is drawn with: Dear ImGui's draw list (the studio, the PNG
+// figures) or an SVG document (the figures' vector copies). Text is placed
+// by its top-left corner and measured with the current ImGui font.
+class PlotPainter {
+ public:
+  virtual ~PlotPainter() = default;
+  virtual void RectFilled(ImVec2 min, ImVec2 max, ImU32 colour) = 0;
+  virtual void Rect(ImVec2 min, ImVec2 max, ImU32 colour, float thickness) = 0;
+  virtual void Line(ImVec2 a, ImVec2 b, ImU32 colour, float thickness) = 0;
+  virtual void Polyline(const std::vector<ImVec2>& points, ImU32 colour, float thickness) = 0;
+  virtual void CircleFilled(ImVec2 centre, float radius, ImU32 colour) = 0;
+  virtual void Text(ImVec2 top_left, ImU32 colour, const std::string& text) = 0;
+  virtual void PushClip(ImVec2 min, ImVec2 max) = 0;
+  virtual void PopClip() = 0;
+};
+
+// Draws the plot into the rectangle [min, max] (frame, grid, ticks, labels,
+// the series clipped to the axes, the legend in the corner that hides least).
+void DrawPlot(PlotPainter& painter, ImVec2 min, ImVec2 max, const PlotSpec& spec, PlotTheme theme = PlotTheme::kDark);
 void DrawPlot(ImDrawList* draw, ImVec2 min, ImVec2 max, const PlotSpec& spec, PlotTheme theme = PlotTheme::kDark);
+
+// Plots side by side, each a `width` x `height` panel inset by `inset`
+// pixels, as one SVG document on a white page, drawn by DrawPlot (so it
+// matches the PNG the same call draws). Call it inside an ImGui frame whose
+// font is the one named: the text is measured with it.
+std::string PlotsSvg(const std::vector<PlotSpec>& specs, int width, int height, float inset, PlotTheme theme,
+                     const std::string& font_family, float font_pixels);
+// Every series' points as CSV, one row each: plot (title, or its index), series (label), x, y; an empty y is a gap.
+std::string PlotsCsv(const std::vector<PlotSpec>& specs);
 
 // The current window's full width by `height` pixels; hovering shows each
 // series' value at the nearest x.

@@ -280,8 +280,13 @@ nlohmann::json WriteReport(const ReportOptions& o) {
                << " nats."
                << (paired ? " " + HtmlEscape(PairedSentence(*paired)) : std::string()) << "</p>\n";
     for (const auto& f : figs) {
-      html_tasks << "<figure><img src=\"" << f["file"].get<std::string>() << "\" alt=\"" << HtmlEscape(f["caption"].get<std::string>())
-                 << "\"><figcaption>" << HtmlEscape(f["caption"].get<std::string>()) << "</figcaption></figure>\n";
+      // Beside each PNG its SVG, and for plots the CSV of their curves (ui/figures.h).
+      const std::string file = f["file"].get<std::string>();
+      const std::string stem = file.substr(0, file.size() - 4);
+      const bool has_csv = std::filesystem::exists(o.out / (stem + ".csv"));
+      html_tasks << "<figure><img src=\"" << file << "\" alt=\"" << HtmlEscape(f["caption"].get<std::string>())
+                 << "\"><figcaption>" << HtmlEscape(f["caption"].get<std::string>()) << " (<a href=\"" << stem << ".svg\">SVG</a>"
+                 << (has_csv ? ", <a href=\"" + stem + ".csv\">CSV</a>" : std::string()) << ")</figcaption></figure>\n";
     }
     html_tasks << "</section>\n";
     LogInfo("report: " + name + " done");

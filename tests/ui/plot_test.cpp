@@ -1,7 +1,16 @@
 // The plots' tick values: round numbers covering the range, never a wall of them.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/support/test_paths.h"
 #include "ui/curves.h"
+#include "ui/figures.h"
 #include "ui/plot.h"
 
 namespace pac {
@@ -44,6 +53,58 @@ TEST(PlotTest, APosteriorPlotDrawsAVacuousEstimateAtZeroAndSaysSo) {
   EXPECT_EQ(sound.series[1].label, "estimate 1 - (C_hat + sqrt R)");
   ASSERT_EQ(sound.series[1].y.size(), 1u);
   EXPECT_NEAR(sound.series[1].y[0], 0.7, 1e-12);
+}
+
+std::string Slurp(const std::filesystem::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int Count(const std::string& text, const std::string& re) {
+  const std::regex r(re);
+  return static_cast<int>(std::distance(std::sregex_iterator(text.begin(), text.end(), r), std::sregex_iterator()));
+}
+
+// Every plot figure comes with its SVG (the same plots as vectors: each
+// curve a polyline of its points, the labels as text) and its CSV (every
+// point); a picture's SVG holds the PNG itself.
+TEST(PlotTest, FiguresComeWithTheirSvgAndCsv) {
+  const auto dir = test::OutputDir("figures_svg");
+  PlotSpec a;
+  a.title = "success against epochs";
+  a.x_label = "NES epoch";
+  a.y_label = "success rate (fraction)";
+  a.series.push_back({"training", {1, 2, 3, 4}, {0.5, 0.6, 0.65, 0.7}, plot_colour::kBlue});
+  a.series.push_back({"bound", {1, 4}, {0.4, 0.4}, plot_colour::kOrange, 2.0f, true});
+  PlotSpec b;
+  b.title = "KL";
+  b.series.push_back({"KL, \"nats\"", {1, 2, 3}, {0.1, std::nan(""), 0.3}, plot_colour::kGreen});
+  FigureCanvas canvas;
+  const auto png = dir / "plots.png";
+  canvas.SavePlots(png, 400, 300, {a, b});
+  const cv::Mat image = cv::imread(png.string());
+  ASSERT_EQ(image.cols, 800);
+  const std::string svg = Slurp(dir / "plots.svg");
+  EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"800\" height=\"300\""), std::string::npos) << svg.substr(0, 200);
+  EXPECT_NE(svg.find(">success against epochs</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">NES epoch</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">KL, &quot;nats&quot;</text>"), std::string::npos);
+  // The training curve is the one polyline (of its 4 points): the bound is dashed (short lines), and the KL
+  // curve's gap leaves it two runs of one point, which the PNG does not draw either.
+  EXPECT_EQ(Count(svg, "<polyline "), 1) << svg;
+  EXPECT_EQ(Count(svg, "<polyline points=\"([0-9.]+,[0-9.]+ ){4}\""), 1) << svg;
+  const std::string csv = Slurp(dir / "plots.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "plot,series,x,y");
+  EXPECT_EQ(Count(csv, "\n"), 1 + 4 + 2 + 3);
+  EXPECT_NE(csv.find("\"KL\",\"KL, \"\"nats\"\"\",2,\n"), std::string::npos) << csv;  // the gap: an empty y
+  EXPECT_NE(csv.find("\"success against epochs\",\"training\",3,0.65000000000000002\n"), std::string::npos) << csv;
+  // A picture: its SVG embeds the PNG's bytes.
+  const auto pic = dir / "picture.png";
+  canvas.Save(pic, 120, 80, [](ImDrawList* d, ImVec2) { d->AddCircleFilled(ImVec2(60, 40), 20, plot_colour::kRed); });
+  const std::string psvg = Slurp(dir / "picture.svg");
+  EXPECT_NE(psvg.find("<image width=\"120\" height=\"80\" href=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos) << psvg.substr(0, 300);
 }
 
 }  // namespace
