@@ -12,7 +12,7 @@ void BackgroundJob::Control::Progress(double done, double total, const std::stri
   if (!status.empty()) job_.state_.status = status;
 }
 
-BackgroundJob::BackgroundJob(std::string name) : name_(std::move(name)) {}
+BackgroundJob::BackgroundJob(std::string name, Priority priority) : name_(std::move(name)), priority_(priority) {}
 
 BackgroundJob::~BackgroundJob() { Stop(); }
 
@@ -33,7 +33,7 @@ bool BackgroundJob::Start(std::function<void(Control&)> work) {
     state_.error.clear();
   }
   thread_ = std::jthread([this, work = std::move(work)] {
-    LowerThisThreadsPriority();  // the GUI keeps its frame rate
+    if (priority_ == Priority::kLowered) LowerThisThreadsPriority();  // the GUI keeps its frame rate
     Control control(*this);
     std::string error;
     try {

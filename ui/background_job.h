@@ -1,21 +1,23 @@
 #pragma once
 // The one type of the studio's long jobs. A job is a function run off the
-// GUI thread, on its own thread at lowered priority
+// GUI thread, on its own thread; a long one at lowered priority
 // (core/util/thread_priority.h), so that the frame rate holds while it
-// works. The GUI thread starts it, reads its progress and asks it to stop;
+// works, one the user waits on (a view of the environment on screen, a
+// save) at the GUI's own. The GUI thread starts it, reads its progress and asks it to stop;
 // the job reports through its Control and checks cancelled() between its
 // units of work. A job that throws ends failed, its message kept and logged.
 // Starting a job while it runs is refused.
 //
 // The studio's jobs, each on its own thread, and what cancel means:
-// | section   | job                      | progress                 | cancel                                              |
-// | Prior     | training, retraining     | epochs of the run        | after the batch in flight; the epoch is not written, Resume starts it again |
-// | Prior     | evaluation               | validation episodes      | between episodes                                     |
-// | Prior     | a takeover's decisions   | (one episode)            | between decisions                                    |
-// | Posterior | NES fine-tuning          | rollouts of the epoch    | after the rollouts in flight; the epoch is redone on resume |
-// | Posterior | the Samples view         | (2 K episodes)           | when the environment changes or the studio closes    |
-// | Posterior | the hard-environment scan| rollouts                 | between rollouts                                     |
-// | Recording | saving a finished episode| (one demo)               | none: a demo is written whole or not at all          |
+// | section   | job                      | priority | progress              | cancel                                              |
+// | Prior     | training, retraining     | lowered  | epochs of the run     | after the batch in flight; the epoch is not written, Resume starts it again |
+// | Prior     | evaluation               | lowered  | validation episodes   | between episodes                                     |
+// | Prior     | a takeover's decisions   | the GUI's| (one episode)         | between decisions                                    |
+// | Prior     | saving a correction      | the GUI's| (one demo)            | none: a demo is written whole or not at all          |
+// | Posterior | NES fine-tuning          | lowered  | rollouts of the epoch | after the rollouts in flight; the epoch is redone on resume |
+// | Posterior | the Samples view         | the GUI's| (2 K episodes)        | when the studio closes                               |
+// | Posterior | the hard-environment scan| lowered  | rollouts              | between rollouts                                     |
+// | Recording | saving a finished episode| the GUI's| (one demo)            | none: a demo is written whole or not at all          |
 // (The latent explorer's rollouts are a worker that takes requests, the
 // newest replacing older ones: prior_panel.h.)
 #include <atomic>
@@ -52,8 +54,9 @@ class BackgroundJob {
     double fraction() const { return total > 0.0 ? done / total : 0.0; }
   };
 
+  enum class Priority { kLowered, kGui };
   // `name` says which job in the log ("prior training").
-  explicit BackgroundJob(std::string name);
+  explicit BackgroundJob(std::string name, Priority priority = Priority::kLowered);
   ~BackgroundJob();  // cancels and joins
   BackgroundJob(const BackgroundJob&) = delete;
   BackgroundJob& operator=(const BackgroundJob&) = delete;
@@ -68,6 +71,7 @@ class BackgroundJob {
 
  private:
   std::string name_;
+  Priority priority_;
   std::atomic<bool> cancel_{false}, running_{false};
   mutable std::mutex mu_;
   State state_;  // guarded by mu_

@@ -77,7 +77,7 @@ class PosteriorPanel {
   // Samples view.
   bool samples_on_ = false, show_prior_ = true, show_posterior_ = true;
   int k_ = 10;
-  BackgroundJob samples_job_{"samples view"};
+  BackgroundJob samples_job_{"samples view", BackgroundJob::Priority::kGui};
   std::vector<SampleDraw> samples_;  // guarded by mu_
   std::string samples_status_;       // guarded by mu_
   std::uint64_t samples_scene_ = ~0ull;

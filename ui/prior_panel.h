@@ -138,7 +138,7 @@ class PriorPanel {
   std::string roll_status_;
   // Taking over: the policy's decisions computed in a thread (its own GL
   // context), posted to the runner by the GUI thread (takeover_ready_).
-  BackgroundJob takeover_job_{"prior takeover"};
+  BackgroundJob takeover_job_{"prior takeover", BackgroundJob::Priority::kGui};
   std::mutex takeover_mu_;
   std::optional<TaskIntent> takeover_ready_;  // guarded by takeover_mu_
   std::string takeover_status_;               // guarded by takeover_mu_
@@ -147,7 +147,7 @@ class PriorPanel {
   int corrections_saved_ = 0;
   std::deque<HandEpisode> corrections_;        // finished, successful, waiting for save_job_ (GUI thread)
   std::atomic<bool> correction_saved_{false};  // set by save_job_
-  BackgroundJob save_job_{"correction"};
+  BackgroundJob save_job_{"correction", BackgroundJob::Priority::kGui};
 
   std::jthread roll_thread_;  // last: joined before the members it uses go
 };

@@ -70,7 +70,7 @@ class RecordingPanel {
   std::deque<HandEpisode> pending_;
   std::mutex save_mu_;
   std::optional<SaveResult> save_result_;  // guarded by save_mu_
-  BackgroundJob save_job_{"recording"};     // last: joined before the recorder it uses goes
+  BackgroundJob save_job_{"recording", BackgroundJob::Priority::kGui};     // last: joined before the recorder it uses goes
 };
 
 }  // namespace pac
