@@ -1,4 +1,5 @@
 #include "ui/figures.h"
+#include "ui/frame_loop.h"
 
 #include <epoxy/gl.h>
 #include <backends/imgui_impl_opengl3.h>
@@ -115,13 +116,7 @@ void FigureCanvas::Draw(const std::filesystem::path& png, int width, int height,
   draw(list, io.DisplaySize);
   ImGui::Render();
   impl_->target.Resize(width, height);
-  glBindFramebuffer(GL_FRAMEBUFFER, impl_->target.framebuffer());
-  const GLenum color_only = GL_COLOR_ATTACHMENT0;
-  glDrawBuffers(1, &color_only);
-  glViewport(0, 0, width, height);
-  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  RenderImGuiInto(impl_->target, 1.0f, 1.0f, 1.0f);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   RgbImage image;
   impl_->target.ReadRgb(image);

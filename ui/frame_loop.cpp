@@ -24,6 +24,16 @@ std::vector<int>& PressedKeys() {
   return keys;
 }
 
+void RenderImGuiInto(const RenderTarget& target, float r, float g, float b) {
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
+  const GLenum color_only = GL_COLOR_ATTACHMENT0;
+  glDrawBuffers(1, &color_only);
+  glViewport(0, 0, target.width(), target.height());
+  glClearColor(r, g, b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
 namespace {
 
 void QueueKey(GLFWwindow* /*window*/, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -127,13 +137,7 @@ class OffscreenSurface : public Surface {
     ImGui_ImplOpenGL3_NewFrame();
   }
   void EndFrame(const std::string& screenshot) override {
-    glBindFramebuffer(GL_FRAMEBUFFER, screen_.framebuffer());
-    const GLenum color_only = GL_COLOR_ATTACHMENT0;
-    glDrawBuffers(1, &color_only);
-    glViewport(0, 0, width_, height_);
-    glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    RenderImGuiInto(screen_, 0.1f, 0.1f, 0.11f);
     if (!screenshot.empty()) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, screen_.framebuffer());
       glReadBuffer(GL_COLOR_ATTACHMENT0);
