@@ -611,6 +611,19 @@ void CompleteCheckpoint(const std::filesystem::path& dir) {
   }
 }
 
+// A prior.json, parsed and of our format; `what` names it in the error
+// ("checkpoint", "prior to fine-tune").
+nlohmann::json ReadPriorMeta(const std::filesystem::path& file, const std::string& what) {
+  nlohmann::json meta;
+  try {
+    std::ifstream(file) >> meta;
+  } catch (const std::exception& e) {
+    throw PriorError(what + " " + file.string() + ": not JSON (" + e.what() + ")");
+  }
+  if (meta.value("format", std::string()) != kFormat) throw PriorError(what + " " + file.string() + " is not a pacstudio prior");
+  return meta;
+}
+
 // Whether prior.pt and optimizer.pt are the files `meta` names (checkpoints
 // from before it named them: yes); else what differs.
 std::string WeightsMismatch(const std::filesystem::path& dir, const nlohmann::json& meta, bool with_optimizer) {
@@ -658,12 +671,7 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
   if (!config.init_from.empty()) {
     const auto from_file = config.init_from / "prior.json";
     if (!std::ifstream(from_file)) throw PriorError("prior to fine-tune " + from_file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
-    try {
-      std::ifstream(from_file) >> from_meta;
-    } catch (const std::exception& e) {
-      throw PriorError("prior to fine-tune " + from_file.string() + ": not JSON (" + e.what() + ")");
-    }
-    if (from_meta.value("format", std::string()) != kFormat) throw PriorError("prior to fine-tune " + from_file.string() + " is not a pacstudio prior");
+    from_meta = ReadPriorMeta(from_file, "prior to fine-tune");
     if (from_meta.value("arch", nlohmann::json()) != m.arch.ToJson()) {
       throw PriorError("prior to fine-tune " + from_file.string() + " is not of the " + task + " architecture the dataset " + demos.name +
                        " needs (" + from_meta.value("arch", nlohmann::json()).dump() + ")");
@@ -678,12 +686,7 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
   const auto meta_file = out_dir / "prior.json";
   nlohmann::json meta;
   if (std::filesystem::exists(meta_file)) {
-    try {
-      std::ifstream(meta_file) >> meta;
-    } catch (const std::exception& e) {
-      throw PriorError("checkpoint " + meta_file.string() + ": not JSON (" + e.what() + ")");
-    }
-    if (meta.value("format", std::string()) != kFormat) throw PriorError("checkpoint " + meta_file.string() + " is not a pacstudio prior");
+    meta = ReadPriorMeta(meta_file, "checkpoint");
     if (meta.value("arch", nlohmann::json()) != m.arch.ToJson()) {
       throw UsageError("checkpoint " + meta_file.string() + " is of another architecture (" + meta["arch"].dump() + ")");
     }

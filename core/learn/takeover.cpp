@@ -41,11 +41,16 @@ TakeoverPolicy PosteriorTakeoverPolicy(const std::filesystem::path& posterior_di
 std::vector<Eigen::VectorXf> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
                                              Renderer& renderer, const std::atomic<bool>* cancel) {
   auto env = task.Make(spec, &renderer);
+  int decided = 0;
+  const EpisodeTrace trace = RunEpisode(
+      *env,
+      [&](const Observation& o) -> Eigen::VectorXd {
+        ++decided;
+        return policy.prior->Act(o, policy.z).cast<float>().cast<double>();  // done as stored
+      },
+      [&] { return (max_decisions >= 0 && decided >= max_decisions) || (cancel && *cancel); });
   std::vector<Eigen::VectorXf> out;
-  while (!env->done() && (max_decisions < 0 || static_cast<int>(out.size()) < max_decisions) && !(cancel && *cancel)) {
-    out.push_back(policy.prior->Act(env->Observe(), policy.z).cast<float>());
-    env->Act(out.back().cast<double>());
-  }
+  for (const auto& a : trace.actions) out.push_back(a.cast<float>());
   return out;
 }
 
