@@ -1,5 +1,4 @@
 #include "ui/figures.h"
-#include "ui/frame_loop.h"
 
 #include <epoxy/gl.h>
 #include <backends/imgui_impl_opengl3.h>
@@ -13,6 +12,17 @@
 #include "datasets/image_io.h"
 
 namespace pac {
+
+void RenderImGuiInto(const RenderTarget& target, float r, float g, float b) {
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
+  const GLenum color_only = GL_COLOR_ATTACHMENT0;
+  glDrawBuffers(1, &color_only);
+  glViewport(0, 0, target.width(), target.height());
+  glClearColor(r, g, b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
 namespace {
 
 // The reports' font, where Debian's fonts-dejavu-core put it; ImGui's own otherwise.

@@ -14,6 +14,12 @@
 namespace pac {
 
 class Renderer;
+class RenderTarget;
+
+// ImGui's rendered frame drawn into `target`'s colour attachment over a
+// clear of (r, g, b), its framebuffer left bound (to read back): the
+// figures and the offscreen studio's frames (ui/frame_loop.h).
+void RenderImGuiInto(const RenderTarget& target, float r, float g, float b);
 
 class FigureCanvas {
  public:

@@ -1,4 +1,5 @@
 #include "ui/frame_loop.h"
+#include "ui/figures.h"
 
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
@@ -22,16 +23,6 @@ namespace pac {
 std::vector<int>& PressedKeys() {
   static std::vector<int> keys;
   return keys;
-}
-
-void RenderImGuiInto(const RenderTarget& target, float r, float g, float b) {
-  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
-  const GLenum color_only = GL_COLOR_ATTACHMENT0;
-  glDrawBuffers(1, &color_only);
-  glViewport(0, 0, target.width(), target.height());
-  glClearColor(r, g, b, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
 namespace {

@@ -40,12 +40,6 @@ struct FrameLoopOptions {
 // description, runs the frames and tears down in order; returns the exit code.
 int RunFrameLoop(const FrameLoopOptions& options, const std::function<std::unique_ptr<FrameClient>(const std::string& gl_description)>& make);
 
-class RenderTarget;
-// ImGui's rendered frame drawn into `target`'s colour attachment over a
-// clear of (r, g, b), its framebuffer left bound (to read back): the
-// offscreen studio's frames and the report's figures.
-void RenderImGuiInto(const RenderTarget& target, float r, float g, float b);
-
 // Key presses and repeats as GLFW reports them this frame, in order (GUI
 // thread; none offscreen): ImGui sees only each frame's key state and misses
 // taps between frames.
