@@ -70,11 +70,22 @@ find_package(assimp 5 REQUIRED)
 # Its C API, from C++ (the deprecated C++ bindings skipped).
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS CXX)
+# Dear ImGui draws the report's figures offscreen in every build (a static
+# library: nothing of it is needed at run time); GLFW only for the studio.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 if(PACSTUDIO_BUILD_UI)
   find_package(glfw3 3.3 REQUIRED)
-  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-  pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 endif()
+
+include(GNUInstallDirs)
+# The layers a CMake package exports (find_package(pacstudio), docs/INSTALL.md):
+# in the build tree their headers are the checkout's, once installed
+# PREFIX/include/pacstudio (so "core/pacbayes/bounds.h" names the same file).
+function(pacstudio_library_headers target)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pacstudio>)
+endfunction()
 
 # Where the binaries find shaders, scene configs and robots at run time.
 set(PACSTUDIO_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
@@ -83,9 +94,7 @@ add_subdirectory(core)
 add_subdirectory(datasets)
 add_subdirectory(devices)
 add_subdirectory(core/learn)
-if(PACSTUDIO_BUILD_UI)
-  add_subdirectory(ui)
-endif()
+add_subdirectory(ui)  # the figures always, the studio with PACSTUDIO_BUILD_UI
 add_subdirectory(app)
 
 if(PACSTUDIO_BUILD_TESTS)
@@ -100,13 +109,38 @@ endif()
 # its own location (PREFIX/share/pacstudio/assets, core/util/assets.h), the
 # docs, a desktop file and an icon. CPack makes a .deb of the same files,
 # its dependencies the run-time packages dpkg-shlibdeps finds for the binary.
-include(GNUInstallDirs)
+# Two components: Runtime (the pacstudio package) and Development (the
+# static libraries, headers and CMake package: pacstudio-dev).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME Runtime)
 install(TARGETS pacstudio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pacstudio/assets)
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 install(FILES app/desktop/pacstudio.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES app/desktop/pacstudio.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+
+# The CMake package (Development): the layers as imported targets
+# pacstudio::core, ::datasets, ::devices and ::learn, static libraries with
+# their headers under PREFIX/include/pacstudio; pacstudioConfig.cmake finds
+# the Debian packages they link. The studio and the figures are the
+# program's, not a library's, and are not exported.
+foreach(_layer core datasets devices learn)
+  set_target_properties(pacstudio_${_layer} PROPERTIES EXPORT_NAME ${_layer})
+endforeach()
+install(TARGETS pacstudio_core pacstudio_datasets pacstudio_devices pacstudio_learn EXPORT pacstudioTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development)
+foreach(_dir core datasets devices)
+  install(DIRECTORY ${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pacstudio/${_dir} COMPONENT Development
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+include(CMakePackageConfigHelpers)
+set(_cmakedir ${CMAKE_INSTALL_LIBDIR}/cmake/pacstudio)
+install(EXPORT pacstudioTargets NAMESPACE pacstudio:: DESTINATION ${_cmakedir} COMPONENT Development)
+configure_package_config_file(cmake/pacstudioConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/pacstudioConfig.cmake
+                              INSTALL_DESTINATION ${_cmakedir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pacstudioConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pacstudioConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pacstudioConfigVersion.cmake
+        DESTINATION ${_cmakedir} COMPONENT Development)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME pacstudio)
@@ -121,4 +155,16 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "spacenavd, xvfb")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+# One .deb per component: pacstudio (the program) and pacstudio-dev (the
+# CMake package), which needs the -dev packages its static libraries link.
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL Runtime Development)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME pacstudio)
+set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME pacstudio-dev)
+set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
+set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SHLIBDEPS OFF)
+set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
+    "pacstudio (= ${PROJECT_VERSION}), cmake, pkg-config, libeigen3-dev, nlohmann-json3-dev, libbullet-dev, libbullet-extras-dev, libepoxy-dev, libegl-dev, liburdfdom-dev, libassimp-dev, libhdf5-dev, libopencv-dev, libtorch-dev, libspnav-dev, libx11-dev")
+set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "the pacstudio program: the studio and the command line")
+set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION "pacstudio's layers as a CMake package: bounds, tasks, datasets, the prior")
 include(CPack)

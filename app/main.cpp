@@ -1,4 +1,6 @@
-// pacstudio: the studio (no verb, or `gui`) and the headless verbs.
+// pacstudio: the studio (no verb, or `gui`) and the headless verbs. Built
+// with PACSTUDIO_WITH_STUDIO 0 (-DPACSTUDIO_BUILD_UI=OFF) it has no studio
+// and no GLFW window: `gui` is refused, every context is EGL.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -17,9 +19,17 @@
 #include "core/render/gl_context.h"
 #include "core/util/error.h"
 #include "core/util/log.h"
-#include "ui/studio.h"
+#include "ui/studio.h"  // StudioOptions: the gui verb's options parse in every build
+
+#ifndef PACSTUDIO_WITH_STUDIO
+#define PACSTUDIO_WITH_STUDIO 1
+#endif
 
 namespace {
+
+constexpr const char* kNoStudio =
+    "this pacstudio was built without the studio (-DPACSTUDIO_BUILD_UI=OFF, the headless build): "
+    "no gui verb and no window; every other verb runs, with --gfx egl";
 
 constexpr const char* kUsage =
     "usage: pacstudio [--gfx window|egl] [VERB] [options]\n"
@@ -427,7 +437,12 @@ int main(int argc, char** argv) {
   }
 
   try {
+#if PACSTUDIO_WITH_STUDIO
     const pac::GraphicsMode gfx = gfx_name.empty() ? pac::DefaultGraphicsMode() : pac::ParseGraphicsMode(gfx_name);
+#else
+    if (gfx_name == "window") return UsageFailure(std::string("--gfx window: ") + kNoStudio);
+    const pac::GraphicsMode gfx = pac::GraphicsMode::kEgl;
+#endif
     if (gfx == pac::GraphicsMode::kWindow && !pac::DisplayAvailable()) {
       return UsageFailure("--gfx window needs a display, but neither DISPLAY nor WAYLAND_DISPLAY is set; "
                           "use --gfx egl to render without one");
@@ -463,6 +478,9 @@ int main(int argc, char** argv) {
     if (*collect_cmd) return pac::RunCollectVerb(collect);
     if (*dataset_cmd) return pac::RunDatasetVerb(dataset);
     if (*teleop_cmd) return pac::RunTeleopVerb(teleop);
+#if !PACSTUDIO_WITH_STUDIO
+    return UsageFailure(std::string(*gui ? "gui: " : "no verb given, and ") + kNoStudio);
+#else
     studio.gfx = gfx;
     if (!record_envs.empty()) {
       const pac::EnvRange r = pac::ParseEnvRange(record_envs, "--record-envs");
@@ -476,6 +494,7 @@ int main(int argc, char** argv) {
       studio.find_hard_end = r.end;
     }
     return pac::RunStudio(studio);
+#endif
   } catch (...) {
     const int code = ExitCodeOf(std::current_exception());
     pac::AbortMpiJob(code);  // under mpirun the other ranks may be waiting for this one

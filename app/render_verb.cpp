@@ -12,7 +12,12 @@
 #include "core/sim/world.h"
 #include "core/util/log.h"
 #include "datasets/image_io.h"
-#include "ui/window.h"
+#ifndef PACSTUDIO_WITH_STUDIO
+#define PACSTUDIO_WITH_STUDIO 1
+#endif
+#if PACSTUDIO_WITH_STUDIO
+#include "ui/window.h"  // --gfx window: a hidden GLFW window's context
+#endif
 
 namespace pac {
 
@@ -69,14 +74,17 @@ int RunRenderVerb(const RenderVerbOptions& o) {
 
   // The context lives for the whole render; the window one stays hidden.
   std::unique_ptr<EglContext> egl;
-  std::unique_ptr<GlfwWindow> window;
   std::string gl;
-  if (o.gfx == GraphicsMode::kEgl) {
-    egl = std::make_unique<EglContext>();
-    gl = egl->description();
-  } else {
+#if PACSTUDIO_WITH_STUDIO
+  std::unique_ptr<GlfwWindow> window;
+  if (o.gfx != GraphicsMode::kEgl) {
     window = std::make_unique<GlfwWindow>(camera.width, camera.height, "pacstudio render", /*visible=*/false);
     gl = "GLFW window: " + CurrentGlDescription();
+  }
+#endif
+  if (gl.empty()) {
+    egl = std::make_unique<EglContext>();
+    gl = egl->description();
   }
   LogInfo("rendering '" + scene.name + "' camera '" + o.camera + "' with " + gl);
   CameraImages images;

@@ -38,7 +38,7 @@ add_library(pacstudio_core
   render/renderer.cpp
   render/colormap.cpp)
 add_library(pacstudio::core ALIAS pacstudio_core)
-target_include_directories(pacstudio_core PUBLIC ${PROJECT_SOURCE_DIR})
+pacstudio_library_headers(pacstudio_core)
 target_compile_definitions(pacstudio_core PRIVATE PACSTUDIO_ASSET_DIR="${PACSTUDIO_ASSET_DIR}")
 # The version, from project() alone: only version.cpp sees it (a new version rebuilds one file).
 set_source_files_properties(util/version.cpp PROPERTIES COMPILE_DEFINITIONS PACSTUDIO_VERSION="${PROJECT_VERSION}")

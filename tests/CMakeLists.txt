@@ -114,4 +114,10 @@ set_tests_properties(Layering.TaskNamesStayInTasksAndLearnSkipsDatasets PROPERTI
 # The installed binary runs from its prefix, found its assets there, and names no build folder (docs/INSTALL.md).
 add_test(NAME Install.TheInstalledBinaryRunsFromItsPrefix
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install.sh" "${CMAKE_COMMAND}" "${CMAKE_BINARY_DIR}" "${PROJECT_VERSION}")
-set_tests_properties(Install.TheInstalledBinaryRunsFromItsPrefix PROPERTIES LABELS app TIMEOUT 300)
+set_tests_properties(Install.TheInstalledBinaryRunsFromItsPrefix PROPERTIES LABELS app TIMEOUT 600)
+
+# The headless build's executable (-DPACSTUDIO_BUILD_UI=OFF's pacstudio, built here beside the studio's): no GLFW, its verbs and figures through EGL.
+if(TARGET pacstudio_headless)
+  add_test(NAME Headless.TheBuildWithoutTheStudioRunsItsVerbs COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/headless.sh" "$<TARGET_FILE:pacstudio_headless>")
+  set_tests_properties(Headless.TheBuildWithoutTheStudioRunsItsVerbs PROPERTIES LABELS app TIMEOUT 600)
+endif()

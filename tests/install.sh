@@ -7,7 +7,8 @@
 # the icon and the docs must be in their places.
 # Usage: tests/install.sh CMAKE BUILD_DIR VERSION. Exit 1 naming what failed.
 set -u
-cmake=$1 build=$2 version=$3
+cmake=$1 build=$(cd "$2" && pwd) version=$3
+checkout=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "install test: $*"; exit 1; }
@@ -29,4 +30,15 @@ for f in share/applications/pacstudio.desktop share/icons/hicolor/scalable/apps/
          share/doc/pacstudio/LICENSE share/doc/pacstudio/docs/ARCHITECTURE.md share/pacstudio/assets/shaders; do
   [ -e "$tmp/prefix/$f" ] || fail "PREFIX/$f is not installed"
 done
-echo "install test: the installed binary runs from $tmp/prefix"
+cp -r "$checkout/tests/consumer" "$tmp/consumer"
+"$cmake" -S "$tmp/consumer" -B "$tmp/consumer-build" -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_BUILD_TYPE=Release \
+  > "$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log"; fail "the consumer project did not configure against the package"; }
+if grep -rqF -e "$checkout" -e "$build" "$tmp/consumer-build/CMakeFiles/consumer.dir/flags.make" "$tmp/consumer-build/CMakeFiles/consumer.dir/link.txt"; then
+  fail "the consumer's compile or link names the checkout or the build folder, not the prefix"
+fi
+"$cmake" --build "$tmp/consumer-build" > "$tmp/consumer-build.log" 2>&1 || { cat "$tmp/consumer-build.log"; fail "the consumer project did not build"; }
+PACSTUDIO_ASSETS="$tmp/prefix/share/pacstudio/assets" "$tmp/consumer-build/consumer" > "$tmp/consumer.out" 2>&1 ||
+  { cat "$tmp/consumer.out"; fail "the consumer failed"; }
+grep -q "^bound: " "$tmp/consumer.out" && grep -q "^rollout: push-easy test env 0, expert: success" "$tmp/consumer.out" ||
+  { cat "$tmp/consumer.out"; fail "the consumer printed no bound or no successful rollout"; }
+echo "install test: the installed binary runs from $tmp/prefix, and a project builds against its CMake package"

@@ -4,7 +4,7 @@
 find_package(Torch REQUIRED)
 add_library(pacstudio_learn cvae.cpp rollout_pool.cpp posterior.cpp takeover.cpp)
 add_library(pacstudio::learn ALIAS pacstudio_learn)
-target_include_directories(pacstudio_learn PUBLIC ${PROJECT_SOURCE_DIR})
+pacstudio_library_headers(pacstudio_learn)
 target_link_libraries(pacstudio_learn PUBLIC pacstudio::core nlohmann_json::nlohmann_json PRIVATE ${TORCH_LIBRARIES})
 pacstudio_target_warnings(pacstudio_learn)
 # clang 14 cannot compile libtorch 1.13's headers as C++20 against
