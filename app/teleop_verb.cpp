@@ -74,7 +74,7 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
   if (policy) {
     // The policy's first K decisions, computed here with observations, then
     // done live by the runner, which hands the episode to the device after them.
-    std::vector<Eigen::VectorXf> decisions;
+    std::vector<Eigen::VectorXd> decisions;
     {
       EglContext context;
       Renderer renderer;
@@ -83,7 +83,7 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
     TaskIntent in;
     in.type = TaskIntent::Type::kRunPolicy;
     in.spec = snap.spec;
-    in.actions = decisions;
+    in.decisions = decisions;
     in.takeover_after = o.takeover_at;
     in.policy = policy->record;
     runner.Post(in);

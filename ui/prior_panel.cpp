@@ -130,11 +130,11 @@ void PriorPanel::StartTakeover(const EnvSpec& spec) {
       TaskIntent in;
       in.type = TaskIntent::Type::kRunPolicy;
       in.spec = spec;
-      in.actions = PolicyDecisions(policy, *task, spec, after, renderer, job.cancel_flag());
+      in.decisions = PolicyDecisions(policy, *task, spec, after, renderer, job.cancel_flag());
       in.takeover_after = after;
       in.policy = policy.record;
       std::lock_guard lock(takeover_mu_);
-      takeover_status_ = "the prior's " + std::to_string(in.actions.size()) + " decisions: watch, and take over when you will";
+      takeover_status_ = "the prior's " + std::to_string(in.decisions.size()) + " decisions: watch, and take over when you will";
       takeover_ready_ = std::move(in);
     } catch (const std::exception& e) {
       std::lock_guard lock(takeover_mu_);

@@ -84,8 +84,7 @@ std::unique_ptr<TaskRunner> TaskPanel::Draw(TaskRunner& runner, const TaskSnapsh
   } else if (busy && snap.jog) {
     ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "executing the grasp...");
   } else if (snap.done) {
-    const std::string who = snap.demo < 0 ? std::string("by hand") : "demo " + std::to_string(snap.demo);
-    ImGui::TextColored(snap.success ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s: %s, cost %.3f", who.c_str(),
+    ImGui::TextColored(snap.success ? ImVec4(0.4f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s: %s, cost %.3f", snap.ended_by.c_str(),
                        snap.success ? "success" : "failure", snap.cost);
   } else {
     ImGui::TextDisabled("environment %lld ready", static_cast<long long>(snap.spec.index));

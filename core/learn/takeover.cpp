@@ -38,20 +38,18 @@ TakeoverPolicy PosteriorTakeoverPolicy(const std::filesystem::path& posterior_di
   return p;
 }
 
-std::vector<Eigen::VectorXf> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
-                                             Renderer& renderer, const std::atomic<bool>* cancel) {
+std::vector<Eigen::VectorXd> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
+                                              Renderer& renderer, const std::atomic<bool>* cancel) {
   auto env = task.Make(spec, &renderer);
   int decided = 0;
   const EpisodeTrace trace = RunEpisode(
       *env,
       [&](const Observation& o) -> Eigen::VectorXd {
         ++decided;
-        return policy.prior->Act(o, policy.z).cast<float>().cast<double>();  // done as stored
+        return policy.prior->Act(o, policy.z);
       },
       [&] { return (max_decisions >= 0 && decided >= max_decisions) || (cancel && *cancel); });
-  std::vector<Eigen::VectorXf> out;
-  for (const auto& a : trace.actions) out.push_back(a.cast<float>());
-  return out;
+  return trace.actions;
 }
 
 }  // namespace pac

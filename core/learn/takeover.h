@@ -35,12 +35,12 @@ TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, std:
 // files name it (hash-checked by LoadTrainedPosterior).
 TakeoverPolicy PosteriorTakeoverPolicy(const std::filesystem::path& posterior_dir, std::uint64_t seed, std::int64_t index);
 
-// The policy's decisions in environment `spec` from its start, each rounded
-// to float32 before it is done (as a dataset stores it and the task runner
-// replays it, so that the replay passes through the very states the policy
-// saw), up to `max_decisions` (negative: the episode's end) or `cancel`.
-// Renders with `renderer` in the calling thread's GL context.
-std::vector<Eigen::VectorXf> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
-                                             Renderer& renderer, const std::atomic<bool>* cancel = nullptr);
+// The policy's decisions in environment `spec` from its start, exactly as
+// `rollout` and `eval` run it (the decoder's actions in double precision, not
+// rounded: push-hard's outcome can turn on a float32 rounding, docs/TELEOP.md),
+// up to `max_decisions` (negative: the episode's end) or `cancel`. Renders
+// with `renderer` in the calling thread's GL context.
+std::vector<Eigen::VectorXd> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
+                                              Renderer& renderer, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace pac

@@ -86,6 +86,7 @@ void TaskRunner::FinishEpisodeLocked(const std::string& who) {
   snapshot_.done = env_->done();
   snapshot_.success = env_->success();
   snapshot_.cost = env_->cost();
+  snapshot_.ended_by = who;
   PublishLocked();
   if (env_->done()) {
     const nlohmann::json info = env_->Info();
@@ -363,12 +364,12 @@ void TaskRunner::Run(std::stop_token stop) {
       if (plan == Plan::kJog) {
         env_->Jog(twist, jog_dt);
       } else if (plan == Plan::kPolicy) {
-        for (std::size_t t = 0; t < intent.actions.size() && !env_->done(); ++t) {
+        for (std::size_t t = 0; t < intent.decisions.size() && !env_->done(); ++t) {
           {
             std::lock_guard lock(mu_);
             if (takeover_requested_ || (intent.takeover_after >= 0 && static_cast<int>(t) >= intent.takeover_after)) break;
           }
-          env_->Act(intent.actions[t].cast<double>());
+          env_->Act(intent.decisions[t]);
           std::lock_guard lock(mu_);
           snapshot_.replay_step = static_cast<int>(t + 1);
         }
@@ -382,6 +383,20 @@ void TaskRunner::Run(std::stop_token stop) {
         while (!env_->done()) env_->Act(task_->ExpertAction(*env_, intent.demo));
       }
       env_->SetStepObserver(nullptr);
+      if (plan == Plan::kPolicy && !env_->done()) {
+        // Taken over after k decisions: the person starts where the k
+        // decisions, as the correction stores them (float32), lead from the
+        // episode's start, so that its replay passes through the very states
+        // recorded. Rounding moves the state by about 1e-7 of an action's
+        // size; only an episode near a tipping point ends elsewhere for it.
+        std::vector<Eigen::VectorXd> stored;
+        {
+          std::lock_guard lock(mu_);
+          for (int t = 0; t < std::max(snapshot_.replay_step, 0); ++t) stored.push_back(intent.decisions[static_cast<std::size_t>(t)].cast<float>().cast<double>());
+        }
+        env_->Reset();
+        for (const auto& a : stored) env_->Act(a);
+      }
     } catch (const Stopped&) {
       return;
     } catch (const std::exception& e) {
@@ -401,7 +416,7 @@ void TaskRunner::Run(std::stop_token stop) {
         recording_ = true;
         episode_ = {};
         episode_.spec = env_->spec();
-        episode_.actions.assign(intent.actions.begin(), intent.actions.begin() + k);
+        for (int t = 0; t < k; ++t) episode_.actions.push_back(intent.decisions[static_cast<std::size_t>(t)].cast<float>());
         episode_.takeover_step = k;
         episode_.policy = intent.policy;
         snapshot_.takeover_step = k;

@@ -20,12 +20,15 @@ struct TaskIntent {
   // kExecute: the jogged decision (grasp: the grasp at the setpoint, from a fresh episode).
   // kRecord: a fresh episode whose decisions are recorded; kStopRecording: drop it.
   // kReplay: builds `spec`'s environment and does `actions` live (a dataset's demo).
-  // kRunPolicy: builds `spec`'s environment and does a policy's decisions
-  // `actions` live (core/learn/takeover.h) until a person takes over: a
-  // kTakeOver intent, a twist that moves, or the decisions running out
-  // (`takeover_after` of them, when not negative) before the episode ends.
-  // From that decision on the episode is recorded, its first actions the
-  // policy's, as a correction of `policy` (docs/TELEOP.md, "Taking over").
+  // kRunPolicy: builds `spec`'s environment and does a policy's `decisions`
+  // live (core/learn/takeover.h), in double precision as rollouts do them,
+  // until a person takes over: a kTakeOver intent, a twist that moves, or the
+  // decisions running out (`takeover_after` of them, when not negative)
+  // before the episode ends. At the takeover the environment is set to where
+  // the decisions done so far lead when rounded to float32, as the dataset
+  // stores them (so that the correction replays exactly), and from there the
+  // episode is recorded, its first actions the policy's, as a correction of
+  // `policy` (docs/TELEOP.md, "Taking over").
   // kTakeOver is taken at once (not queued): it ends the policy's part after
   // the decision in progress.
   enum class Type { kSample, kRunExpert, kPlay, kPause, kSetRealTimeFactor, kAct, kResetEpisode, kExecute,
@@ -37,7 +40,8 @@ struct TaskIntent {
   double value = 1.0;       // kSetRealTimeFactor
   Eigen::VectorXd action{};  // kAct: one action by hand (keyboard, later teleoperation)
   EnvSpec spec{};                        // kReplay
-  std::vector<Eigen::VectorXf> actions{};  // kReplay, kRunPolicy
+  std::vector<Eigen::VectorXf> actions{};  // kReplay
+  std::vector<Eigen::VectorXd> decisions{};  // kRunPolicy
   int takeover_after = -1;                 // kRunPolicy
   nlohmann::json policy = nullptr;         // kRunPolicy: what a correction records of the policy
 };
@@ -73,6 +77,7 @@ struct TaskSnapshot {
   std::size_t pending_intents = 0;            // posted, not yet taken (busy or not: idle when both are 0)
   bool done = false, success = false;
   double cost = 1.0;
+  std::string ended_by;                       // who drove the last episode that ended ("by hand", "policy, not taken over", ...)
   int demo = 0;                               // -1: the last episode was driven by hand
   int demos_per_env = 1;
   Eigen::Isometry3d end_effector = Eigen::Isometry3d::Identity();  // nav: the base

@@ -55,8 +55,9 @@ TEST(TakeoverTest, ACorrectionHoldsThePolicysPartThenTheDevicesAndRetrainsFromTh
   EXPECT_EQ(c.policy["prior.pt"], HashHex(HashFile(prior / "prior.pt")));
   ASSERT_GT(c.num_samples(), 4);
 
-  // The first 3 actions are the prior's own, decided here from the same
-  // observations with the latent rollout --policy prior gives environment 5.
+  // The first 3 actions are the prior's own as rollout --policy prior runs
+  // it (the latent it gives environment 5, the actions done in double
+  // precision), decided here again, and stored as float32.
   {
     EglContext context;
     Renderer renderer;
@@ -65,9 +66,9 @@ TEST(TakeoverTest, ACorrectionHoldsThePolicysPartThenTheDevicesAndRetrainsFromTh
     auto env = task->Make(task->Sample(kDemoStream, 5), &renderer);
     const Eigen::VectorXd z = EpisodeLatent(kDemoStream, 5, policy.arch().latent_dim);
     for (int t = 0; t < 3; ++t) {
-      const Eigen::VectorXf a = policy.Act(env->Observe(), z).cast<float>();
-      EXPECT_EQ(c.actions[static_cast<std::size_t>(t)], a) << "decision " << t;
-      env->Act(a.cast<double>());
+      const Eigen::VectorXd a = policy.Act(env->Observe(), z);
+      EXPECT_EQ(c.actions[static_cast<std::size_t>(t)], Eigen::VectorXf(a.cast<float>())) << "decision " << t;
+      env->Act(a);
     }
   }
   // After them, the device's: straight ahead (+x).

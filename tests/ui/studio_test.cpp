@@ -341,6 +341,34 @@ TEST(StudioTest, TheGuaranteePlannerGivesThePlanVerbsAnswer) {
   EXPECT_FALSE(cv::imread(shot).empty()) << shot;
 }
 
+// Watching a prior fail: a policy the studio runs, that nobody takes over,
+// ends as `rollout` says it ends, its cost to the printed digit. The shipped
+// prior of 30 push-easy demos fails on push-hard's validation environment
+// 15; done with its actions rounded to float32 (as the studio did before),
+// it succeeds there, so the rounding could not hide from this test.
+TEST(StudioTest, APolicyNobodyTakesOverEndsAsRolloutSays) {
+  const std::string prior = std::string(PACSTUDIO_TEST_SOURCE_DIR) + "/../docs/results/regimes-2026-12-20/push-easy-expert-30/push-easy/prior";
+  const int env = 15;
+  const auto verb = test::RunPacstudio("rollout --task push-hard --policy prior --checkpoint '" + prior + "' --envs " + std::to_string(env) + ":" +
+                                       std::to_string(env + 1) + " --seed 3 --json", "env -u DISPLAY");
+  ASSERT_EQ(verb.exit_code, 0) << verb.err;
+  const auto e = nlohmann::json::parse(verb.out).at("per_episode").at(0);
+  EXPECT_FALSE(e.at("success").get<bool>()) << "the prior succeeds in environment " << env << ": the comparison shows little";
+  const auto shot = (test::OutputDir("studio_watch") / "fails.png").string();
+  const auto r = test::RunPacstudio("gui --task push-hard --seed 3 --env " + std::to_string(env) + " --prior '" + prior +
+                                    "' --takeover-at 100000 --quit-when-logged 'policy, not taken over' --quit-after 600 --screenshot '" + shot + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string line = "push-hard policy, not taken over: ";
+  const auto logged = r.err.find(line);
+  ASSERT_NE(logged, std::string::npos) << r.err;
+  char outcome[16] = {};
+  double cost = -1.0;
+  ASSERT_EQ(std::sscanf(r.err.c_str() + logged + line.size(), "%15s (cost %lf)", outcome, &cost), 2) << r.err;
+  EXPECT_EQ(std::string(outcome), e.at("success").get<bool>() ? "success" : "failure") << r.err;
+  EXPECT_NEAR(cost, e.at("cost").get<double>(), 5e-7) << r.err;
+  EXPECT_FALSE(cv::imread(shot).empty()) << shot;
+}
+
 // Taking over in the studio: the Prior section's policy drives environment
 // 5 (the latent 'teleop --takeover-at' gives it) until decision 3 or the
 // scripted W key, whichever comes first; W pushes the box home; the success
