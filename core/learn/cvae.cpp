@@ -666,13 +666,20 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
   m.dataset_info["observation_camera"] = ObservationCameraJson(*MakeTask(task));
   m.dataset_info["task_config"] = TaskOptionsJson(TaskOptionsFromJson(demos.env_args.value("task_config", nlohmann::json::object())));
 
-  // The prior to fine-tune, where one is named: its architecture must be this task's.
+  // The prior to fine-tune, where one is named: its networks must be this
+  // task's. Its task may be another of the same networks (a push-easy prior
+  // fine-tuned on push-hard corrections: demonstrations from another
+  // region than deployment's); the result is this task's prior.
   nlohmann::json from_meta;
   if (!config.init_from.empty()) {
     const auto from_file = config.init_from / "prior.json";
     if (!std::ifstream(from_file)) throw PriorError("prior to fine-tune " + from_file.string() + ": cannot be read (train one with 'pacstudio train-prior')");
     from_meta = ReadPriorMeta(from_file, "prior to fine-tune");
-    if (from_meta.value("arch", nlohmann::json()) != m.arch.ToJson()) {
+    const auto networks = [](nlohmann::json arch) {
+      if (arch.is_object()) arch.erase("task");
+      return arch;
+    };
+    if (networks(from_meta.value("arch", nlohmann::json())) != networks(m.arch.ToJson())) {
       throw PriorError("prior to fine-tune " + from_file.string() + " is not of the " + task + " architecture the dataset " + demos.name +
                        " needs (" + from_meta.value("arch", nlohmann::json()).dump() + ")");
     }
@@ -681,6 +688,7 @@ PriorTrainer::PriorTrainer(const DemoSet& demos, const std::filesystem::path& ou
     m.fine_tuned_from = {{"path", std::filesystem::absolute(config.init_from).string()},
                          {"prior.pt", HashHex(HashFile(config.init_from / "prior.pt"))},
                          {"epochs_done", from_meta.value("epochs_done", 0)},
+                         {"task", from_meta.value("arch", nlohmann::json::object()).value("task", std::string())},
                          {"dataset_hash", from_meta.value("dataset", nlohmann::json::object()).value("hash", nlohmann::json())}};
   }
   const auto meta_file = out_dir / "prior.json";

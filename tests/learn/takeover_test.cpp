@@ -117,6 +117,23 @@ TEST(TakeoverTest, ACorrectionHoldsThePolicysPartThenTheDevicesAndRetrainsFromTh
   const auto again = test::RunPacstudio("train-prior --dataset '" + demos.string() + "' --out '" + (dir / "a").string() + "' --epochs 3");
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_NE(again.err.find("was fine-tuned from"), std::string::npos) << again.err;
+
+  // Corrections made where the prior was not trained: the push-easy prior
+  // fine-tunes on push-hard demos (the same networks) into a push-hard
+  // prior that names where it came from; a grasp dataset is refused.
+  const auto hard = dir / "hard.hdf5", grasp = dir / "grasp.hdf5";
+  ASSERT_EQ(test::RunPacstudio("collect --task push-hard --expert --envs 0:1 --per-env 2 --out '" + hard.string() + "'").exit_code, 0);
+  const auto h = test::RunPacstudio("train-prior --dataset '" + hard.string() + "' --from '" + prior.string() + "' --out '" +
+                                    (dir / "hard").string() + "' --epochs 1");
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const auto hard_meta = ReadJson(dir / "hard" / "prior.json");
+  EXPECT_EQ(hard_meta["arch"]["task"], "push-hard");
+  EXPECT_EQ(hard_meta["fine_tuned_from"]["task"], "push-easy");
+  ASSERT_EQ(test::RunPacstudio("collect --task grasp --expert --envs 0:1 --per-env 1 --out '" + grasp.string() + "'").exit_code, 0);
+  const auto g = test::RunPacstudio("train-prior --dataset '" + grasp.string() + "' --from '" + prior.string() + "' --out '" +
+                                    (dir / "grasp").string() + "' --epochs 1");
+  EXPECT_EQ(g.exit_code, 1) << g.err;
+  EXPECT_NE(g.err.find("is not of the grasp architecture"), std::string::npos) << g.err;
 }
 
 }  // namespace
