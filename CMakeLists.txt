@@ -129,6 +129,12 @@ foreach(_layer core datasets devices learn)
 endforeach()
 install(TARGETS pacstudio_core pacstudio_datasets pacstudio_devices pacstudio_learn EXPORT pacstudioTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development)
+# Installed without their debug information (330 MB of the 340; it stays in
+# the build), as CPack strips the binary.
+foreach(_layer core datasets devices learn)
+  install(CODE "execute_process(COMMAND \"${CMAKE_STRIP}\" --strip-debug \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/libpacstudio_${_layer}.a\" COMMAND_ERROR_IS_FATAL ANY)"
+          COMPONENT Development)
+endforeach()
 foreach(_dir core datasets devices)
   install(DIRECTORY ${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pacstudio/${_dir} COMPONENT Development
           FILES_MATCHING PATTERN "*.h")
