@@ -395,7 +395,7 @@ void TaskRunner::Run(std::stop_token stop) {
           for (int t = 0; t < std::max(snapshot_.replay_step, 0); ++t) stored.push_back(intent.decisions[static_cast<std::size_t>(t)].cast<float>().cast<double>());
         }
         env_->Reset();
-        for (const auto& a : stored) env_->Act(a);
+        for (std::size_t t = 0; t < stored.size() && !env_->done(); ++t) env_->Act(stored[t]);
       }
     } catch (const Stopped&) {
       return;
