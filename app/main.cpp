@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
   gui->add_option("--find-hard", find_hard, "task mode, with --posterior: scan test environments A:B for the hardest (the Samples view's K) and open it");
   gui->add_option("--train-prior", studio.train_prior_folder, "task mode: start the Prior section's training into DIR at once, on the Dataset section's file (as its button)");
   gui->add_option("--prior-epochs", studio.prior_epochs, "task mode, with --train-prior: train to this many epochs")->check(CLI::Range(1, 100000));
-  gui->add_option("--takeover-at", studio.takeover_at, "task mode, with --prior: run the latent explorer's policy in the environment at once and take over after this many decisions (a device's motion takes over earlier)")->check(CLI::Range(0, 100000));
+  gui->add_option("--takeover-at", studio.takeover_at, "task mode, with --prior: run the latent explorer's policy in the environment at once and take over after this many decisions (a device's motion takes over earlier); with --posterior and no --prior: a posterior sample (z = mu + sigma eps, eval's pairing)")->check(CLI::Range(0, 100000));
   gui->add_option("--retrain-epochs", studio.retrain_epochs, "task mode, with --takeover-at: a saved correction retrains the prior at once (FOLDER-corrected), for this many epochs")->check(CLI::Range(1, 100000));
   gui->add_option("--evaluate-prior", studio.evaluate_prior, "task mode, with --prior: evaluate it at once on this many validation environments (as the Prior section's button)")->check(CLI::Range(1, 10000));
   gui->add_option("--fine-tune", studio.fine_tune_folder, "task mode: start the Posterior section's fine-tuning of the Prior section's checkpoint into DIR at once (as its button)");

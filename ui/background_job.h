@@ -16,6 +16,7 @@
 // | Prior     | saving a correction      | the GUI's| (one demo)            | none: a demo is written whole or not at all          |
 // | Posterior | NES fine-tuning          | lowered  | rollouts of the epoch | after the rollouts in flight; the epoch is redone on resume |
 // | Posterior | the Samples view         | the GUI's| (2 K episodes)        | when the studio closes                               |
+// | Posterior | a sample's decisions     | the GUI's| (one episode)         | between decisions                                    |
 // | Posterior | the hard-environment scan| lowered  | rollouts              | between rollouts                                     |
 // | Recording | saving a finished episode| the GUI's| (one demo)            | none: a demo is written whole or not at all          |
 // (The latent explorer's rollouts are a worker that takes requests, the

@@ -12,6 +12,9 @@
 
 #include "core/learn/prior.h"
 #include "core/learn/rollout_pool.h"
+#include "core/learn/takeover.h"
+#include "core/render/gl_context.h"
+#include "core/render/renderer.h"
 #include "core/util/log.h"
 #include "core/util/progress_line.h"
 #include "core/util/rng.h"
@@ -218,7 +221,74 @@ void PosteriorPanel::DrawFinder() {
   }
 }
 
-void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_folder) {
+void PosteriorPanel::Update(TaskRunner& runner) {
+  std::optional<TaskIntent> ready;
+  {
+    std::lock_guard lock(mu_);
+    ready.swap(takeover_ready_);
+  }
+  if (ready) {
+    runner.Post(*ready);
+    LogInfo("posterior: a sample of " + std::string(out_) + " drives environment " + std::to_string(ready->spec.index) +
+            (ready->takeover_after >= 0 ? " until decision " + std::to_string(ready->takeover_after) : std::string()) +
+            "; a device's motion or 'Take over now' hands it to you");
+  }
+}
+
+void PosteriorPanel::StartTakeover(const EnvSpec& spec, int after) {
+  if (takeover_job_.running()) return;
+  const std::string folder = out_;
+  takeover_job_.Start([this, spec, folder, after](BackgroundJob::Control& job) {
+    try {
+      EglContext context;  // this thread's own GL context and renderer
+      Renderer renderer;
+      const TakeoverPolicy policy = PosteriorTakeoverPolicy(folder, spec.seed, spec.index);
+      const auto task = MakeTask(spec.task, options_);
+      TaskIntent in;
+      in.type = TaskIntent::Type::kRunPolicy;
+      in.spec = spec;
+      in.decisions = PolicyDecisions(policy, *task, spec, after, renderer, job.cancel_flag());
+      in.takeover_after = after;
+      in.policy = policy.record;
+      std::lock_guard lock(mu_);
+      takeover_status_ = "the posterior sample's " + std::to_string(in.decisions.size()) + " decisions: watch, and take over when you will";
+      takeover_ready_ = std::move(in);
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mu_);
+      takeover_status_ = std::string("cannot run the posterior here: ") + e.what();
+      LogError("posterior: " + takeover_status_);
+    }
+  });
+}
+
+// Push and nav: a posterior sample drives the environment on screen until a
+// device moves or the button is pressed (grasp is one decision: nothing to take over).
+void PosteriorPanel::DrawTakeover(TaskRunner& runner) {
+  if (runner.task().one_decision()) return;
+  TaskSnapshot snap;
+  runner.Sync(snap);
+  bool loaded = false;
+  {
+    std::lock_guard lock(mu_);
+    loaded = !history_.empty();
+  }
+  if (loaded && takeover_at_start_ >= 0 && !snap.busy && snap.pending_intents == 0) {
+    StartTakeover(snap.spec, takeover_at_start_);
+    takeover_at_start_ = -1;
+  }
+  if (snap.policy_running) {
+    if (ImGui::Button("Take over now##posterior", ImVec2(-1, 0))) runner.Post({TaskIntent::Type::kTakeOver});
+  } else {
+    const bool can = loaded && !takeover_job_.running() && !snap.busy;
+    if (!can) ImGui::BeginDisabled();
+    if (ImGui::Button("Run a posterior sample here; take over", ImVec2(-1, 0))) StartTakeover(snap.spec, -1);
+    if (!can) ImGui::EndDisabled();
+  }
+  std::lock_guard lock(mu_);
+  if (!takeover_status_.empty()) ImGui::TextWrapped("%s", takeover_status_.c_str());
+}
+
+void PosteriorPanel::Draw(TaskRunner& runner, const std::string& prior_folder) {
   prior_folder_ = prior_folder;
   const std::string task = runner.task().name();
   if (task != task_) {
@@ -341,6 +411,7 @@ void PosteriorPanel::Draw(const TaskRunner& runner, const std::string& prior_fol
     }
     DrawFinder();
   }
+  DrawTakeover(runner);
 }
 
 std::vector<SampleDraw> PosteriorPanel::Samples(const TaskSnapshot& snap) {

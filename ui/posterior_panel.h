@@ -8,7 +8,9 @@
 // the prior and K from the posterior rolled out in the environment on
 // screen, drawn green (success) or red (failure) in the viewport; and the
 // hard-environment finder: those K and K policies in each of a range of test
-// environments, hardest for the prior first, a click opening one.
+// environments, hardest for the prior first, a click opening one; and a
+// posterior sample run live in the environment on screen, to take over from
+// (a correction, saved by the Prior section, docs/TELEOP.md).
 #include <Eigen/Core>
 #include <atomic>
 #include <mutex>
@@ -38,7 +40,12 @@ class PosteriorPanel {
   bool open_at_start() const { return !folder_.empty() || !fine_tune_at_start_.empty(); }
   std::string folder() const { return out_; }  // the section's posterior folder (the planner's)
   // `prior_folder`: the Prior section's checkpoint folder.
-  void Draw(const TaskRunner& runner, const std::string& prior_folder);
+  void Draw(TaskRunner& runner, const std::string& prior_folder);
+  // Every frame, open or not: posts a posterior sample's computed run.
+  void Update(TaskRunner& runner);
+  // Runs a posterior sample here once the posterior is loaded and takes over
+  // after `decisions` of them (as the button, the takeover automatic; tests).
+  void TakeOverAtStart(int decisions) { takeover_at_start_ = decisions; }
   // The Samples view's episodes for the environment on screen (empty when off).
   std::vector<SampleDraw> Samples(const TaskSnapshot& snap);
   bool samples_on() const { return samples_on_; }
@@ -52,6 +59,8 @@ class PosteriorPanel {
   void StartSamples(const TaskSnapshot& snap);
   void StartScan();
   void DrawFinder();
+  void DrawTakeover(TaskRunner& runner);
+  void StartTakeover(const EnvSpec& spec, int after);
 
   std::string folder_, task_, prior_folder_;
   std::string fine_tune_at_start_;  // cleared once started
@@ -82,6 +91,14 @@ class PosteriorPanel {
   std::string samples_status_;       // guarded by mu_
   std::uint64_t samples_scene_ = ~0ull;
   int samples_epoch_ = -1, samples_k_ = 0;
+
+  // Taking over from a posterior sample: z = mu + sigma eps, eps the latent
+  // rollout gives the environment (eval's pairing); its decisions computed by
+  // the job, posted by the GUI thread.
+  BackgroundJob takeover_job_{"posterior takeover", BackgroundJob::Priority::kGui};
+  std::optional<TaskIntent> takeover_ready_;  // guarded by mu_
+  std::string takeover_status_;               // guarded by mu_
+  int takeover_at_start_ = -1;
 
   // Hard-environment finder.
   int scan_begin_ = 0, scan_end_ = 50;

@@ -144,7 +144,8 @@ void PriorPanel::StartTakeover(const EnvSpec& spec) {
   });
 }
 
-void PriorPanel::Update(TaskRunner& runner) {
+void PriorPanel::Update(TaskRunner& runner, const std::string& dataset_default) {
+  if (task_.empty()) std::snprintf(dataset_, sizeof dataset_, "%s", dataset_default.c_str());  // never drawn: the Draw default
   {
     std::lock_guard lock(takeover_mu_);
     if (takeover_ready_) {
@@ -405,7 +406,7 @@ void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
           StartTakeover(snap.spec);
         }
         if (snap.policy_running) {
-          ImGui::TextWrapped("the prior drives: decision %d. Move the SpaceMouse or a jog key, or:", snap.replay_step);
+          ImGui::TextWrapped("the %s drives: decision %d. Move the SpaceMouse or a jog key, or:", snap.policy_kind.c_str(), snap.replay_step);
           if (ImGui::Button("Take over now", ImVec2(-1, 0))) runner.Post({TaskIntent::Type::kTakeOver});
         } else if (snap.takeover_step >= 0 && snap.recording) {
           ImGui::TextWrapped("you drive (taken over at decision %d): a success is saved to %s as a correction", snap.takeover_step, dataset_);

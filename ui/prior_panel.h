@@ -62,7 +62,8 @@ class PriorPanel {
 
   void Draw(TaskRunner& runner, const std::string& dataset_default);
   // Every frame, open or not: posts a computed takeover, saves finished corrections.
-  void Update(TaskRunner& runner);
+  // `dataset_default`: the file a correction is saved into while the section's field was never shown.
+  void Update(TaskRunner& runner, const std::string& dataset_default);
   // The explorer's view for the environment on screen: `observation` is the
   // task camera's images as the policy sees them (grasp decodes it at once;
   // push and nav roll out `snap.spec` in the worker and return its last path).

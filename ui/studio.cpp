@@ -81,9 +81,10 @@ class Studio : public FrameClient {
       dataset_ = std::make_unique<DatasetPanel>(options.dataset_file);
       prior_ = std::make_unique<PriorPanel>(options.prior_folder, task_options, options.train_prior_folder, options.prior_epochs);
       if (options.evaluate_prior > 0) prior_->EvaluateAtStart(options.evaluate_prior);
-      if (options.takeover_at >= 0) prior_->TakeOverAtStart(options.takeover_at, options.retrain_epochs);
+      if (options.takeover_at >= 0 && !options.prior_folder.empty()) prior_->TakeOverAtStart(options.takeover_at, options.retrain_epochs);
       posterior_ = std::make_unique<PosteriorPanel>(options.posterior_folder, task_options, options.find_hard_begin, options.find_hard_end,
                                                     options.fine_tune_folder, options.nes_envs, options.nes_epochs);
+      if (options.takeover_at >= 0 && options.prior_folder.empty()) posterior_->TakeOverAtStart(options.takeover_at);
       plan_ = std::make_unique<PlanPanel>(options.plan_target);
       if (options.replay_demo >= 0) dataset_->Replay(*task_runner_, options.replay_demo);
       if (options.run_expert_demo >= 0) task_->RunExpert(*task_runner_, options.run_expert_demo);
@@ -116,7 +117,8 @@ class Studio : public FrameClient {
         }
       }
       recording_->Update(*task_runner_, task_snap_, task_->seed(), task_->OptionsFor(task_runner_->task().name()));
-      prior_->Update(*task_runner_);
+      prior_->Update(*task_runner_, DatasetFile());
+      posterior_->Update(*task_runner_);
     }
     const PanelLayout l = PanelLayout::For(width, height);
     LeftColumn(l);
@@ -155,6 +157,9 @@ class Studio : public FrameClient {
     task_camera_ = scene_.GetCamera(kTaskCamera);
     renderer_.SetBodies(visual_bodies_);
   }
+
+  // The file the Prior section trains on and saves corrections into, unless its field says otherwise.
+  std::string DatasetFile() const { return dataset_->file().empty() ? recording_->file() : dataset_->file(); }
 
   // Another task picked in the task section: its runner, its view.
   void SwapRunner(std::unique_ptr<TaskRunner> runner) {
@@ -213,7 +218,7 @@ class Studio : public FrameClient {
       if (ImGui::CollapsingHeader("Dataset", ImGuiTreeNodeFlags_DefaultOpen)) {
         dataset_->Draw(*task_runner_, task_snap_, recording_->file(), recording_->active(), recording_->file_version());
       }
-      if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, dataset_->file().empty() ? recording_->file() : dataset_->file());
+      if (ImGui::CollapsingHeader("Prior", prior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) prior_->Draw(*task_runner_, DatasetFile());
       if (ImGui::CollapsingHeader("Posterior", posterior_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) posterior_->Draw(*task_runner_, prior_->folder());
       if (ImGui::CollapsingHeader("Guarantee planner", plan_->open_at_start() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) plan_->Draw(posterior_->folder());
       if (const auto env = posterior_->TakeEnvironmentRequest()) {  // a row of the hard-environment finder

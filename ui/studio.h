@@ -44,7 +44,7 @@ struct StudioOptions {
   std::string train_prior_folder;  // the Prior section trains (or resumes) into it, on the Dataset section's file
   int prior_epochs = 0;            // > 0: to this many epochs (else the section's default)
   int evaluate_prior = 0;          // > 0: the Prior section evaluates its checkpoint on this many validation environments
-  int takeover_at = -1;            // >= 0: the Prior section runs its explorer's policy here and takes over after this many decisions
+  int takeover_at = -1;            // >= 0: the Prior section runs its explorer's policy here (with no prior_folder: the Posterior section a posterior sample) and takes over after this many decisions
   int retrain_epochs = 0;          // > 0, with takeover_at: a saved correction retrains the prior at once, for this many epochs
   std::string fine_tune_folder;    // the Posterior section fine-tunes the Prior section's checkpoint into it
   int nes_envs = 0, nes_epochs = 0;  // > 0: its N and epochs (else the section's defaults)

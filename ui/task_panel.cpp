@@ -77,7 +77,9 @@ std::unique_ptr<TaskRunner> TaskPanel::Draw(TaskRunner& runner, const TaskSnapsh
     ImGui::Text("step %lld of the episode", static_cast<long long>(snap.episode_steps));
     ImGui::TextDisabled("arrows drive, Backspace resets");
   }
-  if (snap.replay_step >= 0) {
+  if (snap.policy_running) {
+    ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "the %s drives: decision %d", snap.policy_kind.c_str(), snap.replay_step);
+  } else if (snap.replay_step >= 0) {
     ImGui::TextColored(ImVec4(0.5f, 0.8f, 1.0f, 1.0f), "replaying: action %d", snap.replay_step);
   } else if (busy && snap.demo >= 0) {
     ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "expert running (demo %d)...", snap.demo);

@@ -165,7 +165,7 @@ void ViewportPanel::Overlays(ImDrawList* draw, const Camera& view, const Viewpor
   if (t != nullptr && (t->policy_running || (t->takeover_step >= 0 && t->recording))) {
     char b[160];
     if (t->policy_running) {
-      std::snprintf(b, sizeof b, "the prior drives: decision %d   move the SpaceMouse or a jog key to take over", t->replay_step);
+      std::snprintf(b, sizeof b, "the %s drives: decision %d   move the SpaceMouse or a jog key to take over", t->policy_kind.c_str(), t->replay_step);
     } else {
       std::snprintf(b, sizeof b, "you drive, from decision %d: a success is saved as a correction", t->takeover_step);
     }

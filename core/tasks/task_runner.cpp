@@ -268,6 +268,7 @@ void TaskRunner::Run(std::stop_token stop) {
             snapshot_.busy = true;
             snapshot_.replay_step = 0;
             snapshot_.policy_running = true;
+            snapshot_.policy_kind = intent.policy.is_object() ? intent.policy.value("kind", std::string("policy")) : std::string("policy");
             takeover_requested_ = false;
             plan = Plan::kPolicy;
             break;

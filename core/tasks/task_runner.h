@@ -88,6 +88,7 @@ struct TaskSnapshot {
   std::uint64_t episodes_finished = 0;        // hand episodes handed out by TakeEpisodes
   int replay_step = -1;                       // replaying: actions done so far; -1 otherwise
   bool policy_running = false;                // kRunPolicy: the policy drives (replay_step: its decisions so far)
+  std::string policy_kind;                    // kRunPolicy: which (its record's kind: "prior", "posterior")
   int takeover_step = -1;                     // recording a correction: the decision the person took over at
 };
 

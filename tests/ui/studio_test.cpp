@@ -407,6 +407,29 @@ void SmallPushPosteriorIn(const std::filesystem::path& dir) {
   ASSERT_EQ(test::RunPacstudio("train-posterior --checkpoint '" + (dir / "prior").string() + "' --n-envs 2 --epochs 1 --out '" + (dir / "post").string() + "'", "env -u DISPLAY").exit_code, 0);
 }
 
+// Taking over from a posterior sample: with --posterior and no --prior the
+// Posterior section runs z = mu + sigma eps (eps the latent rollout gives
+// environment 5) until decision 3 or the scripted W; the success is saved
+// into the dataset as a correction of the posterior, though the Prior
+// section was never opened.
+TEST(StudioTest, ATakeoverFromAPosteriorSampleIsSavedAsItsCorrection) {
+  const auto dir = test::OutputDir("studio_posterior_takeover");
+  ASSERT_NO_FATAL_FAILURE(SmallPushPosteriorIn(dir));
+  const auto demos = dir / "demos.hdf5", keys = dir / "keys.txt";
+  std::ofstream(keys) << "3 100000 w\n";
+  const auto r = test::RunPacstudio("gui --task push-easy --env 5 --posterior '" + (dir / "post").string() + "' --dataset '" + demos.string() +
+                                    "' --keys '" + keys.string() + "' --takeover-at 3 --quit-when-logged 'prior: (correction saved|the correction in)' --quit-after 600");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("posterior: a sample of " + (dir / "post").string() + " drives environment 5 until decision 3"), std::string::npos) << r.err;
+  ASSERT_NE(r.err.find("prior: correction saved to " + demos.string() + " as demo_4"), std::string::npos) << r.err;
+  const Dataset d = Dataset::Open(demos);
+  ASSERT_EQ(d.demos().size(), 5u);
+  ASSERT_TRUE(d.demos()[4].correction());
+  EXPECT_LE(d.demos()[4].takeover_step, 3);
+  const DemoRecord c = d.Read("demo_4");
+  EXPECT_EQ(c.policy["kind"], "posterior");
+}
+
 // The Samples view: K prior and K posterior policies rolled out in the
 // environment on screen, their paths drawn green (success) or red (failure).
 TEST(StudioTest, SamplesViewDrawsPriorAndPosteriorPolicies) {
