@@ -74,18 +74,12 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
   if (policy) {
     // The policy's first K decisions, computed here with observations, then
     // done live by the runner, which hands the episode to the device after them.
-    std::vector<Eigen::VectorXd> decisions;
+    TaskIntent in;
     {
       EglContext context;
       Renderer renderer;
-      decisions = PolicyDecisions(*policy, runner.task(), snap.spec, o.takeover_at, renderer);
+      in = TakeoverIntent(*policy, runner.task(), snap.spec, o.takeover_at, renderer);
     }
-    TaskIntent in;
-    in.type = TaskIntent::Type::kRunPolicy;
-    in.spec = snap.spec;
-    in.decisions = decisions;
-    in.takeover_after = o.takeover_at;
-    in.policy = policy->record;
     runner.Post(in);
     const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     do {
@@ -95,7 +89,7 @@ int RunTeleopVerb(const TeleopVerbOptions& o) {
     takeover = {{"at", snap.takeover_step}, {"asked_at", o.takeover_at}, {"policy", policy->record}};
     if (snap.takeover_step < 0) {
       throw UsageError("--takeover-at " + std::to_string(o.takeover_at) + ": the policy's episode in environment " + std::to_string(o.env) +
-                       " ended after " + std::to_string(decisions.size()) + " decisions (" + (snap.success ? "success" : "failure") +
+                       " ended after " + std::to_string(in.decisions.size()) + " decisions (" + (snap.success ? "success" : "failure") +
                        "), before there was anything to take over; take over earlier");
     }
   }

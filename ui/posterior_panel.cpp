@@ -244,12 +244,7 @@ void PosteriorPanel::StartTakeover(const EnvSpec& spec, int after) {
       Renderer renderer;
       const TakeoverPolicy policy = PosteriorTakeoverPolicy(folder, spec.seed, spec.index);
       const auto task = MakeTask(spec.task, options_);
-      TaskIntent in;
-      in.type = TaskIntent::Type::kRunPolicy;
-      in.spec = spec;
-      in.decisions = PolicyDecisions(policy, *task, spec, after, renderer, job.cancel_flag());
-      in.takeover_after = after;
-      in.policy = policy.record;
+      TaskIntent in = TakeoverIntent(policy, *task, spec, after, renderer, job.cancel_flag());
       std::lock_guard lock(mu_);
       takeover_status_ = "the posterior sample's " + std::to_string(in.decisions.size()) + " decisions: watch, and take over when you will";
       takeover_ready_ = std::move(in);

@@ -127,12 +127,7 @@ void PriorPanel::StartTakeover(const EnvSpec& spec) {
       Renderer renderer;
       const TakeoverPolicy policy = PriorTakeoverPolicy(folder, z);
       const auto task = MakeTask(spec.task, options_);
-      TaskIntent in;
-      in.type = TaskIntent::Type::kRunPolicy;
-      in.spec = spec;
-      in.decisions = PolicyDecisions(policy, *task, spec, after, renderer, job.cancel_flag());
-      in.takeover_after = after;
-      in.policy = policy.record;
+      TaskIntent in = TakeoverIntent(policy, *task, spec, after, renderer, job.cancel_flag());
       std::lock_guard lock(takeover_mu_);
       takeover_status_ = "the prior's " + std::to_string(in.decisions.size()) + " decisions: watch, and take over when you will";
       takeover_ready_ = std::move(in);

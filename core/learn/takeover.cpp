@@ -38,8 +38,8 @@ TakeoverPolicy PosteriorTakeoverPolicy(const std::filesystem::path& posterior_di
   return p;
 }
 
-std::vector<Eigen::VectorXd> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
-                                              Renderer& renderer, const std::atomic<bool>* cancel) {
+TaskIntent TakeoverIntent(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int takeover_after,
+                          Renderer& renderer, const std::atomic<bool>* cancel) {
   auto env = task.Make(spec, &renderer);
   int decided = 0;
   const EpisodeTrace trace = RunEpisode(
@@ -48,8 +48,14 @@ std::vector<Eigen::VectorXd> PolicyDecisions(const TakeoverPolicy& policy, const
         ++decided;
         return policy.prior->Act(o, policy.z);
       },
-      [&] { return (max_decisions >= 0 && decided >= max_decisions) || (cancel && *cancel); });
-  return trace.actions;
+      [&] { return (takeover_after >= 0 && decided >= takeover_after) || (cancel && *cancel); });
+  TaskIntent in;
+  in.type = TaskIntent::Type::kRunPolicy;
+  in.spec = spec;
+  in.decisions = trace.actions;
+  in.takeover_after = takeover_after;
+  in.policy = policy.record;
+  return in;
 }
 
 }  // namespace pac

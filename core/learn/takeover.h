@@ -13,6 +13,7 @@
 
 #include "core/learn/prior.h"
 #include "core/tasks/task.h"
+#include "core/tasks/task_runner.h"
 
 namespace pac {
 
@@ -35,12 +36,16 @@ TakeoverPolicy PriorTakeoverPolicy(const std::filesystem::path& checkpoint, std:
 // files name it (hash-checked by LoadTrainedPosterior).
 TakeoverPolicy PosteriorTakeoverPolicy(const std::filesystem::path& posterior_dir, std::uint64_t seed, std::int64_t index);
 
-// The policy's decisions in environment `spec` from its start, exactly as
-// `rollout` and `eval` run it (the decoder's actions in double precision, not
-// rounded: push-hard's outcome can turn on a float32 rounding, docs/TELEOP.md),
-// up to `max_decisions` (negative: the episode's end) or `cancel`. Renders
-// with `renderer` in the calling thread's GL context.
-std::vector<Eigen::VectorXd> PolicyDecisions(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int max_decisions,
-                                              Renderer& renderer, const std::atomic<bool>* cancel = nullptr);
+// The intent that has the task runner (core/tasks/task_runner.h) run the
+// policy live in environment `spec` and hand it to a person after
+// `takeover_after` decisions (negative: only when a device moves or a
+// kTakeOver comes). Its decisions are computed here from the episode's start,
+// exactly as `rollout` and `eval` run the policy (the decoder's actions in
+// double precision, not rounded: push-hard's outcome can turn on a float32
+// rounding, docs/TELEOP.md), up to the takeover or `cancel`. Renders with
+// `renderer` in the calling thread's GL context. The studio's Prior and
+// Posterior sections and `teleop --takeover-at` all build it here.
+TaskIntent TakeoverIntent(const TakeoverPolicy& policy, const Task& task, const EnvSpec& spec, int takeover_after,
+                          Renderer& renderer, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace pac
