@@ -2,6 +2,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -217,6 +218,26 @@ nlohmann::json BenchTrainPrior(const std::string& task_name, int demos, double s
   return out;
 }
 
+// The same training measurement with glibc's own malloc, the path
+// KeepLargeBlocksForReuse replaces (core/util/allocator.h): this binary run
+// again with PACSTUDIO_MALLOC=system (the choice is made once, at the
+// start of a process), its JSON read back.
+nlohmann::json BenchTrainPriorWithSystemMalloc(const std::string& task_name, int demos, double seconds) {
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  char s[64];
+  std::snprintf(s, sizeof s, "%.17g", seconds);
+  const std::string command = "PACSTUDIO_MALLOC=system '" + self.string() + "' --gfx egl --log-level quiet bench train-prior --task '" + task_name +
+                              "' --rollouts " + std::to_string(demos) + " --seconds " + s;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) throw std::runtime_error("bench train-prior: cannot run " + command);
+  std::string text;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) text.append(buffer, n);
+  const int status = ::pclose(pipe);
+  if (status != 0) throw std::runtime_error("bench train-prior: '" + command + "' failed (status " + std::to_string(status) + ")");
+  return nlohmann::json::parse(text).at("train_prior");
+}
+
 // The prior's decoder: one observation, and a batch of 64, median wall
 // milliseconds over repeated calls (torch uses every core).
 nlohmann::json BenchPrior(const std::string& checkpoint, double seconds) {
@@ -394,7 +415,15 @@ int RunBenchVerb(const BenchVerbOptions& o) {
     return 0;
   }
   if (o.which == "train-prior") {
-    std::printf("%s\n", nlohmann::json{{"train_prior", BenchTrainPrior(o.task, o.rollouts, o.seconds)}}.dump(2).c_str());
+    nlohmann::json j = BenchTrainPrior(o.task, o.rollouts, o.seconds);
+    const char* malloc_choice = std::getenv("PACSTUDIO_MALLOC");
+    j["malloc"] = malloc_choice != nullptr ? malloc_choice : "large blocks kept";
+    if (malloc_choice == nullptr) {
+      // Side by side, in this run: glibc's default treatment of large blocks, in a process of its own.
+      Say("bench: train-prior again with PACSTUDIO_MALLOC=system (glibc's defaults)\n");
+      j["system_malloc"] = BenchTrainPriorWithSystemMalloc(o.task, o.rollouts, o.seconds);
+    }
+    std::printf("%s\n", nlohmann::json{{"train_prior", j}}.dump(2).c_str());
     return 0;
   }
   if (o.which == "collect") {

@@ -15,6 +15,7 @@
 #include "app/mpi_job.h"
 #include "app/verbs.h"
 #include "core/util/version.h"
+#include "core/util/allocator.h"
 #include "core/learn/rollout_pool.h"
 #include "core/render/gl_context.h"
 #include "core/util/error.h"
@@ -130,6 +131,7 @@ static void PassiveOpenMpWaitsForTraining(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  pac::KeepLargeBlocksForReuse();  // before torch allocates anything (core/util/allocator.h)
   PassiveOpenMpWaitsForTraining(argc, argv);
   // A peer that closes a socket or pipe (a spacenavd that accepts and hangs
   // up, a reader of our output that quits) makes the write fail with EPIPE,

@@ -9,6 +9,7 @@ add_library(pacstudio_core
   util/version.cpp
   util/isolated.cpp
   util/thread_priority.cpp
+  util/allocator.cpp
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
   pacbayes/estimator.cpp

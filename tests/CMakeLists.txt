@@ -35,9 +35,9 @@ endif()
 function(pacstudio_test name)
   cmake_parse_arguments(T "XVFB" "" "SOURCES;LIBS" ${ARGN})
   string(REGEX REPLACE "_tests$" "" label "${name}")
-  add_executable(${name} ${T_SOURCES})
+  add_executable(${name} ${T_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
   pacstudio_executable_defaults(${name})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} pacstudio::core GTest::gtest)
   target_compile_definitions(${name} PRIVATE
     PACSTUDIO_TEST_ASSET_DIR="${PACSTUDIO_ASSET_DIR}"
     PACSTUDIO_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
