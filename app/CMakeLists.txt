@@ -3,7 +3,7 @@
 # that know whether the studio and its GLFW window exist) per executable.
 add_library(pacstudio_verbs OBJECT bench_verb.cpp inspect_verb.cpp rollout_verb.cpp export_verb.cpp export_policy_verb.cpp
                                    dataset_verbs.cpp teleop_verb.cpp learn_verbs.cpp bound_verb.cpp posterior_verbs.cpp
-                                   plan_verb.cpp pipeline_verb.cpp mpi_job.cpp)
+                                   plan_verb.cpp pipeline_verb.cpp results_verb.cpp mpi_job.cpp)
 target_link_libraries(pacstudio_verbs PUBLIC pacstudio::core pacstudio::datasets pacstudio::figures pacstudio::devices
                                              pacstudio::learn CLI11::CLI11 nlohmann_json::nlohmann_json MPI::MPI_CXX)
 pacstudio_target_warnings(pacstudio_verbs)

@@ -343,6 +343,12 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--threads", eval.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
   eval_cmd->add_flag("--json", eval.json, "JSON");
 
+  pac::ResultsVerbOptions results;
+  auto* results_cmd = app.add_subcommand("results", "the table of finished runs (docs/RESULTS.md's) from their results.json files, and its figures; --check compares a Markdown file's table with it");
+  results_cmd->add_option("DIR", results.dirs, "folders searched for the pipeline's results.json files (docs/results)")->required();
+  results_cmd->add_option("--out", results.out, "write table.md, success_by_regime.png and guarantee_against_n.png (each with .svg and .csv) here");
+  results_cmd->add_option("--check", results.check, "a Markdown file (docs/RESULTS.md) whose results table must hold exactly these rows: exit 1 naming each difference");
+
   pac::PlanVerbOptions plan;
   auto* plan_cmd = app.add_subcommand("plan", "the training environments N, rollouts and time that reach a target guarantee, before spending them");
   auto* target_success_opt = plan_cmd->add_option("--target-success", plan.target_success, "reach a guaranteed success (1 - C_bound) of at least S")->check(CLI::Range(0.0, 1.0));
@@ -471,6 +477,7 @@ int main(int argc, char** argv) {
     }
     if (*eval_cmd) return pac::RunEvalVerb(eval);
     if (*verify_cmd) return pac::RunVerifyVerb(verify);
+    if (*results_cmd) return pac::RunResultsVerb(results);
     if (*policy_export_cmd) return pac::RunPolicyExportVerb(policy_export);
     if (*hard_envs_cmd) return pac::RunHardEnvsVerb(hard_envs);
     if (*plan_cmd) return pac::RunPlanVerb(plan);

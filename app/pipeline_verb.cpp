@@ -27,6 +27,7 @@
 #include "core/util/error.h"
 #include "core/util/json_read.h"
 #include "core/util/log.h"
+#include "core/util/allocator.h"
 #include "core/util/progress_line.h"
 #include "ui/report.h"
 
@@ -240,6 +241,7 @@ class TaskPipeline {
       if (joined) mpi_->ShareFromRoot(JoinCode(task_index_, i));  // after the move aside: the ranks read what rank 0 left
       const auto t0 = Clock::now();
       const int rc = s.run();
+      ReturnFreeMemory();  // the stage's peak (a prior's demos and batches) is not held through the next
       if (rc != 0) return rc;
       const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       WriteJsonAtomically(marker, {{"stage", s.name}, {"settings", key}, {"seconds", seconds}});
@@ -416,6 +418,14 @@ class StdoutToStderr {
   int saved_ = -1;
 };
 }  // namespace
+
+nlohmann::json AllRegimeSettings() {
+  PipelineVerbOptions all;
+  all.regimes = "all";
+  nlohmann::json out = nlohmann::json::object();
+  for (const Preset& r : Regimes(all)) out[r.file().stem().string()] = r.Plan(r.tasks().front()).ToJson();
+  return out;
+}
 
 int RunPipelineVerb(const PipelineVerbOptions& o) {
   if (o.list && o.regime.empty() && o.regimes.empty()) throw UsageError("--list lists regimes: pass --regime NAME or --regimes all");

@@ -2,6 +2,7 @@
 // The command-line verbs. Each returns the process exit code; bad input is
 // thrown as UsageError (exit 2), other failures as std::exception (exit 1).
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -255,5 +256,17 @@ struct PipelineVerbOptions {
 // Demos, prior, posterior, bound, evaluation per task, each stage resumed or
 // skipped when done; then OUT/results.json, results.md, figures/, index.html.
 int RunPipelineVerb(const PipelineVerbOptions& options);
+// Every regime of assets/regimes, by name: the settings its one task runs
+// (what `pipeline --regime NAME --list` prints as "settings").
+nlohmann::json AllRegimeSettings();
+
+struct ResultsVerbOptions {
+  std::vector<std::string> dirs;  // searched for the pipeline's results.json files
+  std::string out;                // table.md and the figures, when given
+  std::string check;              // a Markdown file whose results table must hold exactly the rows made
+};
+// The results table (docs/RESULTS.md's) from the kept runs' files; exit 1
+// where a guarantee does not hold or --check finds a difference.
+int RunResultsVerb(const ResultsVerbOptions& options);
 
 }  // namespace pac

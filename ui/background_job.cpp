@@ -1,5 +1,6 @@
 #include "ui/background_job.h"
 
+#include "core/util/allocator.h"
 #include "core/util/log.h"
 #include "core/util/thread_priority.h"
 
@@ -42,6 +43,7 @@ bool BackgroundJob::Start(std::function<void(Control&)> work) {
       error = e.what();
       LogError(name_ + ": " + error);
     }
+    ReturnFreeMemory();  // a training's peak is not held by the studio after it
     {
       std::lock_guard lock(mu_);
       state_.error = error;

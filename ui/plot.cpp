@@ -29,6 +29,25 @@ std::string TickLabel(double v, double step) {
   return b;
 }
 
+// A category's label, line by line.
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out(1);
+  for (const char ch : text) {
+    if (ch == '\n') {
+      out.emplace_back();
+    } else {
+      out.back() += ch;
+    }
+  }
+  return out;
+}
+
+std::size_t MostLines(const PlotSpec& s) {
+  std::size_t most = 1;
+  for (const auto& c : s.x_categories) most = std::max(most, Lines(c).size());
+  return most;
+}
+
 struct Range {
   double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
   void Add(double v) {
@@ -48,6 +67,7 @@ void Ranges(const PlotSpec& s, Range& x, Range& y) {
       y.Add(series.y[i]);
     }
   }
+  if (!s.x_categories.empty()) x = {-0.5, static_cast<double>(s.x_categories.size()) - 0.5};
   if (x.empty()) x = {0.0, 1.0};
   if (y.empty()) y = {0.0, 1.0};
   if (x.hi - x.lo < 1e-12) {
@@ -87,7 +107,7 @@ Axes Layout(const PlotSpec& s, ImVec2 min, ImVec2 max, std::vector<double>& xt, 
   const double ystep = yt.size() >= 2 ? yt[1] - yt[0] : 1.0;
   for (const double v : yt) label_w = std::max(label_w, ImGui::CalcTextSize(TickLabel(v, ystep).c_str()).x);
   const float top = (s.title.empty() ? 0.0f : fs + 4.0f) + (s.y_label.empty() ? 0.0f : fs + 2.0f) + fs * 0.5f;
-  float bottom = fs + 6.0f + (s.x_label.empty() ? 0.0f : fs + 2.0f);
+  float bottom = static_cast<float>(MostLines(s)) * (fs + 1.0f) + 5.0f + (s.x_label.empty() ? 0.0f : fs + 2.0f);
   // The legend goes in the axes' top-right corner when it takes at most half their width, else in rows below.
   float legend_w = 0.0f, flow = 0.0f;
   int rows = 1;
@@ -112,7 +132,10 @@ Axes Layout(const PlotSpec& s, ImVec2 min, ImVec2 max, std::vector<double>& xt, 
   if (a.max.x < a.min.x + 10.0f) a.max.x = a.min.x + 10.0f;
   if (a.max.y < a.min.y + 10.0f) a.max.y = a.min.y + 10.0f;
   xt = NiceTicks(a.x.lo, a.x.hi, std::max(2, static_cast<int>((a.max.x - a.min.x) / (4.0f * fs))));
-  if (s.integer_x) {
+  if (!s.x_categories.empty()) {
+    xt.clear();
+    for (std::size_t i = 0; i < s.x_categories.size(); ++i) xt.push_back(static_cast<double>(i));
+  } else if (s.integer_x) {
     xt.erase(std::remove_if(xt.begin(), xt.end(), [](double v) { return std::abs(v - std::round(v)) > 1e-9; }), xt.end());
   }
   return a;
@@ -178,19 +201,23 @@ void DrawPlot(PlotPainter& draw, ImVec2 min, ImVec2 max, const PlotSpec& s, Plot
     const ImVec2 p = a.At(v, a.y.lo);
     draw.Line(ImVec2(p.x, a.min.y), ImVec2(p.x, a.max.y), c.grid, 1.0f);
     draw.Line(ImVec2(p.x, a.max.y), ImVec2(p.x, a.max.y + 4.0f), c.frame, 1.0f);
-    const std::string t = TickLabel(v, s.integer_x ? std::max(1.0, xstep) : xstep);
-    draw.Text(ImVec2(p.x - 0.5f * ImGui::CalcTextSize(t.c_str()).x, a.max.y + 5.0f), c.text, t);
+    const std::size_t category = static_cast<std::size_t>(std::lround(v));
+    const std::vector<std::string> lines =
+        s.x_categories.empty() ? std::vector<std::string>{TickLabel(v, s.integer_x ? std::max(1.0, xstep) : xstep)} : Lines(s.x_categories[category]);
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      draw.Text(ImVec2(p.x - 0.5f * ImGui::CalcTextSize(lines[l].c_str()).x, a.max.y + 5.0f + static_cast<float>(l) * (fs + 1.0f)), c.text, lines[l]);
+    }
   }
   if (!s.x_label.empty()) {
     const float w = ImGui::CalcTextSize(s.x_label.c_str()).x;
-    draw.Text(ImVec2(0.5f * (a.min.x + a.max.x - w), a.max.y + fs + 6.0f), c.text, s.x_label);
+    draw.Text(ImVec2(0.5f * (a.min.x + a.max.x - w), a.max.y + static_cast<float>(MostLines(s)) * (fs + 1.0f) + 5.0f), c.text, s.x_label);
   }
   // The series, clipped to the axes.
   draw.PushClip(a.min, a.max);
   for (const auto& series : s.series) {
     std::vector<ImVec2> run;
     const auto flush = [&] {
-      if (run.size() >= 2) {
+      if (run.size() >= 2 && series.connect) {
         if (series.dashed) {
           for (std::size_t i = 1; i < run.size(); ++i) DashedLine(draw, run[i - 1], run[i], series.colour, series.thickness);
         } else {
@@ -207,7 +234,7 @@ void DrawPlot(PlotPainter& draw, ImVec2 min, ImVec2 max, const PlotSpec& s, Plot
       }
       const ImVec2 p = a.At(series.x[i], series.y[i]);
       run.push_back(p);
-      if (series.markers || n == 1) draw.CircleFilled(p, series.thickness + 1.5f, series.colour);
+      if (series.markers || !series.connect || n == 1) draw.CircleFilled(p, series.thickness + 1.5f, series.colour);
     }
     flush();
   }
@@ -217,7 +244,9 @@ void DrawPlot(PlotPainter& draw, ImVec2 min, ImVec2 max, const PlotSpec& s, Plot
   const float sample = 2.0f * fs, pad = 4.0f;
   const auto entry = [&](const PlotSeries& series, ImVec2 at) {
     const ImVec2 p(at.x, at.y + 0.5f * fs), q(at.x + sample, at.y + 0.5f * fs);
-    if (series.dashed) {
+    if (!series.connect) {
+      draw.CircleFilled(ImVec2(0.5f * (p.x + q.x), p.y), series.thickness + 1.5f, series.colour);
+    } else if (series.dashed) {
       DashedLine(draw, p, q, series.colour, series.thickness);
     } else {
       draw.Line(p, q, series.colour, series.thickness);

@@ -18,6 +18,7 @@ struct PlotSeries {
   float thickness = 2.0f;
   bool dashed = false;        // a reference level (a final bound)
   bool markers = false;       // a dot at every point
+  bool connect = true;        // false: the dots alone, no line between them (points of categories)
 };
 
 struct PlotSpec {
@@ -27,6 +28,10 @@ struct PlotSpec {
   std::optional<double> y_min, y_max;    // default: the data's range, padded
   std::optional<double> x_min, x_max;
   bool integer_x = false;                // ticks only at whole numbers (epochs)
+  // Non-empty: x is a category axis, category i at x = i, its tick labelled
+  // with the name (lines split at '\n', centred under the tick); x spans
+  // -0.5 to K - 0.5 unless x_min and x_max say otherwise.
+  std::vector<std::string> x_categories;
 };
 
 enum class PlotTheme { kDark, kLight };  // the studio's panels; the reports' white figures

@@ -20,4 +20,6 @@ void KeepLargeBlocksForReuse() {
   });
 }
 
+void ReturnFreeMemory() { ::malloc_trim(0); }
+
 }  // namespace pac

@@ -21,4 +21,10 @@ namespace pac {
 // (`bench train-prior` measures both ways in one run).
 void KeepLargeBlocksForReuse();
 
+// Gives the free memory of every heap back to the system (glibc's
+// malloc_trim): called where a phase that peaked has ended (a pipeline
+// stage, a studio job), so that a process does not hold a training's peak
+// through the hours of fine-tuning after it.
+void ReturnFreeMemory();
+
 }  // namespace pac

@@ -569,5 +569,55 @@ TEST(CliTest, EglDevicePlatformGivesTheSameImagesAsSurfaceless) {
   EXPECT_NE(bad.err.find("PACSTUDIO_EGL_DEVICE=99"), std::string::npos) << bad.err;
 }
 
+
+// docs/RESULTS.md's table is what the kept runs' files say: `results`
+// makes it from docs/results, checks the documented rows against it (both
+// ways) and every guarantee against its test success, and draws its figures.
+// A documented number that no file makes, and a run whose guarantee exceeds
+// its test success, are each refused with exit 1, named.
+TEST(CliTest, TheResultsTableIsWhatTheKeptFilesSay) {
+  const std::string root = std::string(PACSTUDIO_TEST_SOURCE_DIR) + "/..";
+  const auto dir = test::OutputDir("results");
+  const std::string in_root = "cd '" + root + "' && env -u DISPLAY";
+  auto r = RunPacstudio("--gfx egl results docs/results --check docs/RESULTS.md --out '" + dir.string() + "'", in_root);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("rows are what the files make"), std::string::npos) << r.err;
+  // The grasp run of the paper preset is named by the regime whose settings it ran.
+  EXPECT_NE(r.out.find("| `grasp-expert-300` | grasp | 300 expert | 500 | 0.896 | 0.948 | 0.0022 | 0.882 | 0.118 | 500 |"), std::string::npos) << r.out;
+  std::ifstream table(dir / "table.md");
+  std::stringstream t;
+  t << table.rdbuf();
+  EXPECT_EQ(t.str(), r.out);
+  EXPECT_GE(ReadRgbPng((dir / "success_by_regime.png").string()).width, 900);
+  EXPECT_TRUE(std::filesystem::exists(dir / "success_by_regime.csv"));
+  EXPECT_EQ(ReadRgbPng((dir / "guarantee_against_n.png").string()).height, 440);
+
+  // A documented row that no file makes.
+  std::ifstream doc(root + "/docs/RESULTS.md");
+  std::stringstream d;
+  d << doc.rdbuf();
+  std::string text = d.str();
+  const std::string row = "| 0.654 | 0.770 | 3.4e-05 | 0.682 |";
+  ASSERT_NE(text.find(row), std::string::npos);
+  text.replace(text.find(row), row.size(), "| 0.654 | 0.790 | 3.4e-05 | 0.682 |");
+  std::ofstream(dir / "RESULTS.md") << text;
+  r = RunPacstudio("--gfx egl results docs/results --check '" + (dir / "RESULTS.md").string() + "'", in_root);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("has a row no kept run makes"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0.790"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lacks the row the files make"), std::string::npos) << r.err;
+
+  // A run whose guarantee is above its test success (a crafted copy of a kept run's files).
+  const auto run = dir / "crafted" / "grasp-expert-30";
+  std::filesystem::create_directories(run / "grasp" / "prior");
+  std::filesystem::copy_file(root + "/docs/results/regimes-2026-12-20/grasp-expert-30/grasp/prior/prior.json", run / "grasp" / "prior" / "prior.json");
+  auto results = test::ReadJson(root + "/docs/results/regimes-2026-12-20/grasp-expert-30/results.json");
+  results["tasks"][0]["posterior_success"] = 0.5;
+  std::ofstream(run / "results.json") << results.dump(1);
+  r = RunPacstudio("--gfx egl results '" + (dir / "crafted").string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("the guarantee 0.682 is not at most the posterior's test success 0.500"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace pac
