@@ -18,6 +18,7 @@
 
 #include "app/verbs.h"
 #include "core/util/error.h"
+#include "core/util/json_read.h"
 #include "core/util/log.h"
 #include "ui/figures.h"
 #include "ui/plot.h"
@@ -26,18 +27,6 @@ namespace pac {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-nlohmann::json ReadJsonFile(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError("results: cannot read " + file.string());
-  try {
-    nlohmann::json j;
-    in >> j;
-    return j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("results: " + file.string() + " does not parse: " + e.what());
-  }
-}
 
 // One task of one finished run.
 struct Row {
@@ -91,7 +80,7 @@ std::vector<std::filesystem::path> FindRuns(const std::vector<std::string>& dirs
     if (!std::filesystem::is_directory(d)) throw UsageError("results: " + d + " is not a folder");
     for (const auto& e : std::filesystem::recursive_directory_iterator(d)) {
       if (!e.is_regular_file() || e.path().filename() != "results.json") continue;
-      const nlohmann::json j = ReadJsonFile(e.path());
+      const nlohmann::json j = ReadJsonFile(e.path(), "results");
       if (j.is_object() && j.value("format", std::string()) == "pacstudio-results-1") out.push_back(e.path());
     }
   }
@@ -102,7 +91,7 @@ std::vector<std::filesystem::path> FindRuns(const std::vector<std::string>& dirs
 std::vector<Row> ReadRows(const std::vector<std::string>& dirs, const nlohmann::json& regimes) {
   std::vector<Row> rows;
   for (const auto& file : FindRuns(dirs)) {
-    const nlohmann::json run = ReadJsonFile(file);
+    const nlohmann::json run = ReadJsonFile(file, "results");
     const auto folder = file.parent_path();
     try {
       for (const auto& t : run.at("tasks")) {
@@ -121,9 +110,9 @@ std::vector<Row> ReadRows(const std::vector<std::string>& dirs, const nlohmann::
         r.source = settings.at("demos").value("source", std::string("expert"));
         r.demo_task = settings.at("demos").value("task", r.task);
         const auto prior_json = folder / r.task / "prior" / "prior.json";
-        r.demos = ReadJsonFile(prior_json).at("dataset").at("demos").get<long long>();
-        r.n = t.at("n_envs").get<long long>();
-        r.test = t.at("test_size").get<long long>();
+        r.demos = IntegerAt<long long>(ReadJsonFile(prior_json, "results").at("dataset"), "demos");
+        r.n = IntegerAt<long long>(t, "n_envs");
+        r.test = IntegerAt<long long>(t, "test_size");
         r.prior = t.at("prior_success").get<double>();
         r.posterior = t.at("posterior_success").get<double>();
         if (t.contains("paired")) r.p = t.at("paired").at("mcnemar_p").get<double>();

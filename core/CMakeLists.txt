@@ -10,6 +10,7 @@ add_library(pacstudio_core
   util/isolated.cpp
   util/thread_priority.cpp
   util/allocator.cpp
+  util/json_read.cpp
   pacbayes/bounds.cpp
   pacbayes/nes.cpp
   pacbayes/estimator.cpp

@@ -24,21 +24,12 @@
 #include "ui/gl_texture.h"
 #include "ui/sample_overlay.h"
 #include "core/util/error.h"
+#include "core/util/json_read.h"
 
 namespace pac {
 namespace {
 
-nlohmann::json ReadJson(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError("report: " + file.string() + " is missing (its pipeline stage has not finished)");
-  try {
-    nlohmann::json j;
-    in >> j;
-    return j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("report: " + file.string() + " does not parse: " + e.what());
-  }
-}
+nlohmann::json ReadJson(const std::filesystem::path& file) { return ReadJsonFile(file, "report", "(its pipeline stage has not finished)"); }
 
 // The samples figure's view of an environment (Camera's OpenCV frame): the task's.
 Camera SamplesCamera(const Task& task, const EnvSpec& spec, int width, int height) {

@@ -4,6 +4,7 @@
 // certificate fuzzer sent 1.8e22 for a seed): an integer field must hold an
 // integer of its type's range, or the read throws json::type_error, which
 // every reader of ours turns into an error naming its file.
+#include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -31,5 +32,10 @@ template <class T>
 T IntegerAt(const nlohmann::json& j, const char* key) {
   return AsInteger<T>(j.at(key), std::string("'") + key + "'");
 }
+
+// A whole JSON file. Throws InputError "WHO: FILE is missing MISSING" or
+// "WHO: FILE does not parse: ...". `missing` says why a file may be absent
+// (the report's: "(its pipeline stage has not finished)").
+nlohmann::json ReadJsonFile(const std::filesystem::path& file, const std::string& who, const std::string& missing = "");
 
 }  // namespace pac
