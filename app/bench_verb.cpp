@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "app/verbs.h"
+#include "core/util/allocator.h"
 #include "core/util/log.h"
 #include "core/render/renderer.h"
 #include "core/sim/world.h"
@@ -416,9 +417,8 @@ int RunBenchVerb(const BenchVerbOptions& o) {
   }
   if (o.which == "train-prior") {
     nlohmann::json j = BenchTrainPrior(o.task, o.rollouts, o.seconds);
-    const char* malloc_choice = std::getenv("PACSTUDIO_MALLOC");
-    j["malloc"] = malloc_choice != nullptr ? malloc_choice : "large blocks kept";
-    if (malloc_choice == nullptr) {
+    j["malloc"] = KeepingLargeBlocks() ? "large blocks kept" : "glibc's defaults";
+    if (KeepingLargeBlocks()) {
       // Side by side, in this run: glibc's default treatment of large blocks, in a process of its own.
       Say("bench: train-prior again with PACSTUDIO_MALLOC=system (glibc's defaults)\n");
       j["system_malloc"] = BenchTrainPriorWithSystemMalloc(o.task, o.rollouts, o.seconds);

@@ -2,11 +2,17 @@
 
 #include <malloc.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
 
 namespace pac {
+namespace {
+std::atomic<bool> keeping{false};
+}  // namespace
+
+bool KeepingLargeBlocks() { return keeping; }
 
 void KeepLargeBlocksForReuse() {
   static std::once_flag once;
@@ -17,6 +23,7 @@ void KeepLargeBlocksForReuse() {
     if (tunables != nullptr && std::strstr(tunables, "glibc.malloc.") != nullptr) return;
     ::mallopt(M_MMAP_MAX, 0);                // no block gets a mapping of its own
     ::mallopt(M_TRIM_THRESHOLD, 1 << 30);    // a heap's top is returned only past 1 GiB free
+    keeping = true;
   });
 }
 

@@ -20,6 +20,9 @@ namespace pac {
 // glibc.malloc tunable, is the user's choice: malloc is then left alone
 // (`bench train-prior` measures both ways in one run).
 void KeepLargeBlocksForReuse();
+// Whether KeepLargeBlocksForReuse changed malloc in this process (false
+// before it is called, and where the user chose otherwise).
+bool KeepingLargeBlocks();
 
 // Gives the free memory of every heap back to the system (glibc's
 // malloc_trim): called where a phase that peaked has ended (a pipeline

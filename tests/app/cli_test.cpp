@@ -224,6 +224,32 @@ TEST(CliTest, BenchSuitePrintsEveryFigureAndLeavesNoScratchFiles) {
   EXPECT_TRUE(left.empty()) << "left in TMPDIR: " << left;
 }
 
+// bench train-prior measures training with large blocks kept and, in a
+// child process of its own, with glibc's defaults, side by side in one run;
+// a user who chose glibc's defaults gets those alone, labelled so.
+TEST(CliTest, BenchTrainPriorMeasuresBothMallocsInOneRun) {
+  const auto tmp = test::OutputDir("bench_train_tmp");
+  const std::string env = "env -u DISPLAY -u PACSTUDIO_MALLOC TMPDIR='" + tmp.string() + "'";
+  auto r = RunPacstudio("--gfx egl bench train-prior --task grasp --rollouts 4 --seconds 0.05", env);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out).at("train_prior");
+  EXPECT_EQ(j.at("malloc"), "large blocks kept");
+  ASSERT_TRUE(j.contains("system_malloc")) << j.dump();
+  const nlohmann::json system = j.at("system_malloc");
+  EXPECT_EQ(system.at("malloc"), "glibc's defaults");
+  EXPECT_EQ(system.at("samples_per_epoch"), j.at("samples_per_epoch"));
+  for (const nlohmann::json& run : {j, system}) {
+    EXPECT_GT(run.at("samples_per_second_threads_1").get<double>(), 0.0);
+    EXPECT_GE(run.at("epochs_threads_1").get<int>(), 3);
+  }
+  r = RunPacstudio("--gfx egl bench train-prior --task grasp --rollouts 4 --seconds 0.05", "env -u DISPLAY PACSTUDIO_MALLOC=system TMPDIR='" + tmp.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out).at("train_prior");
+  EXPECT_EQ(j.at("malloc"), "glibc's defaults");
+  EXPECT_FALSE(j.contains("system_malloc"));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp)) << "scratch files left in TMPDIR";
+}
+
 // The bound calculator: the figures of the hand-computed case in bounds_test, and named domain errors.
 TEST(CliTest, BoundPrintsTheGuaranteeAndNamesBadArguments) {
   const auto r = RunPacstudio("bound --kl 5.3 --emp-cost 0.07 --n-envs 1000 --samples 10000 --json");
