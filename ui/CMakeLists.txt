@@ -18,7 +18,7 @@ if(PACSTUDIO_BUILD_UI)
   add_library(pacstudio_ui studio.cpp window.cpp orbit_camera.cpp gizmo.cpp teleop_input.cpp recording_panel.cpp
                            dataset_panel.cpp prior_panel.cpp posterior_panel.cpp plan_panel.cpp background_job.cpp camera_panel.cpp
                            log_panel.cpp frame_loop.cpp
-                           viewport_panel.cpp teleop_panel.cpp simulation_panel.cpp task_panel.cpp)
+                           viewport_panel.cpp teleop_panel.cpp simulation_panel.cpp task_panel.cpp takeover_job.cpp)
   add_library(pacstudio::ui ALIAS pacstudio_ui)
   target_include_directories(pacstudio_ui PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(pacstudio_ui

@@ -34,6 +34,7 @@ PosteriorPanel::PosteriorPanel(const std::string& folder, TaskOptions options, s
 
 PosteriorPanel::~PosteriorPanel() {
   for (BackgroundJob* j : {&samples_job_, &train_job_, &scan_job_}) j->Stop();
+  takeover_job_.Stop();
 }
 
 void PosteriorPanel::StartTraining(const std::string& prior) {
@@ -222,12 +223,7 @@ void PosteriorPanel::DrawFinder() {
 }
 
 void PosteriorPanel::Update(TaskRunner& runner) {
-  std::optional<TaskIntent> ready;
-  {
-    std::lock_guard lock(mu_);
-    ready.swap(takeover_ready_);
-  }
-  if (ready) {
+  if (const auto ready = takeover_job_.TakeReady()) {
     runner.Post(*ready);
     LogInfo("posterior: a sample of " + std::string(out_) + " drives environment " + std::to_string(ready->spec.index) +
             (ready->takeover_after >= 0 ? " until decision " + std::to_string(ready->takeover_after) : std::string()) +
@@ -236,24 +232,8 @@ void PosteriorPanel::Update(TaskRunner& runner) {
 }
 
 void PosteriorPanel::StartTakeover(const EnvSpec& spec, int after) {
-  if (takeover_job_.running()) return;
   const std::string folder = out_;
-  takeover_job_.Start([this, spec, folder, after](BackgroundJob::Control& job) {
-    try {
-      EglContext context;  // this thread's own GL context and renderer
-      Renderer renderer;
-      const TakeoverPolicy policy = PosteriorTakeoverPolicy(folder, spec.seed, spec.index);
-      const auto task = MakeTask(spec.task, options_);
-      TaskIntent in = TakeoverIntent(policy, *task, spec, after, renderer, job.cancel_flag());
-      std::lock_guard lock(mu_);
-      takeover_status_ = "the posterior sample's " + std::to_string(in.decisions.size()) + " decisions: watch, and take over when you will";
-      takeover_ready_ = std::move(in);
-    } catch (const std::exception& e) {
-      std::lock_guard lock(mu_);
-      takeover_status_ = std::string("cannot run the posterior here: ") + e.what();
-      LogError("posterior: " + takeover_status_);
-    }
-  });
+  takeover_job_.Start([folder, spec] { return PosteriorTakeoverPolicy(folder, spec.seed, spec.index); }, spec, after, options_);
 }
 
 // Push and nav: a posterior sample drives the environment on screen until a
@@ -279,8 +259,7 @@ void PosteriorPanel::DrawTakeover(TaskRunner& runner) {
     if (ImGui::Button("Run a posterior sample here; take over", ImVec2(-1, 0))) StartTakeover(snap.spec, -1);
     if (!can) ImGui::EndDisabled();
   }
-  std::lock_guard lock(mu_);
-  if (!takeover_status_.empty()) ImGui::TextWrapped("%s", takeover_status_.c_str());
+  if (const std::string status = takeover_job_.status(); !status.empty()) ImGui::TextWrapped("%s", status.c_str());
 }
 
 void PosteriorPanel::Draw(TaskRunner& runner, const std::string& prior_folder) {

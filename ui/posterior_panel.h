@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "ui/background_job.h"
+#include "ui/takeover_job.h"
 #include "ui/file_watch.h"
 #include <vector>
 
@@ -95,9 +96,7 @@ class PosteriorPanel {
   // Taking over from a posterior sample: z = mu + sigma eps, eps the latent
   // rollout gives the environment (eval's pairing); its decisions computed by
   // the job, posted by the GUI thread.
-  BackgroundJob takeover_job_{"posterior takeover", BackgroundJob::Priority::kGui};
-  std::optional<TaskIntent> takeover_ready_;  // guarded by mu_
-  std::string takeover_status_;               // guarded by mu_
+  TakeoverJob takeover_job_{"posterior sample"};
   int takeover_at_start_ = -1;
 
   // Hard-environment finder.

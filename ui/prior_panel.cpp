@@ -46,7 +46,8 @@ PriorPanel::PriorPanel(const std::string& folder, TaskOptions options, std::stri
 
 PriorPanel::~PriorPanel() {
   // Stop and join the jobs here, while the members they use still exist.
-  for (BackgroundJob* j : {&train_job_, &eval_job_, &takeover_job_, &save_job_}) j->Stop();
+  for (BackgroundJob* j : {&train_job_, &eval_job_, &save_job_}) j->Stop();
+  takeover_job_.Stop();
   roll_thread_.request_stop();
   roll_cv_.notify_all();
   for (std::jthread* t : {&roll_thread_}) {
@@ -120,36 +121,16 @@ void PriorPanel::StartTakeover(const EnvSpec& spec) {
   Eigen::VectorXd z(static_cast<Eigen::Index>(z_.size()));
   for (std::size_t d = 0; d < z_.size(); ++d) z[static_cast<Eigen::Index>(d)] = z_[d];
   const std::string folder = out_;
-  const int after = takeover_after_;
-  takeover_job_.Start([this, spec, z, folder, after](BackgroundJob::Control& job) {
-    try {
-      EglContext context;  // this thread's own GL context and renderer
-      Renderer renderer;
-      const TakeoverPolicy policy = PriorTakeoverPolicy(folder, z);
-      const auto task = MakeTask(spec.task, options_);
-      TaskIntent in = TakeoverIntent(policy, *task, spec, after, renderer, job.cancel_flag());
-      std::lock_guard lock(takeover_mu_);
-      takeover_status_ = "the prior's " + std::to_string(in.decisions.size()) + " decisions: watch, and take over when you will";
-      takeover_ready_ = std::move(in);
-    } catch (const std::exception& e) {
-      std::lock_guard lock(takeover_mu_);
-      takeover_status_ = std::string("cannot run the prior here: ") + e.what();
-      LogError("prior: " + takeover_status_);
-    }
-  });
+  takeover_job_.Start([folder, z] { return PriorTakeoverPolicy(folder, z); }, spec, takeover_after_, options_);
 }
 
 void PriorPanel::Update(TaskRunner& runner, const std::string& dataset_default) {
   if (task_.empty()) std::snprintf(dataset_, sizeof dataset_, "%s", dataset_default.c_str());  // never drawn: the Draw default
-  {
-    std::lock_guard lock(takeover_mu_);
-    if (takeover_ready_) {
-      runner.Post(*takeover_ready_);
-      LogInfo("prior: the policy drives environment " + std::to_string(takeover_ready_->spec.index) +
-              (takeover_ready_->takeover_after >= 0 ? " until decision " + std::to_string(takeover_ready_->takeover_after) : std::string()) +
-              "; a device's motion or 'Take over now' hands it to you");
-      takeover_ready_.reset();
-    }
+  if (const auto ready = takeover_job_.TakeReady()) {
+    runner.Post(*ready);
+    LogInfo("prior: the policy drives environment " + std::to_string(ready->spec.index) +
+            (ready->takeover_after >= 0 ? " until decision " + std::to_string(ready->takeover_after) : std::string()) +
+            "; a device's motion or 'Take over now' hands it to you");
   }
   for (HandEpisode& e : runner.TakeEpisodes(TaskRunner::Which::kCorrections)) {
     const std::string where = "environment " + std::to_string(e.spec.index) + " (taken over at decision " + std::to_string(e.takeover_step) + ")";
@@ -415,10 +396,7 @@ void PriorPanel::Draw(TaskRunner& runner, const std::string& dataset_default) {
           if (ImGui::IsItemHovered()) ImGui::SetTooltip("the prior with this z drives the environment on screen live; a device's motion takes over, and a success is saved as a correction");
           if (computing) ImGui::EndDisabled();
         }
-        {
-          std::lock_guard lock(takeover_mu_);
-          if (!takeover_status_.empty()) ImGui::TextDisabled("%s", takeover_status_.c_str());
-        }
+        if (const std::string said = takeover_job_.status(); !said.empty()) ImGui::TextDisabled("%s", said.c_str());
         if (corrections_saved_ > 0) ImGui::Text("%d corrections saved this session", corrections_saved_);
         std::lock_guard lock(roll_mu_);
         const bool rolling = roll_done_ != roll_wanted_;

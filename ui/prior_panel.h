@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "ui/background_job.h"
+#include "ui/takeover_job.h"
 #include "ui/file_watch.h"
 #include <vector>
 
@@ -138,11 +139,8 @@ class PriorPanel {
   ExplorerView roll_view_;
   std::string roll_status_;
   // Taking over: the policy's decisions computed in a thread (its own GL
-  // context), posted to the runner by the GUI thread (takeover_ready_).
-  BackgroundJob takeover_job_{"prior takeover", BackgroundJob::Priority::kGui};
-  std::mutex takeover_mu_;
-  std::optional<TaskIntent> takeover_ready_;  // guarded by takeover_mu_
-  std::string takeover_status_;               // guarded by takeover_mu_
+  // context), posted to the runner by the GUI thread (Update).
+  TakeoverJob takeover_job_{"prior"};
   int takeover_after_ = -1;                    // decisions before the automatic takeover; -1: a device or the button
   int takeover_at_start_ = -1, retrain_at_start_ = 0;
   int corrections_saved_ = 0;
