@@ -224,7 +224,8 @@ std::vector<std::string> TableLines(const std::filesystem::path& file) {
 }  // namespace
 
 int RunResultsVerb(const ResultsVerbOptions& o) {
-  const std::vector<Row> rows = ReadRows(o.dirs, AllRegimeSettings());
+  const nlohmann::json regimes = AllRegimeSettings();
+  const std::vector<Row> rows = ReadRows(o.dirs, regimes);
   if (rows.empty()) throw InputError("results: no finished run (a results.json of the pipeline) under the folders given");
   std::ostringstream table;
   table << kHeader;
@@ -236,6 +237,11 @@ int RunResultsVerb(const ResultsVerbOptions& o) {
     SaveFigures(o.out, rows);
     Say("results: %zu rows; table.md, success_by_regime.png and guarantee_against_n.png (with .svg and .csv) in %s\n", rows.size(), o.out.c_str());
   }
+  std::string missing;
+  for (const auto& [name, settings] : regimes.items()) {
+    if (std::none_of(rows.begin(), rows.end(), [&](const Row& r) { return r.regime == name; })) missing += (missing.empty() ? "" : ", ") + name;
+  }
+  if (!missing.empty()) Say("results: the regimes with no finished run under the folders: %s\n", missing.c_str());
   int problems = 0;
   for (const Row& r : rows) {
     if (!r.Holds()) {

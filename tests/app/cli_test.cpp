@@ -608,6 +608,12 @@ TEST(CliTest, TheResultsTableIsWhatTheKeptFilesSay) {
   auto r = RunPacstudio("--gfx egl results docs/results --check docs/RESULTS.md --out '" + dir.string() + "'", in_root);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("rows are what the files make"), std::string::npos) << r.err;
+  // The regimes still to run are named; those with a kept run (by name, or by their settings) are not.
+  const auto missing_at = r.err.find("regimes with no finished run");
+  if (missing_at != std::string::npos) {
+    const std::string missing = r.err.substr(missing_at, r.err.find('\n', missing_at) - missing_at);
+    for (const char* kept : {"grasp-expert-30,", "grasp-expert-300", "push-easy-expert-30,"}) EXPECT_EQ(missing.find(kept), std::string::npos) << missing;
+  }
   // The grasp run of the paper preset is named by the regime whose settings it ran.
   EXPECT_NE(r.out.find("| `grasp-expert-300` | grasp | 300 expert | 500 | 0.896 | 0.948 | 0.0022 | 0.882 | 0.118 | 500 |"), std::string::npos) << r.out;
   std::ifstream table(dir / "table.md");
