@@ -107,5 +107,28 @@ TEST(PlotTest, FiguresComeWithTheirSvgAndCsv) {
   EXPECT_NE(psvg.find("<image width=\"120\" height=\"80\" href=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos) << psvg.substr(0, 300);
 }
 
+// A category axis: one tick per category at x = i, its name drawn line by
+// line under it (the results verb's regimes), and a series of dots alone,
+// with no line between categories.
+TEST(PlotTest, CategoriesAreTicksWithTheirNamesAndDotsStandAlone) {
+  const auto dir = test::OutputDir("figures_categories");
+  PlotSpec s;
+  s.title = "by regime";
+  s.x_categories = {"grasp\n30 expert", "push-easy\n30 expert\nN = 500"};
+  PlotSeries dots{"posterior", {0, 1}, {0.77, 0.98}, plot_colour::kOrange, 3.0f};
+  dots.connect = false;
+  s.series = {dots};
+  FigureCanvas canvas;
+  canvas.SavePlots(dir / "categories.png", 400, 300, {s});
+  const std::string svg = Slurp(dir / "categories.svg");
+  for (const char* line : {">grasp</text>", ">push-easy</text>", ">N = 500</text>"}) EXPECT_NE(svg.find(line), std::string::npos) << line;
+  EXPECT_EQ(Count(svg, ">30 expert</text>"), 2) << svg;
+  EXPECT_EQ(Count(svg, "<polyline "), 0) << "the dots are not joined";
+  EXPECT_GE(Count(svg, "<circle "), 3) << "two dots and the legend's";
+  // No numeric tick labels on a category axis.
+  EXPECT_EQ(svg.find(">0.5</text>"), std::string::npos);
+  EXPECT_EQ(svg.find(">1.0</text>"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace pac
