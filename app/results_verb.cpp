@@ -73,25 +73,23 @@ const char* kHeader =
     "| regime | task | demos | N | prior success | posterior success | paired p | 1 - C_bound (success) | cost bound | test envs | files |\n"
     "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
 
-// Every pipeline results.json (format pacstudio-results-1) under `dirs`, in path order.
-std::vector<std::filesystem::path> FindRuns(const std::vector<std::string>& dirs) {
-  std::vector<std::filesystem::path> out;
+// Every pipeline results.json (format pacstudio-results-1) under `dirs`, read once, in path order.
+std::map<std::filesystem::path, nlohmann::json> FindRuns(const std::vector<std::string>& dirs) {
+  std::map<std::filesystem::path, nlohmann::json> out;
   for (const auto& d : dirs) {
     if (!std::filesystem::is_directory(d)) throw UsageError("results: " + d + " is not a folder");
     for (const auto& e : std::filesystem::recursive_directory_iterator(d)) {
       if (!e.is_regular_file() || e.path().filename() != "results.json") continue;
-      const nlohmann::json j = ReadJsonFile(e.path(), "results");
-      if (j.is_object() && j.value("format", std::string()) == "pacstudio-results-1") out.push_back(e.path());
+      nlohmann::json j = ReadJsonFile(e.path(), "results");
+      if (j.is_object() && j.value("format", std::string()) == "pacstudio-results-1") out.emplace(e.path(), std::move(j));
     }
   }
-  std::sort(out.begin(), out.end());
   return out;
 }
 
 std::vector<Row> ReadRows(const std::vector<std::string>& dirs, const nlohmann::json& regimes) {
   std::vector<Row> rows;
-  for (const auto& file : FindRuns(dirs)) {
-    const nlohmann::json run = ReadJsonFile(file, "results");
+  for (const auto& [file, run] : FindRuns(dirs)) {
     const auto folder = file.parent_path();
     try {
       for (const auto& t : run.at("tasks")) {
@@ -136,8 +134,8 @@ std::vector<Row> ReadRows(const std::vector<std::string>& dirs, const nlohmann::
   return rows;
 }
 
-// The figures: the three success figures of each row side by side (prior
-// and posterior on the test environments, the guarantee), and per task the
+// The figures: each row's three success rates side by side (prior and
+// posterior on the test environments, the guarantee), and per task the
 // guarantee and the posterior's test success against N.
 void SaveFigures(const std::filesystem::path& out, const std::vector<Row>& rows) {
   FigureCanvas canvas;
@@ -170,6 +168,9 @@ void SaveFigures(const std::filesystem::path& out, const std::vector<Row>& rows)
   for (const Row& r : rows) {
     if (std::find(tasks.begin(), tasks.end(), r.task) == tasks.end()) tasks.push_back(r.task);
   }
+  // The paper's N (500, 1000, 2000) on every panel, so that a task with runs at one N so far shows where the others will go.
+  long long most = 2000;
+  for (const Row& r : rows) most = std::max(most, r.n);
   const ImU32 colours[] = {plot_colour::kGreen, plot_colour::kPurple, plot_colour::kBlue, plot_colour::kOrange, plot_colour::kRed};
   for (const std::string& task : tasks) {
     PlotSpec s;
@@ -177,9 +178,6 @@ void SaveFigures(const std::filesystem::path& out, const std::vector<Row>& rows)
     s.x_label = "N, training environments";
     s.y_label = "success rate (fraction)";
     s.y_max = 1.0;
-    // The paper's N (500, 1000, 2000) on every panel, so that a task with runs at one N so far shows where the others will go.
-    long long most = 2000;
-    for (const Row& r : rows) most = std::max(most, r.n);
     s.x_min = 0.0;
     s.x_max = static_cast<double>(most) * 1.05;
     std::map<std::string, std::vector<const Row*>> by_demos;
