@@ -3,14 +3,15 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <numeric>
 #include <sstream>
-#include <string_view>
 #include <thread>
 #include <unordered_map>
 
@@ -189,18 +190,27 @@ struct Normalisation {
 // The image the networks see: depth (normalised) then RGB (scaled), box-filtered to arch.image_size.
 void FillImage(const PriorArch& a, const Normalisation& n, const DepthImage* depth, const RgbImage* rgb, float* out) {
   const int s = a.image_size;
-  const auto fill = [&](int w, int h, int channels, auto value) {
+  // Each channel is normalised into a plane of doubles first (the same
+  // expressions as always, so the same values: an RGB byte's through a table
+  // of its 256), then box-filtered in the order it always was: the same
+  // floats to the bit, in two thirds of the time.
+  thread_local std::vector<double> plane;
+  const auto fill = [&](int w, int h, int channels, auto normalise) {
     if (w != h || w % s != 0) {
       throw PriorError("a " + std::to_string(w) + " x " + std::to_string(h) + " image does not box-filter to the " + a.task +
                        " networks' " + std::to_string(s) + " x " + std::to_string(s));
     }
     const int f = w / s;  // integer downsampling factor
+    plane.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
     for (int c = 0; c < channels; ++c) {
+      normalise(c, plane.data());
+      const double* p = plane.data();
       for (int v = 0; v < s; ++v) {
         for (int u = 0; u < s; ++u) {
           double acc = 0.0;
           for (int dv = 0; dv < f; ++dv) {
-            for (int du = 0; du < f; ++du) acc += value(u * f + du, v * f + dv, c);
+            const double* row = p + static_cast<std::size_t>(v * f + dv) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u * f);
+            for (int du = 0; du < f; ++du) acc += row[du];
           }
           *out++ = static_cast<float>(acc / (f * f));
         }
@@ -208,11 +218,21 @@ void FillImage(const PriorArch& a, const Normalisation& n, const DepthImage* dep
     }
   };
   if (depth != nullptr) {
-    fill(depth->width, depth->height, 1, [&](int u, int v, int) { return (depth->at(u, v) - n.depth_mean) / n.depth_std; });
+    fill(depth->width, depth->height, 1, [&](int, double* p) {
+      const float* d = depth->data.data();
+      for (std::size_t i = 0; i < depth->data.size(); ++i) p[i] = (d[i] - n.depth_mean) / n.depth_std;
+    });
   }
   if (rgb != nullptr) {
-    fill(rgb->width, rgb->height, 3, [&](int u, int v, int c) {
-      return (rgb->data[(static_cast<std::size_t>(v) * rgb->width + u) * 3 + c] / 255.0 - 0.5) / 0.25;
+    static const std::array<double, 256> kByte = [] {
+      std::array<double, 256> t{};
+      for (int b = 0; b < 256; ++b) t[static_cast<std::size_t>(b)] = (b / 255.0 - 0.5) / 0.25;
+      return t;
+    }();
+    fill(rgb->width, rgb->height, 3, [&](int c, double* p) {
+      const unsigned char* b = rgb->data.data() + c;
+      const std::size_t pixels = rgb->data.size() / 3;
+      for (std::size_t i = 0; i < pixels; ++i) p[i] = kByte[b[i * 3]];
     });
   }
 }
@@ -961,14 +981,27 @@ bool SameObservation(const Observation& a, const Observation& b) {
          a.rgb.height == b.rgb.height && a.rgb.data == b.rgb.data && a.state.size() == b.state.size() && a.state == b.state;
 }
 
+// A hash of every 61st value of the images and of all of the state (FNV-1a
+// over their bits): only a first sieve, since SameObservation compares every
+// bit of the ones it matches, and hashing whole images cost more than the
+// decoder's per-observation work it saves.
 std::size_t ObservationHash(const Observation& o) {
-  const auto bytes = [](const auto& v) {
-    return std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])));
-  };
-  std::size_t h = bytes(o.depth.data);
-  h = h * 1000003u ^ bytes(o.rgb.data);
-  h = h * 1000003u ^ std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(o.state.data()), static_cast<std::size_t>(o.state.size()) * sizeof(double)));
-  return h;
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](std::uint64_t bits) { h = (h ^ bits) * 1099511628211ull; };
+  mix(o.depth.data.size());
+  mix(o.rgb.data.size());
+  for (std::size_t i = 0; i < o.depth.data.size(); i += 61) {
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &o.depth.data[i], sizeof bits);
+    mix(bits);
+  }
+  for (std::size_t i = 0; i < o.rgb.data.size(); i += 61) mix(o.rgb.data[i]);
+  for (Eigen::Index i = 0; i < o.state.size(); ++i) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &o.state[i], sizeof bits);
+    mix(bits);
+  }
+  return static_cast<std::size_t>(h);
 }
 
 }  // namespace

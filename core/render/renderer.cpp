@@ -212,8 +212,9 @@ void Renderer::Render(BodySet set, const Camera& camera, const std::vector<Eigen
   target.Resize(camera.width, camera.height);
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
   glViewport(0, 0, camera.width, camera.height);
-  const GLenum draw_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glDrawBuffers(2, draw_buffers);
+  const GLenum draw_buffers[] = {o.write_colour ? GLenum{GL_COLOR_ATTACHMENT0} : GLenum{GL_NONE},
+                                 o.write_ids ? GLenum{GL_COLOR_ATTACHMENT1} : GLenum{GL_NONE}};
+  glDrawBuffers(2, draw_buffers);  // a clear of a GL_NONE buffer below clears nothing
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   glDisable(GL_SCISSOR_TEST);
@@ -348,15 +349,16 @@ void RenderTarget::ReadDepth(double near_m, double far_m, DepthImage& out) const
   ReadFlipped(fbo_, GL_DEPTH_ATTACHMENT, GL_DEPTH_COMPONENT, GL_FLOAT, 1, width_, height_, depth_scratch_);
   out.Resize(width_, height_);
   // Window depth d in [0, 1] -> NDC z = 2 d - 1 -> z_C = 2 f n / (f + n - z_ndc (f - n)).
+  // Without a branch, so that the loop vectorises; the far plane's pixels
+  // (nothing drawn) are 0.
   const double n = near_m, f = far_m;
+  const float* in = depth_scratch_.data();
+  float* z = out.data.data();
   for (std::size_t i = 0; i < depth_scratch_.size(); ++i) {
-    const double d = depth_scratch_[i];
-    if (d >= 1.0) {
-      out.data[i] = 0.0f;
-      continue;
-    }
+    const double d = in[i];
     const double z_ndc = 2.0 * d - 1.0;
-    out.data[i] = static_cast<float>(2.0 * f * n / (f + n - z_ndc * (f - n)));
+    const auto metres = static_cast<float>(2.0 * f * n / (f + n - z_ndc * (f - n)));
+    z[i] = d >= 1.0 ? 0.0f : metres;
   }
 }
 

@@ -22,6 +22,11 @@ struct RenderOptions {
   Eigen::Vector3f background = Eigen::Vector3f(0.15f, 0.16f, 0.18f);
   Eigen::Vector3f light_dir_W = Eigen::Vector3f(0.25f, 0.15f, 1.0f).normalized();  // towards the light
   std::vector<bool> hidden;  // per body (index = mask id - 1); missing entries are drawn
+  // Which images the render writes (the depth always): an observation that
+  // reads depth alone, or no body ids, leaves the others as they were, and
+  // the rasteriser skips their work. The written ones do not change.
+  bool write_colour = true;  // RenderTarget::ReadRgb
+  bool write_ids = true;     // RenderTarget::ReadMask
 };
 
 // An offscreen framebuffer: RGBA8 colour (a texture the GUI can show), R32UI

@@ -460,7 +460,9 @@ const Observation& NavEnvironment::Observe() {
   if (renderer_ == nullptr) throw std::logic_error("nav: observations need a renderer");
   world_->VisualPoses(poses_);
   const Camera cam = FrontCamera();
-  renderer_->Render(bodies_, cam, poses_, ObservationRenderOptions(), target_);
+  RenderOptions options = ObservationRenderOptions();
+  options.write_ids = false;  // the observation is colour and depth
+  renderer_->Render(bodies_, cam, poses_, options, target_);
   target_.ReadRgb(observation_.rgb);
   target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
   observation_.state = Eigen::Vector3d(pose_.x, pose_.y, pose_.yaw);

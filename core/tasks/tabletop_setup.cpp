@@ -74,20 +74,22 @@ void ArmTaskEnvironment::BuildWorld(const ArmController::Config& config) {
   }
 }
 
-void ArmTaskEnvironment::RenderTaskCamera() {
+void ArmTaskEnvironment::RenderTaskCamera(bool depth_only) {
   if (renderer_ == nullptr) throw std::logic_error(spec_.task + ": observations need a renderer");
   world_->VisualPoses(poses_);
-  renderer_->Render(bodies_, scene_.GetCamera(kTaskCamera), poses_, ObservationRenderOptions(), target_);
+  RenderOptions options = ObservationRenderOptions();
+  options.write_colour = options.write_ids = !depth_only;
+  renderer_->Render(bodies_, scene_.GetCamera(kTaskCamera), poses_, options, target_);
 }
 
 void ArmTaskEnvironment::RenderDepthObservation() {
-  RenderTaskCamera();
+  RenderTaskCamera(true);
   const Camera& cam = scene_.GetCamera(kTaskCamera);
   target_.ReadDepth(cam.near_m, cam.far_m, observation_.depth);
 }
 
 void ArmTaskEnvironment::RenderObservation(CameraImages& out) {
-  RenderTaskCamera();
+  RenderTaskCamera(false);
   const Camera& cam = scene_.GetCamera(kTaskCamera);
   target_.ReadRgb(out.rgb);
   target_.ReadDepth(cam.near_m, cam.far_m, out.depth);

@@ -57,7 +57,7 @@ class ArmTaskEnvironment : public Environment {
   Observation observation_;
 
  private:
-  void RenderTaskCamera();
+  void RenderTaskCamera(bool depth_only);
   Renderer* renderer_;  // may be null: no observations
   Renderer::BodySet bodies_ = 0;  // this environment's meshes in the renderer (shared by a worker's lockstep batch)
   RenderTarget target_;

@@ -199,6 +199,37 @@ TEST_F(DepthTest, RgbShowsTheBodiesColours) {
   EXPECT_NE(im.rgb.at(u, v, 0), im.rgb.at(10, 10, 0));
 }
 
+// What an observation that reads depth alone (push, grasp) or no body ids
+// (nav) asks for: the images it reads are the full render's to the bit, and
+// the ones it skips keep what the last render wrote there.
+TEST_F(DepthTest, ARenderOfFewerImagesWritesTheSameOnesAndLeavesTheOthers) {
+  const Camera& cam = scene_.GetCamera(kTaskCamera);
+  const CameraImages full = Render(cam);
+  Camera sky = cam;
+  sky.X_WC = LookAt({0, 0, 1}, {0, 0, 2}, {1, 0, 0});  // nothing drawn: colour is the background, ids 0
+  const CameraImages empty = Render(sky);
+  RenderOptions depth_only;
+  depth_only.write_colour = depth_only.write_ids = false;
+  renderer_->Render(cam, poses_, depth_only, target_);
+  CameraImages im;
+  target_.ReadRgb(im.rgb);
+  target_.ReadDepth(cam.near_m, cam.far_m, im.depth);
+  target_.ReadMask(im.mask);
+  EXPECT_EQ(im.depth.data, full.depth.data);
+  EXPECT_EQ(im.rgb.data, empty.rgb.data);
+  EXPECT_EQ(im.mask.data, empty.mask.data);
+  RenderOptions no_ids;
+  no_ids.write_ids = false;
+  renderer_->Render(cam, poses_, no_ids, target_);
+  target_.ReadRgb(im.rgb);
+  target_.ReadDepth(cam.near_m, cam.far_m, im.depth);
+  target_.ReadMask(im.mask);
+  EXPECT_EQ(im.depth.data, full.depth.data);
+  EXPECT_EQ(im.rgb.data, full.rgb.data);
+  EXPECT_EQ(im.mask.data, empty.mask.data);
+  EXPECT_NE(full.mask.data, empty.mask.data);
+}
+
 TEST(EglContextTest, EachThreadMakesItsOwnContext) {
   // Two worker threads render the same scene in their own contexts at once.
   const SceneDesc scene = LoadScene("tabletop");
