@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <tuple>
@@ -144,7 +145,7 @@ TEST(CliTest, EveryRegimeIsReadBeforeAnyRunsAndListsWhatItRuns) {
   std::map<std::string, nlohmann::json> by_name;
   for (const auto& e : list) by_name[e.at("regime").get<std::string>()] = e.at("settings");
   for (const char* name : {"grasp-expert-30", "push-easy-expert-100", "nav-expert-300", "push-easy-operator-300", "push-hard-operator-300",
-                           "nav-unimodal-300", "push-easy-expert-300-n1000", "push-easy-expert-300-n2000"}) {
+                           "nav-unimodal-300", "push-easy-expert-300-n1000", "push-easy-expert-300-n2000", "grasp-expert-300-n1000"}) {
     ASSERT_TRUE(by_name.count(name)) << name << " is not among " << r.out;
   }
   EXPECT_EQ(by_name["push-hard-operator-300"].at("demos").at("source"), "operator");
@@ -152,6 +153,8 @@ TEST(CliTest, EveryRegimeIsReadBeforeAnyRunsAndListsWhatItRuns) {
   EXPECT_EQ(by_name["nav-unimodal-300"].at("demos").at("per_env"), 1);
   EXPECT_EQ(by_name["nav-expert-300"].at("demos").at("per_env"), 2);
   EXPECT_EQ(by_name["push-easy-expert-300-n2000"].at("posterior").at("n_envs"), 2000);
+  EXPECT_EQ(by_name["grasp-expert-300-n1000"].at("posterior").at("n_envs"), 1000);
+  EXPECT_EQ(by_name["grasp-expert-300-n1000"].at("bound").at("samples_per_env"), 10);
   EXPECT_EQ(by_name["grasp-expert-30"].at("demos").at("envs"), nlohmann::json({0, 6}));
   // Shifted: push-easy's demonstrations, push-hard's deployment; a regime of its own task's demos names no demo task.
   ASSERT_TRUE(by_name.count("push-hard-from-easy-300")) << r.out;
@@ -611,8 +614,12 @@ TEST(CliTest, TheResultsTableIsWhatTheKeptFilesSay) {
   // The regimes still to run are named; those with a kept run (by name, or by their settings) are not.
   const auto missing_at = r.err.find("regimes with no finished run");
   if (missing_at != std::string::npos) {
-    const std::string missing = r.err.substr(missing_at, r.err.find('\n', missing_at) - missing_at);
-    for (const char* kept : {"grasp-expert-30,", "grasp-expert-300", "push-easy-expert-30,"}) EXPECT_EQ(missing.find(kept), std::string::npos) << missing;
+    const std::string line = r.err.substr(missing_at, r.err.find('\n', missing_at) - missing_at);
+    std::set<std::string> missing;
+    std::stringstream names(line.substr(line.find(": ") + 2));
+    for (std::string name; std::getline(names, name, ',');) missing.insert(name.substr(name.find_first_not_of(' ')));
+    EXPECT_TRUE(missing.count("nav-unimodal-300")) << line;  // the list is read right
+    for (const char* kept : {"grasp-expert-30", "grasp-expert-300", "push-easy-expert-30"}) EXPECT_FALSE(missing.count(kept)) << line;
   }
   // The grasp run of the paper preset is named by the regime whose settings it ran.
   EXPECT_NE(r.out.find("| `grasp-expert-300` | grasp | 300 expert | 500 | 0.896 | 0.948 | 0.0022 | 0.882 | 0.118 | 500 |"), std::string::npos) << r.out;
