@@ -349,8 +349,8 @@ void RenderTarget::ReadDepth(double near_m, double far_m, DepthImage& out) const
   ReadFlipped(fbo_, GL_DEPTH_ATTACHMENT, GL_DEPTH_COMPONENT, GL_FLOAT, 1, width_, height_, depth_scratch_);
   out.Resize(width_, height_);
   // Window depth d in [0, 1] -> NDC z = 2 d - 1 -> z_C = 2 f n / (f + n - z_ndc (f - n)).
-  // Without a branch, so that the loop vectorises; the far plane's pixels
-  // (nothing drawn) are 0.
+  // The far plane's pixels (nothing drawn) are 0: a select after the
+  // arithmetic, not a branch around it.
   const double n = near_m, f = far_m;
   const float* in = depth_scratch_.data();
   float* z = out.data.data();
