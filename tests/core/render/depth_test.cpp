@@ -208,25 +208,23 @@ TEST_F(DepthTest, ARenderOfFewerImagesWritesTheSameOnesAndLeavesTheOthers) {
   Camera sky = cam;
   sky.X_WC = LookAt({0, 0, 1}, {0, 0, 2}, {1, 0, 0});  // nothing drawn: colour is the background, ids 0
   const CameraImages empty = Render(sky);
-  RenderOptions depth_only;
-  depth_only.write_colour = depth_only.write_ids = false;
-  renderer_->Render(cam, poses_, depth_only, target_);
-  CameraImages im;
-  target_.ReadRgb(im.rgb);
-  target_.ReadDepth(cam.near_m, cam.far_m, im.depth);
-  target_.ReadMask(im.mask);
-  EXPECT_EQ(im.depth.data, full.depth.data);
-  EXPECT_EQ(im.rgb.data, empty.rgb.data);
-  EXPECT_EQ(im.mask.data, empty.mask.data);
-  RenderOptions no_ids;
-  no_ids.write_ids = false;
-  renderer_->Render(cam, poses_, no_ids, target_);
-  target_.ReadRgb(im.rgb);
-  target_.ReadDepth(cam.near_m, cam.far_m, im.depth);
-  target_.ReadMask(im.mask);
-  EXPECT_EQ(im.depth.data, full.depth.data);
-  EXPECT_EQ(im.rgb.data, full.rgb.data);
-  EXPECT_EQ(im.mask.data, empty.mask.data);
+  // Renders with these outputs over the empty render, then reads all three images.
+  const auto render_writing = [&](bool colour, bool ids) {
+    RenderOptions o;
+    o.write_colour = colour;
+    o.write_ids = ids;
+    CameraImages im;
+    RenderCameraImages(*renderer_, target_, cam, poses_, im, o);
+    return im;
+  };
+  const CameraImages depth_only = render_writing(false, false);
+  EXPECT_EQ(depth_only.depth.data, full.depth.data);
+  EXPECT_EQ(depth_only.rgb.data, empty.rgb.data);
+  EXPECT_EQ(depth_only.mask.data, empty.mask.data);
+  const CameraImages no_ids = render_writing(true, false);
+  EXPECT_EQ(no_ids.depth.data, full.depth.data);
+  EXPECT_EQ(no_ids.rgb.data, full.rgb.data);
+  EXPECT_EQ(no_ids.mask.data, empty.mask.data);
   EXPECT_NE(full.mask.data, empty.mask.data);
 }
 
