@@ -10,12 +10,15 @@
 // the stages that split rollouts (posterior, bound).
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <exception>
 #include <fstream>
 #include <functional>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -206,6 +209,83 @@ int JoinCode(std::size_t task, std::size_t stage) { return 1 + static_cast<int>(
 std::size_t CodeTask(int code) { return static_cast<std::size_t>(code - 1) / kStagesPerCode; }
 std::size_t CodeStage(int code) { return static_cast<std::size_t>(code - 1) % kStagesPerCode; }
 
+// How long a stage took over all its runs. While it is unfinished,
+// OUT/TASK/STAGE.time holds its settings, the seconds its runs have taken so
+// far and how many runs there were; it is rewritten as a run starts, every
+// 30 s and as it ends, so a kill loses at most 30 s of the count. A stage's
+// runs add up only while its settings stay the same (the stage resumes then);
+// the marker takes the sum over when the stage finishes. A run of hours
+// stopped and resumed over several sessions so still says what it cost.
+class StageClock {
+ public:
+  StageClock(std::filesystem::path file, nlohmann::json key) : file_(std::move(file)), key_(std::move(key)) {
+    try {
+      nlohmann::json j;
+      std::ifstream(file_) >> j;
+      if (j.at("settings") == key_) {
+        before_ = j.at("seconds").get<double>();
+        runs_ = j.at("runs").get<int>();
+      }
+    } catch (const std::exception&) {
+      // None yet, or unreadable: the count starts here.
+    }
+    ++runs_;
+    Save();
+    ticker_ = std::thread([this] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      while (!stop_) {
+        if (!woken_.wait_for(lock, std::chrono::seconds(30), [this] { return stop_; })) SaveLocked();
+      }
+    });
+  }
+  StageClock(const StageClock&) = delete;
+  StageClock& operator=(const StageClock&) = delete;
+  ~StageClock() {
+    Stop();
+    if (finished_) return;
+    try {
+      Save();  // cut short (cancelled, failed): the next run adds to this
+    } catch (const std::exception& e) {
+      LogWarning("pipeline: could not save " + file_.string() + " (" + e.what() + ")");
+    }
+  }
+
+  // The stage is done: its marker gets these (the file goes once the marker is written).
+  nlohmann::json Finish() {
+    Stop();
+    finished_ = true;
+    const double last = ThisRun();
+    return {{"seconds", before_ + last}, {"runs", runs_}, {"seconds_last_run", last}};
+  }
+
+ private:
+  double ThisRun() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  void Save() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SaveLocked();
+  }
+  void SaveLocked() { WriteJsonAtomically(file_, {{"settings", key_}, {"seconds", before_ + ThisRun()}, {"runs", runs_}}); }
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    woken_.notify_all();
+    if (ticker_.joinable()) ticker_.join();
+  }
+
+  std::filesystem::path file_;
+  nlohmann::json key_;
+  Clock::time_point t0_ = Clock::now();
+  double before_ = 0.0;
+  int runs_ = 0;
+  bool finished_ = false;
+  std::mutex mutex_;
+  std::condition_variable woken_;
+  bool stop_ = false;
+  std::thread ticker_;
+};
+
 class TaskPipeline {
  public:
   // `mpi`: the job whose ranks join the stages that split rollouts (null: one process).
@@ -239,12 +319,14 @@ class TaskPipeline {
       Say("pipeline %s: stage %zu/%zu %s%s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(),
                    joined ? (" on " + std::to_string(mpi_->size()) + " MPI ranks").c_str() : "");
       if (joined) mpi_->ShareFromRoot(JoinCode(task_index_, i));  // after the move aside: the ranks read what rank 0 left
-      const auto t0 = Clock::now();
+      StageClock clock(dir_ / (s.name + ".time"), key);
       const int rc = s.run();
       ReturnFreeMemory();  // the stage's peak (a prior's demos and batches) is not held through the next
       if (rc != 0) return rc;
-      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-      WriteJsonAtomically(marker, {{"stage", s.name}, {"settings", key}, {"seconds", seconds}});
+      nlohmann::json finished{{"stage", s.name}, {"settings", key}};
+      finished.update(clock.Finish());
+      WriteJsonAtomically(marker, finished);
+      std::filesystem::remove(dir_ / (s.name + ".time"));
       redo_rest = true;  // what follows was made from the old output, if anything
     }
     return 0;
@@ -343,6 +425,7 @@ class TaskPipeline {
   void MoveAsideFrom(const std::vector<Stage>& stages, std::size_t first) const {
     for (std::size_t k = first; k < stages.size(); ++k) {
       std::filesystem::remove(dir_ / (stages[k].name + ".done"));
+      std::filesystem::remove(dir_ / (stages[k].name + ".time"));  // the redone stage's time starts again
       std::filesystem::path target = stages[k].output;
       if (stages[k].name == "prior" || stages[k].name == "posterior") target = target.parent_path();
       if (!std::filesystem::exists(target)) continue;

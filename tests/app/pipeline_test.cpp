@@ -315,6 +315,18 @@ TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
     const auto name = e.path().filename().string();
     EXPECT_TRUE(name.find(".tmp") == std::string::npos && name.find(".next") == std::string::npos) << "left behind: " << e.path();
   }
+  // Each marker counts the runs its stage took, the killed ones too, and
+  // their seconds; the uninterrupted run took one of each.
+  const std::pair<const char*, int> runs[] = {{"demos", 2}, {"prior", 4}, {"posterior", 2}, {"bound", 3}, {"eval", 2}};
+  for (const auto& [stage, n] : runs) {
+    SCOPED_TRACE(stage);
+    const auto m = ReadJson(g / (std::string(stage) + ".done")), w = ReadJson(whole / "grasp" / (std::string(stage) + ".done"));
+    EXPECT_EQ(m["runs"], n);
+    EXPECT_GE(m["seconds"].get<double>(), m["seconds_last_run"].get<double>());
+    EXPECT_EQ(w["runs"], 1);
+    EXPECT_EQ(w["seconds"], w["seconds_last_run"]);
+    EXPECT_FALSE(std::filesystem::exists(g / (std::string(stage) + ".time"))) << "the stage is done; its clock's file goes";
+  }
 }
 
 TEST(PipelineTest, RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt) {
