@@ -305,6 +305,7 @@ class TaskPipeline {
       const nlohmann::json key = StageKey(stages, i);
       const bool done = !redo_rest && std::filesystem::exists(marker) && std::filesystem::exists(s.output) && MarkerMatches(marker, key);
       if (done) {
+        std::filesystem::remove(dir_ / (s.name + ".time"));  // left if a run ended between the marker and its removal
         Say("pipeline %s: stage %zu/%zu %s: done (%s)\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(), marker.c_str());
         continue;
       }

@@ -247,6 +247,9 @@ TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
 
   // Mid-collection, whatever is in flight (the dataset's own kill test covers more).
   test::KillWhen(args, log, [&] { return std::filesystem::exists(g / "demos.hdf5"); });
+  // (On a fast machine the collection may have finished before the kill landed: the run counts below allow for it.)
+  const bool demos_finished_first = std::filesystem::exists(g / "demos.done");
+  const bool prior_started_first = std::filesystem::exists(g / "prior.time");
 
   // The prior: epoch 3's weights written, its optimizer's not yet renamed. Epochs 1 and 2 stand.
   ASSERT_TRUE(test::KilledAt(args, log, "grasp/prior/optimizer\\.pt\\.next$#3")) << log_text();
@@ -317,7 +320,8 @@ TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
   }
   // Each marker counts the runs its stage took, the killed ones too, and
   // their seconds; the uninterrupted run took one of each.
-  const std::pair<const char*, int> runs[] = {{"demos", 2}, {"prior", 4}, {"posterior", 2}, {"bound", 3}, {"eval", 2}};
+  const std::pair<const char*, int> runs[] = {
+      {"demos", demos_finished_first ? 1 : 2}, {"prior", prior_started_first ? 5 : 4}, {"posterior", 2}, {"bound", 3}, {"eval", 2}};
   for (const auto& [stage, n] : runs) {
     SCOPED_TRACE(stage);
     const auto m = ReadJson(g / (std::string(stage) + ".done")), w = ReadJson(whole / "grasp" / (std::string(stage) + ".done"));
