@@ -242,12 +242,7 @@ class StageClock {
   StageClock& operator=(const StageClock&) = delete;
   ~StageClock() {
     Stop();
-    if (finished_) return;
-    try {
-      Save();  // cut short (cancelled, failed): the next run adds to this
-    } catch (const std::exception& e) {
-      LogWarning("pipeline: could not save " + file_.string() + " (" + e.what() + ")");
-    }
+    if (!finished_) Save();  // cut short (cancelled, failed): the next run adds to this
   }
 
   // The stage is done: its marker gets these (the file goes once the marker is written).
@@ -264,7 +259,15 @@ class StageClock {
     std::lock_guard<std::mutex> lock(mutex_);
     SaveLocked();
   }
-  void SaveLocked() { WriteJsonAtomically(file_, {{"settings", key_}, {"seconds", before_ + ThisRun()}, {"runs", runs_}}); }
+  // A clock that cannot write (a full disk) costs the count, not the stage: said once, then quiet.
+  void SaveLocked() {
+    try {
+      WriteJsonAtomically(file_, {{"settings", key_}, {"seconds", before_ + ThisRun()}, {"runs", runs_}});
+    } catch (const std::exception& e) {
+      if (!warned_) LogWarning("pipeline: could not save the stage's time in " + file_.string() + " (" + e.what() + ")");
+      warned_ = true;
+    }
+  }
   void Stop() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -280,6 +283,7 @@ class StageClock {
   double before_ = 0.0;
   int runs_ = 0;
   bool finished_ = false;
+  bool warned_ = false;
   std::mutex mutex_;
   std::condition_variable woken_;
   bool stop_ = false;
