@@ -305,11 +305,11 @@ class TaskPipeline {
     bool redo_rest = false;
     for (std::size_t i = 0; i < stages.size(); ++i) {
       const Stage& s = stages[i];
-      const auto marker = dir_ / (s.name + ".done");
+      const auto marker = MarkerFile(s.name);
       const nlohmann::json key = StageKey(stages, i);
       const bool done = !redo_rest && std::filesystem::exists(marker) && std::filesystem::exists(s.output) && MarkerMatches(marker, key);
       if (done) {
-        std::filesystem::remove(dir_ / (s.name + ".time"));  // left if a run ended between the marker and its removal
+        std::filesystem::remove(ClockFile(s.name));  // left if a run ended between the marker and its removal
         Say("pipeline %s: stage %zu/%zu %s: done (%s)\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(), marker.c_str());
         continue;
       }
@@ -324,14 +324,14 @@ class TaskPipeline {
       Say("pipeline %s: stage %zu/%zu %s%s\n", plan_.task.c_str(), i + 1, stages.size(), s.name.c_str(),
                    joined ? (" on " + std::to_string(mpi_->size()) + " MPI ranks").c_str() : "");
       if (joined) mpi_->ShareFromRoot(JoinCode(task_index_, i));  // after the move aside: the ranks read what rank 0 left
-      StageClock clock(dir_ / (s.name + ".time"), key);
+      StageClock clock(ClockFile(s.name), key);
       const int rc = s.run();
       ReturnFreeMemory();  // the stage's peak (a prior's demos and batches) is not held through the next
       if (rc != 0) return rc;
       nlohmann::json finished{{"stage", s.name}, {"settings", key}};
       finished.update(clock.Finish());
       WriteJsonAtomically(marker, finished);
-      std::filesystem::remove(dir_ / (s.name + ".time"));
+      std::filesystem::remove(ClockFile(s.name));
       redo_rest = true;  // what follows was made from the old output, if anything
     }
     return 0;
@@ -425,12 +425,16 @@ class TaskPipeline {
     }
   }
 
+  // A finished stage's marker, and an unfinished one's clock (StageClock).
+  std::filesystem::path MarkerFile(const std::string& stage) const { return dir_ / (stage + ".done"); }
+  std::filesystem::path ClockFile(const std::string& stage) const { return dir_ / (stage + ".time"); }
+
   // The outputs of stage `first` and later ones (files, or the prior's and
   // posterior's folders), moved to NAME.old: stale, but kept rather than lost.
   void MoveAsideFrom(const std::vector<Stage>& stages, std::size_t first) const {
     for (std::size_t k = first; k < stages.size(); ++k) {
-      std::filesystem::remove(dir_ / (stages[k].name + ".done"));
-      std::filesystem::remove(dir_ / (stages[k].name + ".time"));  // the redone stage's time starts again
+      std::filesystem::remove(MarkerFile(stages[k].name));
+      std::filesystem::remove(ClockFile(stages[k].name));  // the redone stage's time starts again
       std::filesystem::path target = stages[k].output;
       if (stages[k].name == "prior" || stages[k].name == "posterior") target = target.parent_path();
       if (!std::filesystem::exists(target)) continue;
