@@ -53,7 +53,7 @@ constexpr const char* kUsage =
     "  plan         the N, rollouts and time a target guarantee needs (--target-success S --posterior DIR)\n"
     "  export --posterior DIR --out OUT   the certified policy as TorchScript, for Python or C++ without pacstudio\n"
     "  hard-envs --posterior DIR --envs A:B   the test environments where the prior fails most, and the posterior there\n"
-    "  pipeline --task T|all --preset smoke|paper|FILE --out DIR   all of it headless, resumable, with a report (index.html)\n"
+    "  pipeline --task T[,T...]|all --preset smoke|paper|FILE --out DIR   all of it headless, resumable, with a report (index.html)\n"
     "  pipeline --regime NAME | --regimes all --out DIR   the regimes of docs/RESULTS.md (few, operator, modality, N)\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
@@ -381,7 +381,7 @@ int main(int argc, char** argv) {
 
   pac::PipelineVerbOptions pipeline;
   auto* pipeline_cmd = app.add_subcommand("pipeline", "the whole method headless: demos, prior, posterior, bound, evaluation, report (resumes --out)");
-  pipeline_cmd->add_option("--task", pipeline.task, "grasp, push-easy, push-hard, nav, or all (grasp, push-easy, nav)")->capture_default_str();
+  pipeline_cmd->add_option("--task", pipeline.task, "grasp, push-easy, push-hard, nav, several of them separated by commas (nav,push-hard), or all (grasp, push-easy, nav)")->capture_default_str();
   pipeline_cmd->add_option("--preset", pipeline.preset, "smoke (a few minutes), paper (the paper's sizes: hours), or a preset JSON file (docs/PIPELINE.md)")->capture_default_str();
   pipeline_cmd->add_option("--out", pipeline.out, "the run's folder (created; an existing one is resumed)")->required();
   auto* regime_opt = pipeline_cmd->add_option("--regime", pipeline.regime, "a regime (assets/regimes/NAME.json or a file): its task and sizes, fixed before it runs (docs/RESULTS.md)");

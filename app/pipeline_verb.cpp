@@ -555,9 +555,15 @@ int RunPipelineVerb(const PipelineVerbOptions& o) {
   if (o.task == "all") {
     tasks = PaperTasks();
   } else {
+    // One task, or several separated by commas (`nav,push-hard`): run, and reported, in the order given.
     const auto names = TaskNames();
-    if (std::find(names.begin(), names.end(), o.task) == names.end()) throw UsageError("--task " + o.task + ": grasp, push-easy, push-hard, nav or all");
-    tasks = {o.task};
+    std::stringstream list(o.task);
+    for (std::string t; std::getline(list, t, ',');) {
+      if (std::find(names.begin(), names.end(), t) == names.end()) throw UsageError("--task " + o.task + ": grasp, push-easy, push-hard, nav, a list of them separated by commas, or all");
+      if (std::find(tasks.begin(), tasks.end(), t) != tasks.end()) throw UsageError("--task " + o.task + ": " + t + " is named twice");
+      tasks.push_back(t);
+    }
+    if (tasks.empty()) throw UsageError("--task " + o.task + ": no task named");
   }
   for (const std::string& task : tasks) preset.Plan(task);  // a task the preset does not hold: refused before anything is written
   const std::filesystem::path out(o.out);

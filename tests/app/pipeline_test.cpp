@@ -216,6 +216,18 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   EXPECT_TRUE(std::filesystem::exists(out / "nav" / "demos.hdf5.old"));
   EXPECT_TRUE(std::filesystem::exists(out / "nav" / "prior.old"));
   EXPECT_EQ(ReadJson(out / "nav" / "demos.done")["settings"]["demos"]["expert_version"], 2);
+  // Tasks named in a list: each found done, and the report is of those tasks, in the order named.
+  const auto listed = test::RunPacstudio("pipeline --task nav,grasp --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  for (const char* task : {"nav", "grasp"}) {
+    EXPECT_NE(listed.err.find(std::string("pipeline ") + task + ": stage 5/5 eval: done"), std::string::npos) << listed.err;
+  }
+  EXPECT_EQ(listed.err.find("pipeline push-easy"), std::string::npos) << listed.err;
+  const nlohmann::json two = ReadJson(out / "results.json");
+  ASSERT_EQ(two["tasks"].size(), 2u);
+  EXPECT_EQ(two["tasks"][0]["task"], "nav");
+  EXPECT_EQ(two["tasks"][1]["task"], "grasp");
+  EXPECT_EQ(two["pending"], nlohmann::json::array());
 }
 
 // Whether a bound's progress file (bound-independent-M-seed-S.json) is in `dir`.
@@ -388,6 +400,15 @@ TEST(PipelineTest, BadPresetOrTaskIsAUsageError) {
   r = test::RunPacstudio("pipeline --task juggling --preset smoke --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("juggling"), std::string::npos) << r.err;
+  // A list with an unknown or a repeated task: refused before anything runs or is written.
+  r = test::RunPacstudio("pipeline --task push-easy,juggling --preset smoke --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("juggling"), std::string::npos) << r.err;
+  r = test::RunPacstudio("pipeline --task nav,push-easy,nav --preset smoke --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nav is named twice"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "push-easy"));
+  EXPECT_FALSE(std::filesystem::exists(out / "nav"));
 }
 
 }  // namespace
