@@ -60,6 +60,18 @@ void AdamStep(Eigen::VectorXd& x, Eigen::VectorXd& m, Eigen::VectorXd& v, const 
   x.array() -= lr * (m.array() / c1) / ((v.array() / c2).sqrt() + kAdamEps);
 }
 
+// Whether a folder's metadata and a command's are the same run. Where both
+// name the prior by its hash, the hash identifies it and its path may differ
+// (the folder and its prior were copied or moved together); otherwise every
+// key must match.
+bool SameRun(nlohmann::json saved, nlohmann::json given) {
+  if (saved.is_object() && given.is_object() && saved.contains("prior_hash") && given.contains("prior_hash")) {
+    saved.erase("prior");
+    given.erase("prior");
+  }
+  return saved == given;
+}
+
 }  // namespace
 
 nlohmann::json NesConfig::ToJson() const {
@@ -97,10 +109,13 @@ NesTrainer::NesTrainer(int dim, const NesConfig& config, const std::filesystem::
   a.erase("epochs");
   b.erase("epochs");
   if (a != b) throw UsageError("posterior " + file.string() + " was trained with other settings (" + saved.ToJson().dump() + "): use another folder");
-  if (!metadata_.is_null() && j.at("metadata") != metadata_) {
+  if (!metadata_.is_null() && !SameRun(j.at("metadata"), metadata_)) {
     throw UsageError("posterior " + file.string() + " belongs to another prior or task (" + j.at("metadata").dump() + ")");
   }
+  // A moved folder's prior has another path but the same hash: the run goes on, naming the prior where it is now.
+  const nlohmann::json given = metadata_;
   metadata_ = j.at("metadata");
+  if (given.is_object() && given.contains("prior")) metadata_["prior"] = given.at("prior");
   if (static_cast<int>(j.at("mu").size()) != dim) throw NesError("posterior " + file.string() + " has another latent dimension");
   epoch_ = IntegerAt<int>(j, "epoch");
   best_ = IntegerAt<int>(j, "best_epoch");

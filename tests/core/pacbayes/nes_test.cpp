@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "core/pacbayes/bounds.h"
 #include "tests/support/test_paths.h"
@@ -124,6 +125,34 @@ TEST(NesTest, RefusesBadSettingsAndAnotherRunsFolder) {
   }
   c.lr_mu = 0.5;
   EXPECT_THROW(NesTrainer(2, c, dir, {{"prior", "a"}}), UsageError);
+}
+
+// A folder copied with its prior to another place (a kept result, another
+// checkout) resumes: the prior is the one whose hash the folder names, at
+// whatever path. Another hash is another prior, wherever it lies.
+TEST(NesTest, AFolderMovedWithItsPriorResumesThere) {
+  NesConfig c;
+  c.n_envs = 10;
+  c.epochs = 3;
+  const auto dir = test::OutputDir("nes_moved");
+  const nlohmann::json here{{"prior", "/old/place/prior"}, {"prior_hash", 7}, {"task", "push-easy"}};
+  NesTrainer(2, c, dir, here).RunEpoch(Quadratic);
+  nlohmann::json there = here;
+  there["prior"] = "/new/place/prior";
+  NesTrainer moved(2, c, dir, there);
+  EXPECT_EQ(moved.epoch(), 1);
+  EXPECT_EQ(moved.metadata().at("prior"), "/new/place/prior");  // it names the prior where it is now
+  moved.RunEpoch(Quadratic);
+  nlohmann::json written;
+  std::ifstream(dir / "posterior.json") >> written;
+  EXPECT_EQ(written.at("metadata").at("prior"), "/new/place/prior");  // and so does the file it writes
+  EXPECT_EQ(written.at("epoch"), 2);
+  nlohmann::json other = there;
+  other["prior_hash"] = 8;
+  EXPECT_THROW(NesTrainer(2, c, dir, other), UsageError);
+  nlohmann::json other_task = there;
+  other_task["task"] = "push-hard";
+  EXPECT_THROW(NesTrainer(2, c, dir, other_task), UsageError);
 }
 
 }  // namespace
