@@ -342,18 +342,29 @@ TEST(StudioTest, TheGuaranteePlannerGivesThePlanVerbsAnswer) {
 }
 
 // Watching a prior fail: a policy the studio runs, that nobody takes over,
-// ends as `rollout` says it ends, its cost to the printed digit. The shipped
-// prior of 30 push-easy demos fails on push-hard's validation environment
-// 15; done with its actions rounded to float32 (as the studio did before),
-// it succeeds there, so the rounding could not hide from this test.
+// ends as `rollout` says it ends, its cost to the printed digit. The
+// environment is the first of push-hard's validation environments 0..99
+// where `rollout` says the shipped prior of 30 push-easy demos fails. Which
+// environments those are depends on the CPU's float sums: 15 first on the
+// hosts this test was written on, 10 (then 18, 43, 73, 74, 77) on the host
+// of 2026-12-21's afternoon, where it succeeds in 15. A failure is what
+// shows that the studio runs the policy as `rollout` does: done with its
+// actions rounded to float32, as the studio once did, the prior succeeded
+// in environment 15 on the first hosts.
 TEST(StudioTest, APolicyNobodyTakesOverEndsAsRolloutSays) {
   const std::string prior = std::string(PACSTUDIO_TEST_SOURCE_DIR) + "/../docs/results/regimes-2026-12-20/push-easy-expert-30/push-easy/prior";
-  const int env = 15;
-  const auto verb = test::RunPacstudio("rollout --task push-hard --policy prior --checkpoint '" + prior + "' --envs " + std::to_string(env) + ":" +
-                                       std::to_string(env + 1) + " --seed 3 --json", "env -u DISPLAY");
+  const auto verb = test::RunPacstudio("rollout --task push-hard --policy prior --checkpoint '" + prior + "' --envs 0:100 --seed 3 --json", "env -u DISPLAY");
   ASSERT_EQ(verb.exit_code, 0) << verb.err;
-  const auto e = nlohmann::json::parse(verb.out).at("per_episode").at(0);
-  EXPECT_FALSE(e.at("success").get<bool>()) << "the prior succeeds in environment " << env << ": the comparison shows little";
+  const nlohmann::json episodes = nlohmann::json::parse(verb.out).at("per_episode");
+  nlohmann::json e;
+  for (const auto& episode : episodes) {
+    if (!episode.at("success").get<bool>()) {
+      e = episode;
+      break;
+    }
+  }
+  ASSERT_FALSE(e.is_null()) << "the prior succeeds in all of push-hard's validation environments 0..99: the comparison shows little";
+  const int env = e.at("index").get<int>();
   const auto shot = (test::OutputDir("studio_watch") / "fails.png").string();
   const auto r = test::RunPacstudio("gui --task push-hard --seed 3 --env " + std::to_string(env) + " --prior '" + prior +
                                     "' --takeover-at 100000 --quit-when-logged 'policy, not taken over' --quit-after 600 --screenshot '" + shot + "'");
