@@ -104,7 +104,18 @@ if(PACSTUDIO_SANITIZE)
   add_dependencies(pipeline_tests pacstudio_keep_loaded)
   list(APPEND pipeline_props ENVIRONMENT "PACSTUDIO_MPI_PRELOAD=${CMAKE_CURRENT_BINARY_DIR}/libpacstudio_keep_loaded.so")
 endif()
-gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${pipeline_props})
+# Listed from the sources (not discovered at build time), so that the tests
+# below can be named: the smoke run of every task is a fixture, and the tests
+# that compare with it or start from its folders (a kill in every stage, a
+# stage redone, the MPI pipeline) read it instead of running those stages
+# again; ctest runs it first when one of them is asked for alone.
+gtest_add_tests(TARGET pipeline_tests SOURCES app/pipeline_test.cpp app/mpi_test.cpp TEST_LIST pipeline_test_list)
+set_tests_properties(${pipeline_test_list} PROPERTIES ${pipeline_props})
+set_tests_properties(PipelineTest.SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds PROPERTIES FIXTURES_SETUP pipeline_smoke)
+set_tests_properties(PipelineTest.RunKilledInEveryStageResumesToTheUninterruptedNumbers
+                     PipelineTest.RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt
+                     MpiTest.TwoRankPipelineGivesTheSingleProcessResults
+                     PROPERTIES FIXTURES_REQUIRED pipeline_smoke)
 
 # The layering rules on the sources: no task name compared outside core/tasks/,
 # core/learn free of datasets/ (docs/ARCHITECTURE.md).

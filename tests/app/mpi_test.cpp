@@ -68,11 +68,13 @@ TEST(MpiTest, TwoRanksGiveTheSinglePosteriorAndBound) {
 // numbers equal a single process's, rank 1 prints nothing, and a second run
 // finds every stage done and stops both ranks.
 TEST(MpiTest, TwoRankPipelineGivesTheSingleProcessResults) {
+  // The single process: grasp's run of the smoke preset (ctest's fixture), in one process, its threads as many as the cores.
+  std::string why;
+  const auto single = test::SmokeRunFolder(&why);
+  ASSERT_FALSE(single.empty()) << why;
   const auto dir = test::OutputDir("mpi_pipeline");
   const std::string args = "--gfx egl pipeline --task grasp --preset smoke --threads 1 --out ";
-  auto r = test::RunPacstudio(args + "'" + (dir / "single").string() + "'", "env -u DISPLAY");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = test::RunPacstudio(args + "'" + (dir / "ranks").string() + "' --mpi", Mpirun("timeout 600 "));
+  auto r = test::RunPacstudio(args + "'" + (dir / "ranks").string() + "' --mpi", Mpirun("timeout 600 "));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("stage 3/5 posterior on 2 MPI ranks"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("stage 4/5 bound on 2 MPI ranks"), std::string::npos) << r.err;
@@ -82,17 +84,17 @@ TEST(MpiTest, TwoRankPipelineGivesTheSingleProcessResults) {
     EXPECT_NE(first, std::string::npos) << once << r.err;
     EXPECT_EQ(r.err.find(once, first + 1), std::string::npos) << "printed by both ranks: " << once;
   }
-  const auto a = ReadJson(dir / "single" / "grasp" / "posterior" / "posterior.json");
+  const auto a = ReadJson(single / "grasp" / "posterior" / "posterior.json");
   const auto b = ReadJson(dir / "ranks" / "grasp" / "posterior" / "posterior.json");
   for (const char* key : {"mu", "log_var"}) {
     const auto x = a[key].get<std::vector<double>>(), y = b[key].get<std::vector<double>>();
     ASSERT_EQ(x.size(), y.size());
     for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], y[i], 1e-6) << key << " " << i;
   }
-  const auto ra = ReadJson(dir / "single" / "results.json"), rb = ReadJson(dir / "ranks" / "results.json");
-  ASSERT_EQ(ra["tasks"].size(), 1u);
+  const auto rb = ReadJson(dir / "ranks" / "results.json");
   ASSERT_EQ(rb["tasks"].size(), 1u);
-  const auto ta = ra["tasks"][0], tb = rb["tasks"][0];
+  const auto ta = test::TaskResults(ReadJson(single / "results.json"), "grasp"), tb = rb["tasks"][0];
+  ASSERT_FALSE(ta.is_null()) << "the smoke run's results.json has no grasp";
   for (const char* key : {"guaranteed_success", "prior_success", "posterior_success"}) {
     ASSERT_TRUE(ta.contains(key) && tb.contains(key)) << key << "\n" << ta.dump(1);
     EXPECT_NEAR(ta[key].get<double>(), tb[key].get<double>(), 1e-6) << key;

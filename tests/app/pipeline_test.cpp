@@ -205,16 +205,6 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
   // Demos of an older expert are told apart: nav's marker names its expert's version (2); grasp's, unchanged since, names none.
   EXPECT_FALSE(ReadJson(out / "grasp" / "demos.done")["settings"]["demos"].contains("expert_version"));
-  nlohmann::json nav_marker = ReadJson(out / "nav" / "demos.done");
-  EXPECT_EQ(nav_marker["settings"]["demos"]["expert_version"], 2);
-  // A folder from before nav's expert changed (its marker without the version): the demos and all after them are redone, the old kept aside.
-  nav_marker["settings"]["demos"].erase("expert_version");
-  std::ofstream(out / "nav" / "demos.done") << nav_marker.dump();
-  const auto again = test::RunPacstudio("pipeline --task nav --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(again.err.find("stage 1/5 demos: done"), std::string::npos) << again.err;
-  EXPECT_TRUE(std::filesystem::exists(out / "nav" / "demos.hdf5.old"));
-  EXPECT_TRUE(std::filesystem::exists(out / "nav" / "prior.old"));
   EXPECT_EQ(ReadJson(out / "nav" / "demos.done")["settings"]["demos"]["expert_version"], 2);
   // Tasks named in a list: each found done, and the report is of those tasks, in the order named.
   const auto listed = test::RunPacstudio("pipeline --task nav,grasp --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
@@ -228,6 +218,24 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
   EXPECT_EQ(two["tasks"][0]["task"], "nav");
   EXPECT_EQ(two["tasks"][1]["task"], "grasp");
   EXPECT_EQ(two["pending"], nlohmann::json::array());
+  // A folder from before nav's expert changed (its marker without the
+  // version): the demos and all after them are redone, the old kept aside.
+  // On a copy of nav's folder (the tests that share this run read it whole),
+  // killed at the prior's first checkpoint, once the demos are redone.
+  const auto old = test::OutputDir("pipeline_old_nav");
+  std::filesystem::copy(out / "nav", old / "nav", std::filesystem::copy_options::recursive);
+  nlohmann::json nav_marker = ReadJson(old / "nav" / "demos.done");
+  nav_marker["settings"]["demos"].erase("expert_version");
+  std::ofstream(old / "nav" / "demos.done") << nav_marker.dump();
+  const auto old_log = old / "pipeline.log";
+  ASSERT_TRUE(test::KilledAt({"--gfx", "egl", "pipeline", "--task", "nav", "--preset", "smoke", "--out", old.string()}, old_log, "nav/prior/prior\\.json$"))
+      << test::SlurpFile(old_log);
+  const std::string again = test::SlurpFile(old_log);
+  EXPECT_EQ(again.find("stage 1/5 demos: done"), std::string::npos) << again;
+  EXPECT_NE(again.find("stage 1/5 demos"), std::string::npos) << again;
+  EXPECT_TRUE(std::filesystem::exists(old / "nav" / "demos.hdf5.old"));
+  EXPECT_TRUE(std::filesystem::exists(old / "nav" / "prior.old"));
+  EXPECT_EQ(ReadJson(old / "nav" / "demos.done")["settings"]["demos"]["expert_version"], 2);
 }
 
 // Whether a bound's progress file (bound-independent-M-seed-S.json) is in `dir`.
@@ -247,11 +255,13 @@ bool BoundProgressFile(const std::filesystem::path& dir) {
 // After each, what was complete is still there and opens; the last run
 // resumes to the uninterrupted run's numbers, to the bit.
 TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
+  // The uninterrupted run: grasp's of the smoke run.
+  std::string why;
+  const auto whole = test::SmokeRunFolder(&why);
+  ASSERT_FALSE(whole.empty()) << why;
   const auto base = test::OutputDir("pipeline_kill");
-  const auto whole = base / "whole", killed = base / "killed";
+  const auto killed = base / "killed";
   const auto log = base / "killed.log";
-  auto r = test::RunPacstudio("pipeline --task grasp --preset smoke --out '" + whole.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> args{"--gfx", "egl", "pipeline", "--task", "grasp", "--preset", "smoke", "--out", killed.string()};
   const auto g = killed / "grasp";
   const auto prior = g / "prior", post = g / "posterior";
@@ -305,12 +315,13 @@ TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
   EXPECT_FALSE(std::filesystem::exists(killed / "figures" / "grasp_posterior.png"));
 
   // Every file a kill left opens cleanly.
-  r = test::RunPacstudio("dataset validate '" + (g / "demos.hdf5").string() + "'");
+  auto r = test::RunPacstudio("dataset validate '" + (g / "demos.hdf5").string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
 
   r = test::RunPacstudio("pipeline --task grasp --preset smoke --out '" + killed.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err << "\n" << log_text();
-  const auto a = ReadJson(whole / "results.json")["tasks"][0], b = ReadJson(killed / "results.json")["tasks"][0];
+  const auto a = test::TaskResults(ReadJson(whole / "results.json"), "grasp"), b = ReadJson(killed / "results.json")["tasks"][0];
+  ASSERT_FALSE(a.is_null()) << "the smoke run's results.json has no grasp";
   for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "cost_bound", "kl", "best_epoch", "posterior_hash"}) {
     EXPECT_EQ(a[key], b[key]) << key;
   }
@@ -346,13 +357,15 @@ TEST(PipelineTest, RunKilledInEveryStageResumesToTheUninterruptedNumbers) {
 }
 
 TEST(PipelineTest, RedoesAStageWhoseOutputWasDeletedAndTheStagesAfterIt) {
+  // push-easy's folder of the smoke run, copied: nothing to do there.
+  std::string why;
+  const auto smoke = test::SmokeRunFolder(&why);
+  ASSERT_FALSE(smoke.empty()) << why;
   const auto out = test::OutputDir("pipeline_redo");
+  std::filesystem::copy(smoke / "push-easy", out / "push-easy", std::filesystem::copy_options::recursive);
   auto r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto before = ReadJson(out / "results.json")["tasks"][0];
-  // Nothing to do a second time.
-  r = test::RunPacstudio("pipeline --task push-easy --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
   const char* stages[] = {"demos", "prior", "posterior", "bound", "eval"};
   for (int i = 0; i < 5; ++i) {
     const std::string line = "stage " + std::to_string(i + 1) + "/5 " + stages[i] + ": done";

@@ -83,4 +83,30 @@ inline std::filesystem::path TrainSmallPrior(const std::filesystem::path& dir, c
   return prior;
 }
 
+// The smoke preset's run of grasp, push-easy and nav that
+// PipelineTest.SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds
+// makes: a ctest fixture (tests/CMakeLists.txt), so that the pipeline's other
+// tests compare with it and start from its folders instead of running the
+// same stages again. They read it and never write there. Empty, with *why
+// set, when that run is not complete (its test failed, or was not run: the
+// fixture runs it first under ctest, not when the binary is run by hand).
+inline std::filesystem::path SmokeRunFolder(std::string* why) {
+  const auto dir = std::filesystem::path(PACSTUDIO_TEST_OUTPUT_DIR) / "pipeline_all";
+  for (const char* task : {"grasp", "push-easy", "nav"}) {
+    if (!std::filesystem::exists(dir / task / "eval.done")) {
+      *why = (dir / task / "eval.done").string() + " is missing: the smoke run (ctest's fixture pipeline_smoke) did not finish " + task;
+      return {};
+    }
+  }
+  return dir;
+}
+
+// A task's entry in a pipeline's results.json (null when it has none).
+inline nlohmann::json TaskResults(const nlohmann::json& results, const std::string& task) {
+  for (const auto& t : results.at("tasks")) {
+    if (t.at("task") == task) return t;
+  }
+  return nullptr;
+}
+
 }  // namespace pac::test
