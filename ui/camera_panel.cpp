@@ -13,10 +13,12 @@ void CameraPanel::Draw(ImVec2 pos, ImVec2 panel_size, Renderer& renderer, const 
   BeginPanel("Camera", pos, panel_size);
   // What the network sees: the task camera's images from this snapshot.
   const Camera& camera = view.camera;
-  RenderCameraImages(renderer, target_, camera, *view.poses, images_, view.options);
-  depth_min_ = depth_max_ = 0.0;
-  ColorizeDepth(images_.depth, depth_min_, depth_max_, depth_rgba_);
-  depth_texture_.Upload(depth_rgba_);
+  if (drawn_.Changed(camera, *view.poses, view.options, view.bodies_version)) {
+    RenderCameraImages(renderer, target_, camera, *view.poses, images_, view.options);
+    depth_min_ = depth_max_ = 0.0;
+    ColorizeDepth(images_.depth, depth_min_, depth_max_, depth_rgba_);
+    depth_texture_.Upload(depth_rgba_);
+  }
 
   ImGui::Text("task camera %d x %d, fov %.0f deg", camera.width, camera.height,
               camera.fov_y_rad * 180.0 / 3.14159265358979);

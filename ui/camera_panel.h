@@ -15,6 +15,7 @@
 #include "core/scene/camera.h"
 #include "core/tasks/episode.h"
 #include "ui/gl_texture.h"
+#include "ui/redraw_key.h"
 
 namespace pac {
 
@@ -24,6 +25,7 @@ struct CameraView {
   const std::vector<Eigen::Isometry3d>* poses = nullptr;  // the bodies' poses of the snapshot
   RenderOptions options;                          // how the observation is drawn (bodies out of view)
   const std::vector<VisualBody>* bodies = nullptr;  // names for the readout (mask ids - 1)
+  std::uint64_t bodies_version = 0;               // raised with each new scene the renderer draws
   const RgbImage* map = nullptr;                  // a nav task's map; null for none
   const DemoRecord* replay = nullptr;             // the demo replaying; null for none
   int replay_step = 0;                            // its actions done so far
@@ -37,6 +39,7 @@ class CameraPanel {
 
  private:
   RenderTarget target_;
+  RedrawKey drawn_;  // what target_ and images_ show
   CameraImages images_;
   RgbaImage depth_rgba_, map_rgba_;
   GlTexture depth_texture_, map_texture_, stored_texture_;

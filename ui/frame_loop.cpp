@@ -8,6 +8,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -103,11 +104,27 @@ class WindowSurface : public Surface {
       SaveFramebufferPng(fb_w, fb_h, screenshot);
     }
     glfwSwapBuffers(window_.get());
+    PaceFrame();
   }
 
  private:
+  // At most 60 frames a second. With vsync, the swap has already waited for
+  // the display and this waits no more; where the swap interval is not
+  // honoured (a virtual X server, llvmpipe, some drivers), frames would come
+  // as fast as the CPU draws them and take the cores the simulation, the
+  // training and the rollouts run on (an idle studio under Xvfb used 1.7
+  // cores of 2).
+  void PaceFrame() {
+    constexpr auto kFrame = std::chrono::microseconds(16667);
+    const auto now = std::chrono::steady_clock::now();
+    if (next_frame_ > now) std::this_thread::sleep_until(next_frame_);
+    // A frame that took longer than its share does not make the next ones hurry.
+    next_frame_ = std::max(next_frame_, now) + kFrame;
+  }
+
   GlfwWindow window_;
   std::string description_;
+  std::chrono::steady_clock::time_point next_frame_{};
 };
 
 class OffscreenSurface : public Surface {

@@ -1,6 +1,6 @@
 #pragma once
 // The studio's frame loop, one for both of its surfaces: a GLFW window
-// (input, vsync) or an EGL context's offscreen framebuffer (no input, a
+// (input, vsync, at most 60 frames a second) or an EGL context's offscreen framebuffer (no input, a
 // frame every 16 ms, for screenshots on machines without a display). Each
 // frame: the surface's input and the backends' new frame, the client builds
 // the frame's panels, ImGui renders into the surface; the last frame's

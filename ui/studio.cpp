@@ -129,6 +129,7 @@ class Studio : public FrameClient {
     camera.poses = &snap_.poses;
     camera.options = task_runner_ ? task_snap_.observation_options : RenderOptions{};
     camera.bodies = &visual_bodies_;
+    camera.bodies_version = bodies_version_;
     camera.map = task_runner_ && task_snap_.has_map ? &task_snap_.map : nullptr;
     camera.replay = task_runner_ ? dataset_->replaying(task_snap_) : nullptr;
     camera.replay_step = task_snap_.replay_step;
@@ -156,6 +157,7 @@ class Studio : public FrameClient {
     visual_bodies_ = SceneVisualBodies(scene_);
     task_camera_ = scene_.GetCamera(kTaskCamera);
     renderer_.SetBodies(visual_bodies_);
+    ++bodies_version_;
   }
 
   // The file the Prior section trains on and saves corrections into, unless its field says otherwise.
@@ -238,6 +240,7 @@ class Studio : public FrameClient {
     ViewportFrame f;
     f.scene = &scene_;
     f.sim = &snap_;
+    f.bodies_version = bodies_version_;
     ExplorerView explorer;
     std::vector<SampleDraw> samples;
     if (task_runner_) {
@@ -318,6 +321,7 @@ class Studio : public FrameClient {
   bool frame_samples_ = false;  // frame the Samples view once the environment the finder opened is on screen
   SceneDesc scene_;
   std::vector<VisualBody> visual_bodies_;
+  std::uint64_t bodies_version_ = 0;  // raised by SetScene: the 3D views draw the new bodies
   Camera task_camera_;
   SimSnapshot snap_;
   Renderer renderer_;

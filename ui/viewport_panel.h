@@ -19,6 +19,7 @@
 #include "core/sim/sim_runner.h"
 #include "core/tasks/task_runner.h"
 #include "ui/orbit_camera.h"
+#include "ui/redraw_key.h"
 #include "ui/prior_panel.h"
 
 namespace pac {
@@ -33,6 +34,7 @@ struct ViewportFrame {
   const ExplorerView* explorer = nullptr;  // the latent explorer's decision (empty when off)
   const std::vector<SampleDraw>* samples = nullptr;  // the Samples view's draws
   bool show_prior = true, show_posterior = true, samples_on = false;
+  std::uint64_t bodies_version = 0;  // raised with each new scene the renderer draws
 };
 
 class ViewportPanel {
@@ -72,6 +74,7 @@ class ViewportPanel {
   std::optional<int> gizmo_axis_;  // the handle being dragged
   Eigen::Vector3d gizmo_twist_ = Eigen::Vector3d::Zero();
   RenderTarget target_;
+  RedrawKey drawn_;  // what target_ shows
   ImVec2 origin_{0, 0};
   bool frame_samples_clicked_ = false;
 };
