@@ -25,6 +25,7 @@
 #include "ui/sample_overlay.h"
 #include "core/util/error.h"
 #include "core/util/json_read.h"
+#include "core/util/version.h"
 
 namespace pac {
 namespace {
@@ -103,6 +104,40 @@ void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const
     d->AddLine(ImVec2(b.x, a.y - 5), ImVec2(b.x, a.y + 5), IM_COL32(0, 0, 0, 255), 2.0f);
     d->AddText(ImVec2(a.x, a.y - fs - 6), IM_COL32(0, 0, 0, 255), label);
   });
+}
+
+// The samples figures' rollouts (the scan for the hardest test environments
+// and each figure's K prior and K posterior policies) are the report's
+// costly part, and a run writes its report again as each task finishes, a
+// rerun again: a task's are kept in TASK/posterior/report-samples.json with
+// what they depend on, and reused while all of that is the same and the
+// figures are there. Null (always rolled out) for a posterior.json that does
+// not name its prior's hash.
+nlohmann::json SamplesKey(const TrainedPosterior& post, const std::string& task, const TaskOptions& options, int scan, int samples,
+                          int sample_envs) {
+  const nlohmann::json& m = post.file.at("metadata");
+  if (!m.is_object() || !m.contains("prior_hash")) return nullptr;
+  return {{"software", SoftwareVersion()},     {"task", task},          {"posterior_hash", post.hash},
+          {"prior_hash", m.at("prior_hash")},  {"task_options", TaskOptionsJson(options)},
+          {"scan_envs", scan},                 {"samples", samples},    {"sample_envs", sample_envs}};
+}
+
+// The kept scan and figures of `key`, or null when there are none to reuse
+// (no file, another key, a figure missing, a file that does not parse).
+nlohmann::json KeptSamples(const std::filesystem::path& file, const nlohmann::json& key, const std::filesystem::path& out) {
+  if (key.is_null() || !std::filesystem::exists(file)) return nullptr;
+  try {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+    if (j.at("format") != "pacstudio-report-samples-1" || j.at("key") != key || !j.at("hard").is_array()) return nullptr;
+    if (j.at("figures").size() != static_cast<std::size_t>(key.at("sample_envs").get<int>())) return nullptr;
+    for (const auto& f : j.at("figures")) {
+      const std::string png = f.at("file").get<std::string>();
+      if (!std::filesystem::exists(out / png) || !std::filesystem::exists(out / (png.substr(0, png.size() - 4) + ".svg"))) return nullptr;
+    }
+    return j;
+  } catch (const std::exception&) {
+    return nullptr;
+  }
 }
 
 std::string Fixed(double v, int decimals = 3) {
@@ -239,28 +274,38 @@ nlohmann::json WriteReport(const ReportOptions& o) {
     // test environments hardest for the prior among the first scan_envs
     // (the same K policies as the figures, hence the same counts).
     const int scan = std::max(o.scan_envs, o.sample_envs);
-    const std::vector<EnvComparison> ranked = CompareEnvironments(post, kTestStream, 0, scan, o.samples, o.threads, options);
-    nlohmann::json hard = nlohmann::json::array();
-    for (const EnvComparison& e : ranked) {
-      hard.push_back({{"env", e.env}, {"prior_successes", e.prior_successes}, {"posterior_successes", e.posterior_successes}});
+    const auto kept_file = dir / "posterior" / "report-samples.json";
+    const nlohmann::json key = SamplesKey(post, name, options, scan, o.samples, o.sample_envs);
+    nlohmann::json kept = KeptSamples(kept_file, key, o.out);
+    if (kept.is_null()) {
+      const std::vector<EnvComparison> ranked = CompareEnvironments(post, kTestStream, 0, scan, o.samples, o.threads, options);
+      nlohmann::json hard = nlohmann::json::array(), sample_figs = nlohmann::json::array();
+      for (const EnvComparison& e : ranked) {
+        hard.push_back({{"env", e.env}, {"prior_successes", e.prior_successes}, {"posterior_successes", e.posterior_successes}});
+      }
+      for (int i = 0; i < o.sample_envs; ++i) {
+        const std::int64_t e = ranked[static_cast<std::size_t>(i)].env;
+        const EnvSpec spec = task->Sample(kTestStream, e);
+        const SampleSet set = RollOutSamples(post, spec, o.samples, o.threads, options);
+        const auto png = figures / (name + "_samples_env" + std::to_string(e) + ".png");
+        SamplesFigure(canvas, png, post, *task, spec, set);
+        const std::string rank = i == 0 ? "the hardest" : i == 1 ? "the second hardest" : i == 2 ? "the third hardest" : "number " + std::to_string(i + 1);
+        sample_figs.push_back({{"file", "figures/" + png.filename().string()},
+                               {"caption", std::to_string(o.samples) + " prior policies (thin) and " + std::to_string(o.samples) +
+                                               " posterior policies (thick) in test environment " + std::to_string(e) + ", " + rank +
+                                               " for the prior of test environments 0.." + std::to_string(scan - 1) + " (prior " +
+                                               std::to_string(set.prior_successes) + " / " + std::to_string(o.samples) + ", posterior " +
+                                               std::to_string(set.posterior_successes) + " / " + std::to_string(o.samples) +
+                                               "): green succeeded, red failed."},
+                               {"env", e}, {"prior_successes", set.prior_successes}, {"posterior_successes", set.posterior_successes}});
+      }
+      kept = {{"format", "pacstudio-report-samples-1"}, {"key", key}, {"hard", hard}, {"figures", sample_figs}};
+      if (!key.is_null()) WriteJsonAtomically(kept_file, kept);
+    } else {
+      LogInfo("report: " + name + ": the samples figures of " + kept_file.string() + " (the same posterior, prior and sizes)");
     }
-    row["hard_envs"] = {{"test_envs", {0, scan}}, {"samples", o.samples}, {"envs", hard}};
-    for (int i = 0; i < o.sample_envs; ++i) {
-      const std::int64_t e = ranked[static_cast<std::size_t>(i)].env;
-      const EnvSpec spec = task->Sample(kTestStream, e);
-      const SampleSet set = RollOutSamples(post, spec, o.samples, o.threads, options);
-      const auto png = figures / (name + "_samples_env" + std::to_string(e) + ".png");
-      SamplesFigure(canvas, png, post, *task, spec, set);
-      const std::string rank = i == 0 ? "the hardest" : i == 1 ? "the second hardest" : i == 2 ? "the third hardest" : "number " + std::to_string(i + 1);
-      figs.push_back({{"file", "figures/" + png.filename().string()},
-                      {"caption", std::to_string(o.samples) + " prior policies (thin) and " + std::to_string(o.samples) +
-                                      " posterior policies (thick) in test environment " + std::to_string(e) + ", " + rank +
-                                      " for the prior of test environments 0.." + std::to_string(scan - 1) + " (prior " +
-                                      std::to_string(set.prior_successes) + " / " + std::to_string(o.samples) + ", posterior " +
-                                      std::to_string(set.posterior_successes) + " / " + std::to_string(o.samples) +
-                                      "): green succeeded, red failed."},
-                      {"env", e}, {"prior_successes", set.prior_successes}, {"posterior_successes", set.posterior_successes}});
-    }
+    row["hard_envs"] = {{"test_envs", {0, scan}}, {"samples", o.samples}, {"envs", kept.at("hard")}};
+    for (const auto& f : kept.at("figures")) figs.push_back(f);
     row["figures"] = figs;
     results["tasks"].push_back(row);
     html_tasks << "<section><h2>" << HtmlEscape(name) << "</h2>\n<p>N = " << post.n_envs << " training environments; guaranteed success "

@@ -202,22 +202,38 @@ TEST(PipelineTest, SmokeRunOfAllTasksWritesAWellFormedReportWithValidBounds) {
     }
   }
   EXPECT_EQ(names, (std::vector<std::string>{"grasp", "push-easy", "nav"}));
+  // The reports after push-easy and after nav reused grasp's samples figures; nav's were rolled out once.
+  EXPECT_NE(r.err.find("report: grasp: the samples figures of"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("report: nav: the samples figures of"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
   // Demos of an older expert are told apart: nav's marker names its expert's version (2); grasp's, unchanged since, names none.
   EXPECT_FALSE(ReadJson(out / "grasp" / "demos.done")["settings"]["demos"].contains("expert_version"));
   EXPECT_EQ(ReadJson(out / "nav" / "demos.done")["settings"]["demos"]["expert_version"], 2);
   // Tasks named in a list: each found done, and the report is of those tasks, in the order named.
+  // The report rolls out a task's samples figures once and reuses them while
+  // its posterior, prior and sizes stay (grasp's here), not where a figure is gone (nav's).
+  const std::string nav_samples = test::TaskResults(results, "nav")["figures"][2]["file"].get<std::string>();
+  ASSERT_NE(nav_samples.find("_samples_env"), std::string::npos) << nav_samples;
+  std::filesystem::remove(out / nav_samples);
   const auto listed = test::RunPacstudio("pipeline --task nav,grasp --preset smoke --out '" + out.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
   ASSERT_EQ(listed.exit_code, 0) << listed.err;
   for (const char* task : {"nav", "grasp"}) {
     EXPECT_NE(listed.err.find(std::string("pipeline ") + task + ": stage 5/5 eval: done"), std::string::npos) << listed.err;
   }
+  EXPECT_NE(listed.err.find("report: grasp: the samples figures of " + (out / "grasp" / "posterior" / "report-samples.json").string()), std::string::npos)
+      << listed.err;
+  EXPECT_EQ(listed.err.find("report: nav: the samples figures of"), std::string::npos) << listed.err;
+  EXPECT_TRUE(std::filesystem::exists(out / nav_samples));
   EXPECT_EQ(listed.err.find("pipeline push-easy"), std::string::npos) << listed.err;
   const nlohmann::json two = ReadJson(out / "results.json");
   ASSERT_EQ(two["tasks"].size(), 2u);
   EXPECT_EQ(two["tasks"][0]["task"], "nav");
   EXPECT_EQ(two["tasks"][1]["task"], "grasp");
   EXPECT_EQ(two["pending"], nlohmann::json::array());
+  for (const char* task : {"nav", "grasp"}) {
+    EXPECT_EQ(test::TaskResults(two, task)["hard_envs"], test::TaskResults(results, task)["hard_envs"]) << task;
+    EXPECT_EQ(test::TaskResults(two, task)["figures"], test::TaskResults(results, task)["figures"]) << task;
+  }
   // A folder from before nav's expert changed (its marker without the
   // version): the demos and all after them are redone, the old kept aside.
   // On a copy of nav's folder (the tests that share this run read it whole),
