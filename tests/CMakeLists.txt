@@ -52,7 +52,9 @@ function(pacstudio_test name)
     if(PACSTUDIO_XVFB_ENVIRONMENT)
       list(APPEND props ENVIRONMENT "${PACSTUDIO_XVFB_ENVIRONMENT}")
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+    # Listed from the sources, so that single tests can be given properties (below).
+    gtest_add_tests(TARGET ${name} SOURCES ${T_SOURCES} TEST_LIST tests)
+    set_tests_properties(${tests} PROPERTIES ${props})
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${label}" TIMEOUT ${PACSTUDIO_TEST_TIMEOUT})
   endif()
@@ -82,6 +84,14 @@ if(PACSTUDIO_BUILD_UI)
     LIBS pacstudio::ui pacstudio::datasets opencv_core opencv_imgcodecs PkgConfig::IMGUI)
   add_dependencies(ui_tests pacstudio)
   target_link_libraries(ui_tests PRIVATE glfw)
+  # These wait for the studio's background jobs, which run at nice 19 under
+  # the GUI as they do for a user: beside another test they got what it
+  # left, next to nothing (the kill test took 68 s alone and 321 s beside the
+  # nav fit). Alone, both cores are the studio's.
+  set_tests_properties(StudioTest.AStudioKilledWhileItRecordsTrainsAndFineTunesLosesNothingItSaved
+                       StudioTest.HardEnvironmentFinderOpensTheHardestWithTheSameCounts
+                       StudioTest.ThePriorSectionsEvaluationIsTheRolloutVerbs
+                       PROPERTIES PROCESSORS 2)
 endif()
 pacstudio_test(learn_tests SOURCES learn/prior_test.cpp learn/rollout_pool_test.cpp learn/posterior_test.cpp learn/takeover_test.cpp LIBS pacstudio::learn pacstudio::datasets)
 add_dependencies(learn_tests pacstudio)

@@ -48,6 +48,11 @@ PriorTrainingConfig Quick(int epochs, int batch_size = 8, double learning_rate =
   c.kl_weight = 0.0;  // fitting the data is the point here
   c.batch_size = batch_size;
   c.learning_rate = learning_rate;
+  // One thread: ctest runs two tests at once on two cores, and torch's two
+  // threads meet at a barrier in every operation, so with one of them
+  // waiting for a core the pair crawled (the nav fit, 68 s alone, took 298 s
+  // beside a studio test).
+  c.threads = 1;
   return c;
 }
 
