@@ -109,11 +109,9 @@ class WindowSurface : public Surface {
 
  private:
   // At most 60 frames a second. With vsync, the swap has already waited for
-  // the display and this waits no more; where the swap interval is not
-  // honoured (a virtual X server, llvmpipe, some drivers), frames would come
-  // as fast as the CPU draws them and take the cores the simulation, the
-  // training and the rollouts run on (an idle studio under Xvfb used 1.7
-  // cores of 2).
+  // the display and this waits no more; where a driver does not honour the
+  // swap interval, frames would come as fast as the CPU draws them and take
+  // the cores the simulation, the training and the rollouts run on.
   void PaceFrame() {
     constexpr auto kFrame = std::chrono::microseconds(16667);
     const auto now = std::chrono::steady_clock::now();
