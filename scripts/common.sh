@@ -69,11 +69,13 @@ build() {
 
 # The sanitizer build (scripts/test --sanitize, scripts/fuzz share it):
 # Debian's clang, AddressSanitizer, LeakSanitizer, UndefinedBehaviorSanitizer
-# and libFuzzer's coverage, -O1 -g with assertions on, in build-sanitize/.
+# and libFuzzer's coverage, -O1 with line tables (the reports name file and
+# line; full debug info cost a tenth more compile time) and assertions on,
+# in build-sanitize/.
 # Sets BUILD_DIR and adds clang to the packages.
 use_sanitizer_build() {
   BUILD_DIR="${PACSTUDIO_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}"
   PACKAGES+=(clang libclang-rt-14-dev)
-  CMAKE_ARGS=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g"
+  CMAKE_ARGS=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only"
               -DPACSTUDIO_SANITIZE=address,undefined -DPACSTUDIO_FUZZ=ON)
 }
