@@ -80,7 +80,7 @@ pacstudio_test(app_tests SOURCES app/cli_test.cpp app/teleop_test.cpp LIBS pacst
 add_dependencies(app_tests pacstudio)
 if(PACSTUDIO_BUILD_UI)
   pacstudio_test(ui_tests XVFB
-    SOURCES ui/window_depth_test.cpp ui/studio_test.cpp ui/gizmo_test.cpp ui/plot_test.cpp ui/redraw_key_test.cpp
+    SOURCES ui/window_depth_test.cpp ui/studio_test.cpp ui/gizmo_test.cpp ui/plot_test.cpp ui/redraw_key_test.cpp ui/drawn_frame_test.cpp
     LIBS pacstudio::ui pacstudio::datasets opencv_core opencv_imgcodecs PkgConfig::IMGUI)
   add_dependencies(ui_tests pacstudio)
   target_link_libraries(ui_tests PRIVATE glfw)

@@ -13,7 +13,8 @@ void CameraPanel::Draw(ImVec2 pos, ImVec2 panel_size, Renderer& renderer, const 
   BeginPanel("Camera", pos, panel_size);
   // What the network sees: the task camera's images from this snapshot.
   const Camera& camera = view.camera;
-  if (drawn_.Changed(camera, *view.poses, view.options, view.bodies_version)) {
+  redrew_ = drawn_.Changed(camera, *view.poses, view.options, view.bodies_version);
+  if (redrew_) {
     RenderCameraImages(renderer, target_, camera, *view.poses, images_, view.options);
     depth_min_ = depth_max_ = 0.0;
     ColorizeDepth(images_.depth, depth_min_, depth_max_, depth_rgba_);

@@ -36,6 +36,8 @@ class CameraPanel {
   void Draw(ImVec2 pos, ImVec2 size, Renderer& renderer, const CameraView& view);
   // The images drawn last frame (the latent explorer decodes their depth).
   const CameraImages& images() const { return images_; }
+  // The last Draw rendered the images again (changed textures, which ImGui's draw data does not show).
+  bool redrew() const { return redrew_; }
 
  private:
   RenderTarget target_;
@@ -46,6 +48,7 @@ class CameraPanel {
   double depth_min_ = 0.0, depth_max_ = 0.0;
   int hover_u_ = -1, hover_v_ = -1;
   bool replay_compared_logged_ = false;
+  bool redrew_ = false;
 };
 
 }  // namespace pac

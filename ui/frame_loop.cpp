@@ -17,9 +17,16 @@
 #include "core/render/renderer.h"
 #include "core/util/log.h"
 #include "datasets/image_io.h"
+#include "ui/drawn_frame.h"
 #include "ui/window.h"
 
 namespace pac {
+
+namespace {
+long long idle_frames = 0;  // IdleFrameCount
+}  // namespace
+
+long long IdleFrameCount() { return idle_frames; }
 
 std::vector<int>& PressedKeys() {
   static std::vector<int> keys;
@@ -65,8 +72,10 @@ class Surface {
   virtual ~Surface() = default;
   virtual std::string description() const = 0;
   virtual bool closed() const = 0;
-  // Input and the backends' new frame; ImGui's display size set.
-  virtual void BeginFrame() = 0;
+  // Input and the backends' new frame; ImGui's display size set. `idle`:
+  // nothing shown has changed lately, so the frame may wait for input (up
+  // to kIdleFrameS).
+  virtual void BeginFrame(bool idle) = 0;
   // Draws ImGui's data into the surface; `screenshot` non-empty: saves it as PNG.
   virtual void EndFrame(const std::string& screenshot) = 0;
 };
@@ -86,8 +95,13 @@ class WindowSurface : public Surface {
   }
   std::string description() const override { return description_; }
   bool closed() const override { return window_.ShouldClose(); }
-  void BeginFrame() override {
-    glfwPollEvents();
+  void BeginFrame(bool idle) override {
+    if (idle) {
+      ++idle_frames;
+      glfwWaitEventsTimeout(kIdleFrameS);
+    } else {
+      glfwPollEvents();
+    }
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
   }
@@ -135,7 +149,7 @@ class OffscreenSurface : public Surface {
   ~OffscreenSurface() override { ImGui_ImplOpenGL3_Shutdown(); }
   std::string description() const override { return context_.description(); }
   bool closed() const override { return false; }
-  void BeginFrame() override {
+  void BeginFrame(bool /*idle*/) override {
     // Let the simulation thread advance between frames as it would at 60 Hz.
     if (started_) std::this_thread::sleep_for(std::chrono::milliseconds(16));
     started_ = true;
@@ -159,6 +173,10 @@ class OffscreenSurface : public Surface {
   bool started_ = false;
 };
 
+// Frames drawn the same before the window waits for input: ImGui settles
+// what an event changed (hover, a released button) over a frame or two.
+constexpr int kSameFramesBeforeIdle = 3;
+
 }  // namespace
 
 int RunFrameLoop(const FrameLoopOptions& o, const std::function<std::unique_ptr<FrameClient>(const std::string&)>& make) {
@@ -177,12 +195,15 @@ int RunFrameLoop(const FrameLoopOptions& o, const std::function<std::unique_ptr<
     {
       const std::unique_ptr<FrameClient> client = make(surface->description());
       const auto t0 = std::chrono::steady_clock::now();
+      DrawnFrame drawn;
+      int same_frames = 0;
       for (int frame = 1; !surface->closed() && !client->quit_requested(); ++frame) {
-        surface->BeginFrame();
+        surface->BeginFrame(same_frames >= kSameFramesBeforeIdle && !client->live());
         ImGui::NewFrame();
         const ImVec2 display = ImGui::GetIO().DisplaySize;
         client->Frame(display.x, display.y);
         ImGui::Render();
+        same_frames = drawn.Same(*ImGui::GetDrawData()) ? same_frames + 1 : 0;
         const bool out_of_time = o.quit_after_s > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(o.quit_after_s);
         if (out_of_time && o.awaits_log && !client->quit_when_ready()) {
           std::fprintf(stderr, "pacstudio: error: gui: '%s' was not logged within --quit-after %g s\n", client->quit_when_awaited().c_str(), o.quit_after_s);

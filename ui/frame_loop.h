@@ -1,7 +1,8 @@
 #pragma once
 // The studio's frame loop, one for both of its surfaces: a GLFW window
-// (input, vsync, at most 60 frames a second) or an EGL context's offscreen framebuffer (no input, a
-// frame every 16 ms, for screenshots on machines without a display). Each
+// (input, vsync, at most 60 frames a second; 10 while nothing it shows
+// changes) or an EGL context's offscreen framebuffer (no input, a frame
+// every 16 ms, for screenshots on machines without a display). Each
 // frame: the surface's input and the backends' new frame, the client builds
 // the frame's panels, ImGui renders into the surface; the last frame's
 // picture is saved as PNG when asked. It stops when the window closes, the
@@ -25,7 +26,18 @@ class FrameClient {
   virtual bool quit_requested() const = 0;   // Ctrl+Q
   virtual bool quit_when_ready() const = 0;  // the awaited log lines were seen and drawn
   virtual std::string quit_when_awaited() const = 0;
+  // The frames must come at the display's rate even when what ImGui draws
+  // stays the same: a 3D view was rendered again (a texture changed), a
+  // device is read each frame, the client counts frames towards quitting.
+  // Otherwise, once the drawing has stayed the same for a few frames, the
+  // window waits for input up to kIdleFrameS between frames.
+  virtual bool live() const = 0;
 };
+
+// A window whose drawing has not changed draws at least this often (s): a
+// background job's progress shows within it. Idle, the studio then draws 10
+// frames a second instead of 60 (under llvmpipe each costs CPU the jobs need).
+inline constexpr double kIdleFrameS = 0.1;
 
 struct FrameLoopOptions {
   GraphicsMode gfx = GraphicsMode::kWindow;
@@ -44,5 +56,9 @@ int RunFrameLoop(const FrameLoopOptions& options, const std::function<std::uniqu
 // thread; none offscreen): ImGui sees only each frame's key state and misses
 // taps between frames.
 std::vector<int>& PressedKeys();
+
+// The window's frames so far that waited for input because nothing they
+// showed was changing (GUI thread; none offscreen).
+long long IdleFrameCount();
 
 }  // namespace pac

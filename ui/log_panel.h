@@ -23,6 +23,8 @@ class LogPanel {
   void Draw(ImVec2 pos, ImVec2 size, int frame);
   // The last expression matched `frames_after` frames before `frame` or earlier (the screen shows what it reports).
   bool quit_when_ready(int frame, int frames_after) const { return quit_when_frame_ >= 0 && frame >= quit_when_frame_ + frames_after; }
+  // The last expression has matched: the frames towards quitting are being counted.
+  bool quit_when_seen() const { return quit_when_frame_ >= 0; }
   // The first expression not matched yet; empty when all are.
   std::string quit_when_awaited() const;
 

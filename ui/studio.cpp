@@ -146,6 +146,9 @@ class Studio : public FrameClient {
   // --quit-when-logged: its line was logged, and the frames since have drawn what it says.
   bool quit_when_ready() const override { return log_panel_.quit_when_ready(frames_drawn_, kFramesAfterQuitWhen); }
   std::string quit_when_awaited() const override { return log_panel_.quit_when_awaited(); }
+  bool live() const override {
+    return viewport_.redrew() || camera_.redrew() || (teleop_ && teleop_->live()) || log_panel_.quit_when_seen();
+  }
 
  private:
   // The Samples view's viewpoint of the environment on screen, the reports'
@@ -269,18 +272,19 @@ class Studio : public FrameClient {
     const auto now = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(now - stats_since_).count();
     if (elapsed < stats_every_s_) return;
-    const long long frames = frames_drawn_ - stats_frames_;
+    const long long frames = frames_drawn_ - stats_frames_, idle = IdleFrameCount() - stats_idle_frames_;
     stats_since_ = now;
     stats_frames_ = frames_drawn_;
+    stats_idle_frames_ = IdleFrameCount();
     long long pages_total = 0, pages_resident = 0;
     if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
       if (std::fscanf(f, "%lld %lld", &pages_total, &pages_resident) != 2) pages_resident = 0;
       std::fclose(f);
     }
     const double resident_mb = static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-    char line[160];
-    std::snprintf(line, sizeof line, "studio: %.1f frames/s over the last %.0f s, resident memory %.1f MB", static_cast<double>(frames) / elapsed,
-                  elapsed, resident_mb);
+    char line[200];
+    std::snprintf(line, sizeof line, "studio: %.1f frames/s over the last %.0f s, resident memory %.1f MB, %lld of %lld frames idle",
+                  static_cast<double>(frames) / elapsed, elapsed, resident_mb, idle, frames);
     LogInfo(line);
   }
 
@@ -288,8 +292,17 @@ class Studio : public FrameClient {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
     BeginPanel("##status", l.status_pos, l.status_size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
     ImGui::PopStyleVar();
-    ImGui::Text("GUI %.1f fps | physics %.0f Hz (x %.2f real time) | %s | t = %.2f s | %s",
-                ImGui::GetIO().Framerate, snap_.physics_rate_hz, snap_.real_time_factor,
+    // The frame rate over the last second, not ImGui's average of the last
+    // frames: text that changed every frame would keep an idle window drawing.
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - fps_since_).count();
+    if (since >= 1.0) {
+      fps_shown_ = static_cast<double>(frames_drawn_ - fps_frames_) / since;
+      fps_since_ = now;
+      fps_frames_ = frames_drawn_;
+    }
+    ImGui::Text("GUI %.0f fps | physics %.0f Hz (x %.2f real time) | %s | t = %.2f s | %s",
+                fps_shown_, snap_.physics_rate_hz, snap_.real_time_factor,
                 snap_.playing ? "playing" : "paused", snap_.time_s, gl_description_.c_str());
     ImGui::End();
   }
@@ -298,7 +311,10 @@ class Studio : public FrameClient {
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   double stats_every_s_ = 0.0;
   std::chrono::steady_clock::time_point stats_since_ = std::chrono::steady_clock::now();
-  long long stats_frames_ = 0;
+  long long stats_frames_ = 0, stats_idle_frames_ = 0;
+  double fps_shown_ = 0.0;  // the status bar's
+  std::chrono::steady_clock::time_point fps_since_ = std::chrono::steady_clock::now();
+  long long fps_frames_ = 0;
   // The panels. Task mode has the task's sections (null for a scene).
   LogPanel log_panel_;
   CameraPanel camera_;

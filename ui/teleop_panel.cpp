@@ -65,6 +65,11 @@ bool TeleopPanel::Poll(TaskRunner& runner, const TaskSnapshot& snap, const std::
   return cmd.toggle_record;
 }
 
+bool TeleopPanel::live() const {
+  const bool moving = !last_command_.linear.isZero(0.0) || !last_command_.angular.isZero(0.0);
+  return moving || input_.scripted() || input_.spacemouse().connected() || !input_.gamepad_name().empty();
+}
+
 void DrawKeysOverlay(ImVec2 pos, bool* open) {
   ImGui::SetNextWindowPos(pos, ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.8f);

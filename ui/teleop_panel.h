@@ -33,6 +33,10 @@ class TeleopPanel {
   // Returns true when a device's record button was pressed.
   bool Poll(TaskRunner& runner, const TaskSnapshot& snap, const std::vector<int>& pressed, bool keyboard, double t_s,
             double view_heading, const Eigen::Vector3d& gizmo_twist);
+  // A device that is read each frame rather than by window events (a
+  // SpaceMouse, a gamepad, the key script) is there, or the last command
+  // moved the robot: the frames must come at the device's rate.
+  bool live() const;
 
  private:
   TeleopInput input_;

@@ -116,7 +116,8 @@ void ViewportPanel::Draw(ImVec2 pos, ImVec2 size, Renderer& renderer, const View
   opts.draw_grid = f.task == nullptr || !f.task->has_map;
   opts.grid_z_m = f.scene->grid_z_m;
   const Camera camera = orbit_.ToCamera(w, h);
-  if (drawn_.Changed(camera, f.sim->poses, opts, f.bodies_version)) renderer.Render(camera, f.sim->poses, opts, target_);
+  redrew_ = drawn_.Changed(camera, f.sim->poses, opts, f.bodies_version);
+  if (redrew_) renderer.Render(camera, f.sim->poses, opts, target_);
   ImDrawList* draw = ImGui::GetWindowDrawList();
   draw->AddImage(ToImTexture(target_.color_texture()), origin, ImVec2(origin.x + static_cast<float>(w), origin.y + static_cast<float>(h)),
                  ImVec2(0, 1), ImVec2(1, 0));

@@ -63,6 +63,8 @@ class ViewportPanel {
   bool frame_samples_clicked() const { return frame_samples_clicked_; }
   // The picture's top-left corner on screen, last frame (overlays of others).
   ImVec2 origin() const { return origin_; }
+  // The last Draw rendered the picture again (a changed texture, which ImGui's draw data does not show).
+  bool redrew() const { return redrew_; }
 
  private:
   int RobotBody(const SceneDesc& scene) const;
@@ -77,6 +79,7 @@ class ViewportPanel {
   RedrawKey drawn_;  // what target_ shows
   ImVec2 origin_{0, 0};
   bool frame_samples_clicked_ = false;
+  bool redrew_ = false;
 };
 
 }  // namespace pac

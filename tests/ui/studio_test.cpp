@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <fstream>
 #include <regex>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -204,6 +207,40 @@ TEST(StudioTest, SpaceMouseRecordsPushDemosAndAReopenedStudioResumesAndReplaysTh
 int CountMatches(const std::string& text, const std::string& re) {
   const std::regex r(re);
   return static_cast<int>(std::distance(std::sregex_iterator(text.begin(), text.end(), r), std::sregex_iterator()));
+}
+
+// The idle frames of the studio's second --stats-every line ("N of M frames idle").
+std::pair<long long, long long> SecondPeriodsIdleFrames(const std::string& log) {
+  const std::regex r("frames/s over the last [0-9]+ s, resident memory [0-9.]+ MB, ([0-9]+) of ([0-9]+) frames idle");
+  std::vector<std::pair<long long, long long>> periods;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), r); it != std::sregex_iterator(); ++it) {
+    periods.emplace_back(std::stoll((*it)[1].str()), std::stoll((*it)[2].str()));
+  }
+  return periods.size() >= 2 ? periods[1] : std::make_pair(-1LL, -1LL);
+}
+
+// A window showing a scene at rest waits for input between frames instead
+// of drawing the same picture 60 times a second; one a device drives (the
+// key script, read each frame) never waits. Counted, not timed: the idle
+// frames are those the loop let wait, whatever the machine's speed.
+TEST(StudioTest, AnIdleWindowWaitsForInputAndADrivenOneDoesNot) {
+  const auto dir = test::OutputDir("studio_idle");
+  const auto keys = dir / "keys.txt";
+  std::ofstream(keys) << "# push forward all the time\n0 100000 w\n";
+  const std::string stats = "gui --task push-easy --stats-every 4 --quit-when-logged 'frames idle' 'frames idle' --quit-after 300";
+  const auto idle = test::RunPacstudio(stats);
+  ASSERT_EQ(idle.exit_code, 0) << idle.err;
+  const auto [idle_frames, frames] = SecondPeriodsIdleFrames(idle.err);
+  ASSERT_GT(frames, 0) << idle.err;
+  // How many wait depends on how long a frame takes (each change of what is
+  // shown, such as the status bar's frame rate once a second, draws a few at
+  // full rate first); at 60 frames a second and none waiting it would be 0.
+  EXPECT_GT(idle_frames, 0) << "a studio at rest drew every frame without waiting:\n" << idle.err;
+  const auto driven = test::RunPacstudio(stats + " --keys '" + keys.string() + "'");
+  ASSERT_EQ(driven.exit_code, 0) << driven.err;
+  const auto [driven_idle, driven_frames] = SecondPeriodsIdleFrames(driven.err);
+  ASSERT_GT(driven_frames, 0) << driven.err;
+  EXPECT_EQ(driven_idle, 0) << "frames waited while the keys drove the gripper:\n" << driven.err;
 }
 
 // Kill -9 while the studio records demos (the key script pushes), trains the
