@@ -110,14 +110,15 @@ void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const
 // and each figure's K prior and K posterior policies) are the report's
 // costly part, and a run writes its report again as each task finishes, a
 // rerun again: a task's are kept in TASK/posterior/report-samples.json with
-// what they depend on, and reused while all of that is the same and the
+// what they depend on (the program's build ID among it: another build may
+// roll out otherwise), and reused while all of that is the same and the
 // figures are there. Null (always rolled out) for a posterior.json that does
 // not name its prior's hash.
 nlohmann::json SamplesKey(const TrainedPosterior& post, const std::string& task, const TaskOptions& options, int scan, int samples,
                           int sample_envs) {
   const nlohmann::json& m = post.file.at("metadata");
   if (!m.is_object() || !m.contains("prior_hash")) return nullptr;
-  return {{"software", SoftwareVersion()},     {"task", task},          {"posterior_hash", post.hash},
+  return {{"software", SoftwareVersion()},     {"build_id", BuildId()}, {"task", task},          {"posterior_hash", post.hash},
           {"prior_hash", m.at("prior_hash")},  {"task_options", TaskOptionsJson(options)},
           {"scan_envs", scan},                 {"samples", samples},    {"sample_envs", sample_envs}};
 }
