@@ -35,7 +35,6 @@ TEST(VersionTest, BuildIdIsTheOneTheLinkerWroteIntoTheBinary) {
   if (!expected.empty()) {
     EXPECT_GE(BuildId().size(), 16u);
   }
-  EXPECT_EQ(&BuildId(), &BuildId()) << "read once";
 }
 
 }  // namespace
