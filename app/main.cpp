@@ -55,6 +55,8 @@ constexpr const char* kUsage =
     "  hard-envs --posterior DIR --envs A:B   the test environments where the prior fails most, and the posterior there\n"
     "  pipeline --task T[,T...]|all --preset smoke|paper|FILE --out DIR   all of it headless, resumable, with a report (index.html)\n"
     "  pipeline --regime NAME | --regimes all --out DIR   the regimes of docs/RESULTS.md (few, operator, modality, N)\n"
+    "  results DIR [--out OUT] [--check FILE.md]   the table of finished runs and its figures\n"
+    "  compare RUN_A RUN_B --out DIR   two runs' prior and posterior policies in the same test environments, their NES curves\n"
     "run 'pacstudio VERB --help' for a verb's options";
 
 int UsageFailure(const std::string& message) {
@@ -348,6 +350,16 @@ int main(int argc, char** argv) {
   results_cmd->add_option("DIR", results.dirs, "folders searched for the pipeline's results.json files (docs/results)")->required();
   results_cmd->add_option("--out", results.out, "write table.md, success_by_regime.png and guarantee_against_n.png (each with .svg and .csv) here");
   results_cmd->add_option("--check", results.check, "a Markdown file (docs/RESULTS.md) whose results table must hold exactly these rows: exit 1 naming each difference");
+  pac::CompareVerbOptions compare;
+  auto* compare_cmd = app.add_subcommand("compare", "two finished runs of one task side by side: each one's prior and posterior policies in the same test environments, and their NES curves");
+  compare_cmd->add_option("A", compare.a, "a pipeline run's folder (with results.json); its samples figures' environments are the default")->required();
+  compare_cmd->add_option("B", compare.b, "the other run's folder")->required();
+  compare_cmd->add_option("--out", compare.out, "write TASK_compare_envE.png, TASK_compare_training.png (each with .svg) and comparison.json here")->required();
+  compare_cmd->add_option("--task", compare.task, "the task to compare (default: the one task both ran)");
+  compare_cmd->add_option("--env", compare.envs, "a test environment (stream 2) to draw; repeatable (default: A's samples figures')")->check(CLI::Range(0LL, 1000000000LL));
+  compare_cmd->add_option("--samples", compare.samples, "K prior and K posterior policies of each run")->capture_default_str()->check(CLI::Range(1, 100));
+  compare_cmd->add_option("--threads", compare.threads, "rollout workers (0: one per core)")->check(CLI::Range(0, 1024));
+  compare_cmd->add_flag("--json", compare.json, "print comparison.json");
 
   pac::PlanVerbOptions plan;
   auto* plan_cmd = app.add_subcommand("plan", "the training environments N, rollouts and time that reach a target guarantee, before spending them");
@@ -478,6 +490,7 @@ int main(int argc, char** argv) {
     if (*eval_cmd) return pac::RunEvalVerb(eval);
     if (*verify_cmd) return pac::RunVerifyVerb(verify);
     if (*results_cmd) return pac::RunResultsVerb(results);
+    if (*compare_cmd) return pac::RunCompareVerb(compare);
     if (*policy_export_cmd) return pac::RunPolicyExportVerb(policy_export);
     if (*hard_envs_cmd) return pac::RunHardEnvsVerb(hard_envs);
     if (*plan_cmd) return pac::RunPlanVerb(plan);

@@ -22,6 +22,7 @@
 #include "core/util/log.h"
 #include "ui/figures.h"
 #include "ui/plot.h"
+#include "ui/report.h"
 
 namespace pac {
 namespace {
@@ -267,6 +268,24 @@ int RunResultsVerb(const ResultsVerbOptions& o) {
     if (problems == 0) Say("results --check: %s's %zu rows are what the files make, and every guarantee holds\n", o.check.c_str(), documented.size());
   }
   return problems == 0 ? 0 : 1;
+}
+
+int RunCompareVerb(const CompareVerbOptions& o) {
+  ComparisonOptions c;
+  c.a = o.a;
+  c.b = o.b;
+  c.out = o.out;
+  c.task = o.task;
+  c.envs.assign(o.envs.begin(), o.envs.end());
+  c.samples = o.samples;
+  c.threads = o.threads;
+  const nlohmann::json j = WriteComparison(c);
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    Say("compare: %zu figures and comparison.json in %s\n", j.at("envs").size() + 1, o.out.c_str());
+  }
+  return 0;
 }
 
 }  // namespace pac

@@ -269,4 +269,17 @@ struct ResultsVerbOptions {
 // where a guarantee does not hold or --check finds a difference.
 int RunResultsVerb(const ResultsVerbOptions& options);
 
+struct CompareVerbOptions {
+  std::string a, b;                // two pipeline runs' folders
+  std::string out;                 // the figures and comparison.json
+  std::string task;                // empty: the one task they share
+  std::vector<long long> envs;     // test environments; empty: the first run's samples figures'
+  int samples = 10;
+  int threads = 0;
+  bool json = false;
+};
+// Two finished runs' prior and posterior policies in the same test
+// environments, and their NES curves (WriteComparison, ui/report.h).
+int RunCompareVerb(const CompareVerbOptions& options);
+
 }  // namespace pac

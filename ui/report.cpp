@@ -45,64 +45,100 @@ Camera SamplesCamera(const Task& task, const EnvSpec& spec, int width, int heigh
   return c;
 }
 
+// A line of a samples panel's legend: a stroke of `width` in `colour`, then `text`.
+struct LegendEntry {
+  float width;
+  ImU32 colour;
+  std::string text;
+};
+
+// One samples panel at `origin`: the scene image (`camera`'s size), the
+// draws shown, a legend box (`title`, then `entries`) and a scale bar on the ground.
+void DrawSamplesPanel(ImDrawList* d, ImVec2 origin, const RenderTarget& scene, const Camera& camera, const Task& task, const EnvSpec& spec,
+                      const std::vector<SampleDraw>& draws, bool show_prior, bool show_posterior, const std::string& title,
+                      const std::vector<LegendEntry>& entries) {
+  const auto px = [&](const Eigen::Vector3d& q) {
+    const Eigen::Vector2d u = camera.Project(q);
+    return ImVec2(origin.x + static_cast<float>(u.x()), origin.y + static_cast<float>(u.y()));
+  };
+  const ImVec2 size(static_cast<float>(camera.width), static_cast<float>(camera.height));
+  d->PushClipRect(origin, ImVec2(origin.x + size.x, origin.y + size.y), true);
+  d->AddImage(ToImTexture(scene.color_texture()), origin, ImVec2(origin.x + size.x, origin.y + size.y), ImVec2(0, 1), ImVec2(1, 0));
+  DrawSampleDraws(d, px, draws, show_prior, show_posterior);
+  // Legend.
+  const float fs = ImGui::GetFontSize();
+  float text_w = std::max(ImGui::CalcTextSize(title.c_str()).x, 21.0f * fs);
+  for (const LegendEntry& e : entries) text_w = std::max(text_w, 2.0f * fs + 10.0f + ImGui::CalcTextSize(e.text.c_str()).x);
+  const ImVec2 box0(origin.x + 8, origin.y + 8);
+  const ImVec2 box1(box0.x + text_w + 16.0f, box0.y + static_cast<float>(entries.size() + 1) * (fs + 4.0f) + 10.0f);
+  d->AddRectFilled(box0, box1, IM_COL32(255, 255, 255, 225));
+  d->AddRect(box0, box1, IM_COL32(120, 120, 120, 255));
+  float y = box0.y + 6.0f;
+  d->AddText(ImVec2(box0.x + 8, y), IM_COL32(0, 0, 0, 255), title.c_str());
+  y += fs + 4.0f;
+  for (const LegendEntry& e : entries) {
+    d->AddLine(ImVec2(box0.x + 10, y + 0.5f * fs), ImVec2(box0.x + 10 + 2.0f * fs, y + 0.5f * fs), e.colour, e.width);
+    d->AddText(ImVec2(box0.x + 18 + 2.0f * fs, y), IM_COL32(0, 0, 0, 255), e.text.c_str());
+    y += fs + 4.0f;
+  }
+  // Scale bar on the ground, along the image's horizontal.
+  const ScaleBar bar = task.SamplesScaleBar(spec);
+  Eigen::Vector3d right = camera.X_WC.linear().col(0);
+  right.z() = 0.0;
+  right.normalize();
+  const ImVec2 a = px(bar.at), b = px(bar.at + bar.length_m * right);
+  const char* label = bar.label.c_str();
+  const float label_w = ImGui::CalcTextSize(label).x;
+  d->AddRectFilled(ImVec2(a.x - 6, a.y - fs - 10), ImVec2(std::max(b.x, a.x + label_w) + 6, a.y + 8), IM_COL32(255, 255, 255, 210));
+  d->AddLine(ImVec2(a.x, a.y), ImVec2(b.x, a.y), IM_COL32(0, 0, 0, 255), 3.0f);
+  d->AddLine(ImVec2(a.x, a.y - 5), ImVec2(a.x, a.y + 5), IM_COL32(0, 0, 0, 255), 2.0f);
+  d->AddLine(ImVec2(b.x, a.y - 5), ImVec2(b.x, a.y + 5), IM_COL32(0, 0, 0, 255), 2.0f);
+  d->AddText(ImVec2(a.x, a.y - fs - 6), IM_COL32(0, 0, 0, 255), label);
+  d->PopClipRect();
+}
+
+// The scene of environment `spec` as `camera` sees it, drawn into `scene`.
+void RenderSamplesScene(Renderer& renderer, const Task& task, const EnvSpec& spec, const Camera& camera, RenderTarget& scene) {
+  auto env = task.Make(spec, &renderer);
+  std::vector<Eigen::Isometry3d> poses;
+  env->world().VisualPoses(poses);
+  RenderOptions opts;
+  opts.draw_grid = false;
+  renderer.Render(camera, poses, opts, scene);
+}
+
+std::string TestEnvTitle(const EnvSpec& spec) {
+  char title[160];
+  std::snprintf(title, sizeof title, "%s, test environment %lld (stream %llu)", spec.task.c_str(), static_cast<long long>(spec.index),
+                static_cast<unsigned long long>(spec.seed));
+  return title;
+}
+
+std::string CountLine(const char* what, int successes, int k, std::optional<double> kl = {}) {
+  char b[128];
+  if (kl) {
+    std::snprintf(b, sizeof b, "%s: %d of %d succeed (KL %.2f)", what, successes, k, *kl);
+  } else {
+    std::snprintf(b, sizeof b, "%s: %d of %d succeed", what, successes, k);
+  }
+  return b;
+}
+
 // Prior against posterior in one environment, with its legend and a scale bar.
 // The environment is built by `task`, with the options the samples ran with (a room file, meshes).
 void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const TrainedPosterior& post, const Task& task,
                    const EnvSpec& spec, const SampleSet& set) {
   const int w = 720, h = 540;
   const Camera camera = SamplesCamera(task, spec, w, h);
-  Renderer& renderer = canvas.renderer();
-  auto env = task.Make(spec, &renderer);
-  std::vector<Eigen::Isometry3d> poses;
-  env->world().VisualPoses(poses);
   RenderTarget scene;
-  RenderOptions opts;
-  opts.draw_grid = false;
-  renderer.Render(camera, poses, opts, scene);
-  const auto px = [&](const Eigen::Vector3d& q) {
-    const Eigen::Vector2d u = camera.Project(q);
-    return ImVec2(static_cast<float>(u.x()), static_cast<float>(u.y()));
-  };
-  canvas.Save(png, w, h, [&](ImDrawList* d, ImVec2 size) {
-    d->AddImage(ToImTexture(scene.color_texture()), ImVec2(0, 0), size, ImVec2(0, 1), ImVec2(1, 0));
-    DrawSampleDraws(d, px, set.draws, true, true);
-    // Legend.
-    const float fs = ImGui::GetFontSize();
-    char title[160], prior_line[96], post_line[96];
-    std::snprintf(title, sizeof title, "%s, test environment %lld (stream %llu)", spec.task.c_str(), static_cast<long long>(spec.index),
-                  static_cast<unsigned long long>(spec.seed));
-    std::snprintf(prior_line, sizeof prior_line, "prior: %d of %d succeed", set.prior_successes, set.k);
-    std::snprintf(post_line, sizeof post_line, "posterior: %d of %d succeed (KL %.2f)", set.posterior_successes, set.k, post.kl);
-    const ImVec2 box0(8, 8), box1(8 + std::max(ImGui::CalcTextSize(title).x, 21.0f * fs) + 16.0f, 8 + 5.0f * (fs + 4.0f) + 10.0f);
-    d->AddRectFilled(box0, box1, IM_COL32(255, 255, 255, 225));
-    d->AddRect(box0, box1, IM_COL32(120, 120, 120, 255));
-    float y = box0.y + 6.0f;
-    d->AddText(ImVec2(box0.x + 8, y), IM_COL32(0, 0, 0, 255), title);
-    y += fs + 4.0f;
-    const auto entry = [&](float width, ImU32 c, const char* text) {
-      d->AddLine(ImVec2(box0.x + 10, y + 0.5f * fs), ImVec2(box0.x + 10 + 2.0f * fs, y + 0.5f * fs), c, width);
-      d->AddText(ImVec2(box0.x + 18 + 2.0f * fs, y), IM_COL32(0, 0, 0, 255), text);
-      y += fs + 4.0f;
-    };
-    entry(1.5f, IM_COL32(90, 90, 90, 255), prior_line);
-    entry(3.0f, IM_COL32(90, 90, 90, 255), post_line);
-    entry(3.0f, OutcomeColour(true), "success");
-    entry(3.0f, OutcomeColour(false), "failure");
-    // Scale bar on the ground, along the image's horizontal.
-    const ScaleBar bar = task.SamplesScaleBar(spec);
-    const Eigen::Vector3d& at = bar.at;
-    const double length_m = bar.length_m;
-    Eigen::Vector3d right = camera.X_WC.linear().col(0);
-    right.z() = 0.0;
-    right.normalize();
-    const ImVec2 a = px(at), b = px(at + length_m * right);
-    const char* label = bar.label.c_str();
-    const float label_w = ImGui::CalcTextSize(label).x;
-    d->AddRectFilled(ImVec2(a.x - 6, a.y - fs - 10), ImVec2(std::max(b.x, a.x + label_w) + 6, a.y + 8), IM_COL32(255, 255, 255, 210));
-    d->AddLine(ImVec2(a.x, a.y), ImVec2(b.x, a.y), IM_COL32(0, 0, 0, 255), 3.0f);
-    d->AddLine(ImVec2(a.x, a.y - 5), ImVec2(a.x, a.y + 5), IM_COL32(0, 0, 0, 255), 2.0f);
-    d->AddLine(ImVec2(b.x, a.y - 5), ImVec2(b.x, a.y + 5), IM_COL32(0, 0, 0, 255), 2.0f);
-    d->AddText(ImVec2(a.x, a.y - fs - 6), IM_COL32(0, 0, 0, 255), label);
+  RenderSamplesScene(canvas.renderer(), task, spec, camera, scene);
+  const ImU32 grey = IM_COL32(90, 90, 90, 255);
+  const std::vector<LegendEntry> entries{{1.5f, grey, CountLine("prior", set.prior_successes, set.k)},
+                                         {3.0f, grey, CountLine("posterior", set.posterior_successes, set.k, post.kl)},
+                                         {3.0f, OutcomeColour(true), "success"},
+                                         {3.0f, OutcomeColour(false), "failure"}};
+  canvas.Save(png, w, h, [&](ImDrawList* d, ImVec2) {
+    DrawSamplesPanel(d, ImVec2(0, 0), scene, camera, task, spec, set.draws, true, true, TestEnvTitle(spec), entries);
   });
 }
 
@@ -361,6 +397,203 @@ nlohmann::json WriteReport(const ReportOptions& o) {
       "<p>Files: <a href=\"results.json\">results.json</a>, <a href=\"results.md\">results.md</a>.</p>\n</body></html>\n";
   WriteTextAtomically(o.out / "index.html", html);
   return results;
+}
+
+namespace {
+
+// One run of a comparison: results.json's row of the task and the posterior it reports.
+struct ComparedRun {
+  std::filesystem::path dir;
+  std::string label;  // the regime's name, or "preset NAME"
+  nlohmann::json row;
+  TrainedPosterior post;
+  std::vector<NesEpochStats> history;
+};
+
+std::vector<std::string> RunTasks(const nlohmann::json& results) {
+  std::vector<std::string> out;
+  for (const auto& t : results.at("tasks")) out.push_back(t.at("task").get<std::string>());
+  return out;
+}
+
+ComparedRun ReadComparedRun(const std::filesystem::path& dir, const nlohmann::json& results, const std::string& task) {
+  ComparedRun r;
+  r.dir = dir;
+  const auto file = dir / "results.json";
+  try {
+    r.label = results.contains("regime") ? results.at("regime").get<std::string>() : "preset " + results.value("preset", std::string("?"));
+    for (const auto& t : results.at("tasks")) {
+      if (t.at("task") == task) r.row = t;
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("compare: " + file.string() + ": " + e.what());
+  }
+  if (r.row.is_null()) throw InputError("compare: " + file.string() + " has no " + task + " results");
+  r.post = LoadTrainedPosterior(dir / task / "posterior", task);
+  if (r.row.value("posterior_hash", std::string()) != r.post.hash) {
+    throw InputError("compare: " + file.string() + " reports another posterior than " + (dir / task / "posterior" / "posterior.json").string() +
+                     " holds now: run the pipeline's eval and report again");
+  }
+  r.history = NesTrainer::History(r.post.file);
+  return r;
+}
+
+std::optional<double> RowNumber(const nlohmann::json& row, const char* key) {
+  if (!row.contains(key) || !row.at(key).is_number()) return std::nullopt;
+  return row.at(key).get<double>();
+}
+
+// Both runs' NES curves: training 1 - C_hat and the bound estimate, and KL.
+std::vector<PlotSpec> ComparisonCurves(const ComparedRun& a, const ComparedRun& b) {
+  PlotSpec success;
+  success.title = "PAC-Bayes fine-tuning of the two priors";
+  success.x_label = "NES epoch";
+  success.y_label = "1 - cost (fraction)";
+  success.integer_x = true;
+  success.y_min = 0.0;
+  success.y_max = 1.02;
+  PlotSpec kl;
+  kl.title = "posterior's distance from its prior";
+  kl.x_label = "NES epoch";
+  kl.y_label = "KL(P || P0) (nats)";
+  kl.integer_x = true;
+  kl.y_min = 0.0;
+  const std::pair<const ComparedRun*, ImU32> runs[] = {{&a, plot_colour::kBlue}, {&b, plot_colour::kOrange}};
+  for (const auto& [run, colour] : runs) {
+    PlotSeries train{run->label + ": training 1 - C_hat", {}, {}, colour, 2.0f};
+    PlotSeries bound{run->label + ": estimate 1 - (C_hat + sqrt R)", {}, {}, colour, 2.0f};
+    PlotSeries k{run->label, {}, {}, colour, 2.0f};
+    bound.dashed = true;
+    for (const NesEpochStats& e : run->history) {
+      train.x.push_back(e.epoch);
+      train.y.push_back(1.0 - e.empirical_cost);
+      bound.x.push_back(e.epoch);
+      bound.y.push_back(std::max(0.0, e.bound_estimate()));
+      k.x.push_back(e.epoch);
+      k.y.push_back(e.kl);
+    }
+    success.series.push_back(train);
+    success.series.push_back(bound);
+    kl.series.push_back(k);
+  }
+  return {success, kl};
+}
+
+}  // namespace
+
+nlohmann::json WriteComparison(const ComparisonOptions& o) {
+  if (o.samples < 1) throw UsageError("compare: --samples must be at least 1");
+  const nlohmann::json ra = ReadJson(o.a / "results.json"), rb = ReadJson(o.b / "results.json");
+  std::string task = o.task;
+  std::vector<std::string> ta, tb;
+  try {
+    ta = RunTasks(ra);
+    tb = RunTasks(rb);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("compare: a results.json without its tasks (" + std::string(e.what()) + ")");
+  }
+  if (task.empty()) {
+    std::vector<std::string> both;
+    for (const auto& t : ta) {
+      if (std::find(tb.begin(), tb.end(), t) != tb.end()) both.push_back(t);
+    }
+    if (both.size() != 1) {
+      std::string names;
+      for (const auto& t : both) names += (names.empty() ? "" : ", ") + t;
+      throw UsageError("compare: the two runs share " + (both.empty() ? std::string("no task") : "the tasks " + names) +
+                       (both.empty() ? "" : ": name one with --task"));
+    }
+    task = both.front();
+  }
+  ComparedRun a = ReadComparedRun(o.a, ra, task), b = ReadComparedRun(o.b, rb, task);
+  if (a.label == b.label) {
+    a.label += " (first)";
+    b.label += " (second)";
+  }
+  // The same environments for both: the options their priors' demonstrations had (a room file, meshes).
+  const TaskOptions options = ReadPriorTaskOptions(a.post.prior);
+  if (TaskOptionsJson(options) != TaskOptionsJson(ReadPriorTaskOptions(b.post.prior))) {
+    throw InputError("compare: " + o.a.string() + " and " + o.b.string() + " build " + task + "'s environments with other options (" +
+                     TaskOptionsJson(options).dump() + " against " + TaskOptionsJson(ReadPriorTaskOptions(b.post.prior)).dump() +
+                     "): their policies would not meet the same environments");
+  }
+  std::vector<std::int64_t> envs = o.envs;
+  if (envs.empty()) {
+    try {
+      for (const auto& f : a.row.value("figures", nlohmann::json::array())) {
+        if (f.contains("env")) envs.push_back(f.at("env").get<std::int64_t>());
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("compare: " + (o.a / "results.json").string() + ": its figures: " + e.what());
+    }
+    if (envs.empty()) throw UsageError("compare: " + (o.a / "results.json").string() + " has no samples figure to take environments from: name them with --env");
+  }
+  std::filesystem::create_directories(o.out);
+  const auto task_model = MakeTask(task, options);
+  FigureCanvas canvas;
+  const int w = 600, h = 450;
+  const ImU32 grey = IM_COL32(90, 90, 90, 255);
+  nlohmann::json env_rows = nlohmann::json::array();
+  for (const std::int64_t e : envs) {
+    const EnvSpec spec = task_model->Sample(kTestStream, e);
+    const SampleSet sa = RollOutSamples(a.post, spec, o.samples, o.threads, options);
+    const SampleSet sb = RollOutSamples(b.post, spec, o.samples, o.threads, options);
+    const Camera camera = SamplesCamera(*task_model, spec, w, h);
+    RenderTarget scene;
+    RenderSamplesScene(canvas.renderer(), *task_model, spec, camera, scene);
+    const auto png = o.out / (task + "_compare_env" + std::to_string(e) + ".png");
+    canvas.Save(png, 2 * w, 2 * h, [&](ImDrawList* d, ImVec2) {
+      const std::pair<const ComparedRun*, const SampleSet*> rows[] = {{&a, &sa}, {&b, &sb}};
+      for (int r = 0; r < 2; ++r) {
+        const ComparedRun& run = *rows[r].first;
+        const SampleSet& set = *rows[r].second;
+        const ImVec2 left(0.0f, static_cast<float>(r * h)), right(static_cast<float>(w), static_cast<float>(r * h));
+        std::vector<LegendEntry> prior_entries{{1.5f, grey, CountLine("prior", set.prior_successes, set.k)}};
+        if (r == 0) {
+          prior_entries.push_back({3.0f, OutcomeColour(true), "success"});
+          prior_entries.push_back({3.0f, OutcomeColour(false), "failure"});
+        }
+        DrawSamplesPanel(d, left, scene, camera, *task_model, spec, set.draws, true, false, run.label + (r == 0 ? ", " + TestEnvTitle(spec) : ""),
+                         prior_entries);
+        DrawSamplesPanel(d, right, scene, camera, *task_model, spec, set.draws, false, true, run.label,
+                         {{3.0f, grey, CountLine("posterior", set.posterior_successes, set.k, run.post.kl)}});
+      }
+      d->AddLine(ImVec2(static_cast<float>(w), 0.0f), ImVec2(static_cast<float>(w), static_cast<float>(2 * h)), IM_COL32(255, 255, 255, 255), 3.0f);
+      d->AddLine(ImVec2(0.0f, static_cast<float>(h)), ImVec2(static_cast<float>(2 * w), static_cast<float>(h)), IM_COL32(255, 255, 255, 255), 3.0f);
+    });
+    env_rows.push_back({{"env", e},
+                        {"figure", png.filename().string()},
+                        {"a", {{"prior_successes", sa.prior_successes}, {"posterior_successes", sa.posterior_successes}}},
+                        {"b", {{"prior_successes", sb.prior_successes}, {"posterior_successes", sb.posterior_successes}}}});
+    Say("compare: %s test environment %lld: %s prior %d, posterior %d of %d; %s prior %d, posterior %d of %d\n", task.c_str(),
+        static_cast<long long>(e), a.label.c_str(), sa.prior_successes, sa.posterior_successes, o.samples, b.label.c_str(), sb.prior_successes,
+        sb.posterior_successes, o.samples);
+  }
+  const auto curves_png = o.out / (task + "_compare_training.png");
+  canvas.SavePlots(curves_png, 620, 400, ComparisonCurves(a, b));
+  const auto run_json = [](const ComparedRun& r) {
+    nlohmann::json j{{"label", r.label},
+                     {"folder", r.dir.generic_string()},
+                     {"posterior_hash", r.post.hash},
+                     {"kl", r.post.kl},
+                     {"best_epoch", r.post.epoch},
+                     {"nes_epochs", r.history.size()}};
+    for (const char* key : {"prior_success", "posterior_success", "guaranteed_success", "cost_bound"}) {
+      if (const auto v = RowNumber(r.row, key)) j[key] = *v;
+    }
+    // The prior's hash as its certificate names it (prior.pt's), where the run has one.
+    const nlohmann::json* c = r.row.contains("certificate") ? &r.row.at("certificate") : nullptr;
+    if (c && c->is_object() && c->contains("prior") && c->at("prior").is_object() && c->at("prior").contains("hash")) {
+      j["prior_hash"] = c->at("prior").at("hash");
+    }
+    return j;
+  };
+  nlohmann::json out{{"format", "pacstudio-comparison-1"}, {"task", task},       {"a", run_json(a)},
+                     {"b", run_json(b)},                   {"samples", o.samples}, {"test_stream", kTestStream},
+                     {"envs", env_rows},                   {"training_figure", curves_png.filename().string()},
+                     {"software", SoftwareVersion()}};
+  WriteJsonAtomically(o.out / "comparison.json", out);
+  return out;
 }
 
 }  // namespace pac

@@ -33,6 +33,28 @@ struct ReportOptions {
 // std::runtime_error naming the file of a stage that has not finished.
 nlohmann::json WriteReport(const ReportOptions& options);
 
+// Two finished runs of one task side by side (`pacstudio compare`): in
+// each test environment named, K prior and K posterior policies of each run
+// (the Samples view's, with the same eps_k: policy k of one prior faces
+// policy k of the other), as one 2 x 2 figure, TASK_compare_envE.png; both
+// runs' NES curves on shared axes, TASK_compare_training.png; the counts,
+// the runs' hashes and test figures in comparison.json. The environments
+// default to `a`'s samples figures' (the hardest for its prior in its
+// report's scan), so they are fixed before `b` is looked at.
+struct ComparisonOptions {
+  std::filesystem::path a, b;            // the runs' folders (a pipeline's OUT, with results.json)
+  std::string task;                      // the task both ran; empty: the one task they share
+  std::vector<std::int64_t> envs;        // test environments (stream 2); empty: a's samples figures'
+  int samples = 10;                      // K policies of each kind
+  int threads = 0;                       // rollout workers (0: one per core)
+  std::filesystem::path out;             // created
+};
+
+// Writes the comparison and returns comparison.json's content. Throws
+// InputError for runs that cannot be compared (another task's, other
+// environments, a results.json of another posterior than the folder holds).
+nlohmann::json WriteComparison(const ComparisonOptions& options);
+
 // The guarantee planner's curve (GuaranteePlanPlot) as a PNG figure, drawn
 // offscreen as the report's are ('pacstudio plan --figure').
 void SaveGuaranteePlanFigure(const std::filesystem::path& png, const std::vector<PlanPoint>& curve, const PlanTarget& target,

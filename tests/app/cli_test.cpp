@@ -658,5 +658,76 @@ TEST(CliTest, TheResultsTableIsWhatTheKeptFilesSay) {
   EXPECT_NE(r.err.find("the guarantee 0.682 is not at most the posterior's test success 0.500"), std::string::npos) << r.err;
 }
 
+// `compare` draws two kept runs' policies in the same test environments
+// (by default the first run's samples figures', the hardest for its prior),
+// each a 2 x 2 figure, and both runs' NES curves. A run compared with
+// itself gives the same counts on both sides: policy k is the same z in
+// both, in the same environment. Runs with no task in common, and a
+// results.json that reports another posterior than its folder holds, are
+// refused, named.
+TEST(CliTest, CompareDrawsTwoRunsPoliciesInTheSameEnvironments) {
+  const std::string root = std::string(PACSTUDIO_TEST_SOURCE_DIR) + "/..";
+  const auto dir = test::OutputDir("compare");
+  const std::string in_root = "cd '" + root + "' && env -u DISPLAY";
+  const std::string a = "docs/results/regimes-2026-12-20/grasp-expert-30", b = "docs/results/regimes-2026-12-20/grasp-expert-100";
+  auto r = RunPacstudio("--gfx egl compare " + a + " " + b + " --samples 2 --threads 1 --out '" + (dir / "ab").string() + "'", in_root);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = test::ReadJson(dir / "ab" / "comparison.json");
+  EXPECT_EQ(j.at("task"), "grasp");
+  EXPECT_EQ(j.at("a").at("label"), "grasp-expert-30");
+  EXPECT_EQ(j.at("b").at("label"), "grasp-expert-100");
+  const auto kept_b = test::ReadJson(root + "/" + b + "/results.json");
+  EXPECT_EQ(j.at("b").at("posterior_hash"), kept_b.at("tasks").at(0).at("posterior_hash"));
+  EXPECT_EQ(j.at("b").at("guaranteed_success"), kept_b.at("tasks").at(0).at("guaranteed_success"));
+  std::vector<long long> expected;
+  const auto kept_a = test::ReadJson(root + "/" + a + "/results.json");
+  for (const auto& f : kept_a.at("tasks").at(0).at("figures")) {
+    if (f.contains("env")) expected.push_back(f.at("env").get<long long>());
+  }
+  ASSERT_FALSE(expected.empty());
+  ASSERT_EQ(j.at("envs").size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const auto& e = j.at("envs").at(i);
+    EXPECT_EQ(e.at("env").get<long long>(), expected[i]);
+    const auto png = ReadRgbPng((dir / "ab" / e.at("figure").get<std::string>()).string());
+    EXPECT_EQ(png.width, 1200);
+    EXPECT_EQ(png.height, 900);
+    for (const char* side : {"a", "b"}) {
+      for (const char* kind : {"prior_successes", "posterior_successes"}) EXPECT_LE(e.at(side).at(kind).get<int>(), 2) << side << " " << kind;
+    }
+  }
+  EXPECT_EQ(ReadRgbPng((dir / "ab" / "grasp_compare_training.png").string()).height, 400);
+  std::ifstream csv(dir / "ab" / "grasp_compare_training.csv");
+  std::stringstream c;
+  c << csv.rdbuf();
+  EXPECT_NE(c.str().find("grasp-expert-100"), std::string::npos);
+
+  // A run against itself, in one named environment.
+  r = RunPacstudio("--gfx egl compare " + a + " " + a + " --env " + std::to_string(expected.front()) + " --samples 6 --threads 1 --out '" +
+                       (dir / "aa").string() + "'",
+                   in_root);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto self = test::ReadJson(dir / "aa" / "comparison.json");
+  EXPECT_EQ(self.at("a").at("label"), "grasp-expert-30 (first)");
+  ASSERT_EQ(self.at("envs").size(), 1u);
+  EXPECT_EQ(self.at("envs").at(0).at("a"), self.at("envs").at(0).at("b"));
+
+  // No task in common.
+  r = RunPacstudio("--gfx egl compare " + a + " docs/results/regimes-2026-12-20/push-easy-expert-30 --out '" + (dir / "x").string() + "'", in_root);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("share no task"), std::string::npos) << r.err;
+
+  // A results.json of another posterior than the folder's.
+  const auto crafted = dir / "crafted";
+  std::filesystem::create_directories(crafted);
+  std::filesystem::copy(root + "/" + a + "/grasp", crafted / "grasp", std::filesystem::copy_options::recursive);
+  auto results = test::ReadJson(root + "/" + a + "/results.json");
+  results["tasks"][0]["posterior_hash"] = "fnv1a64:0000000000000000";
+  std::ofstream(crafted / "results.json") << results.dump(1);
+  r = RunPacstudio("--gfx egl compare '" + crafted.string() + "' " + b + " --out '" + (dir / "y").string() + "'", in_root);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("reports another posterior than"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace pac
