@@ -483,7 +483,10 @@ std::vector<PlotSpec> ComparisonCurves(const ComparedRun& a, const ComparedRun& 
 
 nlohmann::json WriteComparison(const ComparisonOptions& o) {
   if (o.samples < 1) throw UsageError("compare: --samples must be at least 1");
-  const nlohmann::json ra = ReadJson(o.a / "results.json"), rb = ReadJson(o.b / "results.json");
+  const auto read_run = [](const std::filesystem::path& dir) {
+    return ReadJsonFile(dir / "results.json", "compare", "(not the folder of a finished pipeline run)");
+  };
+  const nlohmann::json ra = read_run(o.a), rb = read_run(o.b);
   std::string task = o.task;
   std::vector<std::string> ta, tb;
   try {
