@@ -89,6 +89,18 @@ void Check(herr_t r, const std::filesystem::path& file, const std::string& what)
   if (r < 0) Fail(file, what);
 }
 
+// A creation property list (cls: H5P_FILE_CREATE, H5P_GROUP_CREATE or
+// H5P_DATASET_CREATE) whose objects carry no modification times. HDF5
+// stamps every object with the clock by default, so the same demos written
+// twice made files whose bytes differed in the second they were written;
+// a prior's checkpoint records the hash of its dataset's bytes, and a kept
+// checkpoint then refused the demos its own collect line remade elsewhere.
+H Untimed(hid_t cls) {
+  H p(H5Pcreate(cls), H5Pclose);
+  H5Pset_obj_track_times(p, false);
+  return p;
+}
+
 void WriteStringAttr(hid_t obj, const char* name, const std::string& value, const std::filesystem::path& file) {
   H type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type, H5T_VARIABLE);
@@ -160,7 +172,7 @@ int TakeoverStep(hid_t demo) {
 void WriteArray(hid_t group, const char* name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
                 const void* data, bool chunk_frames, const std::filesystem::path& file) {
   H space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-  H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H dcpl = Untimed(H5P_DATASET_CREATE);
   bool empty = false;
   for (const hsize_t d : dims) empty = empty || d == 0;
   if (!empty) {
@@ -344,7 +356,7 @@ void WriteNames(hid_t group, const std::string& name, const std::vector<std::str
   const hsize_t n = names.size();
   H space(H5Screate_simple(1, &n, nullptr), H5Sclose);
   if (H5Lexists(group, name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(group, name.c_str(), H5P_DEFAULT);
-  H set(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  H set(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, Untimed(H5P_DATASET_CREATE), H5P_DEFAULT), H5Dclose);
   Check(set.ok() && (n == 0 || H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) >= 0) ? 0 : -1, file,
         "cannot write mask " + name);
 }
@@ -385,9 +397,9 @@ Dataset Dataset::Create(const std::filesystem::path& file, const nlohmann::json&
   // (what H5F_ACC_EXCL guaranteed when the file was created in place).
   const std::filesystem::path tmp = file.string() + ".tmp";
   {
-    H f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    H f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, Untimed(H5P_FILE_CREATE), H5P_DEFAULT), H5Fclose);
     if (!f.ok()) Fail(file, "cannot be created");
-    H data(H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    H data(H5Gcreate2(f, "data", H5P_DEFAULT, Untimed(H5P_GROUP_CREATE), H5P_DEFAULT), H5Gclose);
     WriteIntAttr(data, "total", 0, file);
     WriteStringAttr(data, "env_args", env_args.dump(), file);
     Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file, "cannot flush");
@@ -460,7 +472,7 @@ void Dataset::Append(const DemoRecord& r) {
     if (std::filesystem::exists(tmp, ec) && std::filesystem::equivalent(tmp, file_, ec)) std::filesystem::remove(tmp, ec);
     H f = OpenFile(file_, H5F_ACC_RDWR);
     H data(H5Gopen2(f, "data", H5P_DEFAULT), H5Gclose);
-    H g(H5Gcreate2(data, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    H g(H5Gcreate2(data, name.c_str(), H5P_DEFAULT, Untimed(H5P_GROUP_CREATE), H5P_DEFAULT), H5Gclose);
     if (!g.ok()) Fail(file_, "cannot create " + name);
     std::size_t w = 0;
     const std::vector<float> actions = Flatten(r.actions, w);
@@ -471,7 +483,7 @@ void Dataset::Append(const DemoRecord& r) {
     WriteArray(g, "dones", H5T_STD_U8LE, H5T_NATIVE_UINT8, {n}, dones.data(), false, file_);
     const std::vector<float> states = Flatten(r.states, w);
     WriteArray(g, "states", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {n, w}, states.data(), false, file_);
-    H obs(H5Gcreate2(g, "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    H obs(H5Gcreate2(g, "obs", H5P_DEFAULT, Untimed(H5P_GROUP_CREATE), H5P_DEFAULT), H5Gclose);
     if (!r.depth.empty()) {
       const auto h = static_cast<hsize_t>(r.depth.front().height), wd = static_cast<hsize_t>(r.depth.front().width);
       std::vector<float> all;
@@ -526,7 +538,7 @@ void Dataset::SetMask(const std::string& name, const std::vector<std::string>& d
   {
     H f = OpenFile(file_, H5F_ACC_RDWR);
     H mask(H5Lexists(f, "mask", H5P_DEFAULT) > 0 ? H5Gopen2(f, "mask", H5P_DEFAULT)
-                                                 : H5Gcreate2(f, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                                                 : H5Gcreate2(f, "mask", H5P_DEFAULT, Untimed(H5P_GROUP_CREATE), H5P_DEFAULT),
            H5Gclose);
     WriteNames(mask, name, demos, file_);
     Check(H5Fflush(f, H5F_SCOPE_GLOBAL), file_, "cannot flush");
@@ -548,7 +560,7 @@ int Dataset::Delete(const std::vector<std::string>& names) {
   std::filesystem::remove(tmp);
   {
     H src = OpenFile(file_, H5F_ACC_RDONLY);
-    H dst(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    H dst(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, Untimed(H5P_FILE_CREATE), H5P_DEFAULT), H5Fclose);
     if (!dst.ok()) Fail(tmp, "cannot be created");
     // What this file holds beyond pacstudio's layout stays: the root's
     // attributes and objects, data's attributes, each demo's whole group.
@@ -557,7 +569,7 @@ int Dataset::Delete(const std::vector<std::string>& names) {
       if (name != "data" && name != "mask") Check(H5Ocopy(src, name.c_str(), dst, name.c_str(), H5P_DEFAULT, H5P_DEFAULT), tmp, "cannot copy " + name);
     }
     H src_data(H5Gopen2(src, "data", H5P_DEFAULT), H5Gclose);
-    H data(H5Gcreate2(dst, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    H data(H5Gcreate2(dst, "data", H5P_DEFAULT, Untimed(H5P_GROUP_CREATE), H5P_DEFAULT), H5Gclose);
     CopyAttributes(src_data, data, {"env_args", "total"}, tmp);
     WriteStringAttr(data, "env_args", env_args_.dump(), tmp);
     long long total = 0;
@@ -576,7 +588,7 @@ int Dataset::Delete(const std::vector<std::string>& names) {
         if (std::find(names.begin(), names.end(), d.name) == names.end()) renamed[d.name] = "demo_" + std::to_string(k++);
       }
       H src_mask(H5Gopen2(src, "mask", H5P_DEFAULT), H5Gclose);
-      H dst_mask(H5Gcreate2(dst, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      H dst_mask(H5Gcreate2(dst, "mask", H5P_DEFAULT, Untimed(H5P_GROUP_CREATE), H5P_DEFAULT), H5Gclose);
       for (const auto& key : GroupNames(src_mask)) {
         std::vector<std::string> kept;
         for (const auto& n : ReadNames(src_mask, key, file_)) {

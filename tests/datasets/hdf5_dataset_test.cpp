@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -77,6 +78,26 @@ TEST(DatasetTest, NavAndGraspDemosStoreTheirObservations) {
   ASSERT_EQ(grasp.demos().size(), 5u);
   for (const auto& s : grasp.demos()) EXPECT_EQ(s.num_samples, 1);  // T = 1: one image, one grasp
   EXPECT_EQ(grasp.Read("demo_4").depth.front().width, 128);
+}
+
+// A prior's checkpoint names its dataset by the hash of the file's bytes, and
+// a kept checkpoint resumes elsewhere on the demos its collect line makes
+// again: the same collection must write the same bytes, whenever it runs
+// (HDF5 stamped every object with the clock before).
+TEST(DatasetTest, TheSameCollectionWritesTheSameBytesInAnotherSecond) {
+  const auto read = [](const std::filesystem::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const auto first = Collect("again_1.hdf5", "--task nav --envs 0:1 --per-env 1");
+  const std::time_t written = std::time(nullptr);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::time(nullptr) == written && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_NE(std::time(nullptr), written);
+  const auto second = Collect("again_2.hdf5", "--task nav --envs 0:1 --per-env 1");
+  const std::string a = read(first), b = read(second);
+  ASSERT_GT(a.size(), 10000u);
+  EXPECT_TRUE(a == b) << first << " and " << second << " differ";
 }
 
 TEST(DatasetTest, H5pyReadsTheRobomimicLayout) {
