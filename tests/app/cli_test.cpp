@@ -618,8 +618,12 @@ TEST(CliTest, TheResultsTableIsWhatTheKeptFilesSay) {
     std::set<std::string> missing;
     std::stringstream names(line.substr(line.find(": ") + 2));
     for (std::string name; std::getline(names, name, ',');) missing.insert(name.substr(name.find_first_not_of(' ')));
-    EXPECT_TRUE(missing.count("nav-unimodal-300")) << line;  // the list is read right
-    for (const char* kept : {"grasp-expert-30", "grasp-expert-300", "push-easy-expert-30"}) EXPECT_FALSE(missing.count(kept)) << line;
+    EXPECT_FALSE(missing.empty()) << line;
+    for (const auto& name : missing) {  // each a regime file, none a row of the table
+      EXPECT_TRUE(std::filesystem::exists(root + "/assets/regimes/" + name + ".json")) << name << " in: " << line;
+      EXPECT_EQ(r.out.find("| `" + name + "` |"), std::string::npos) << name << " is missing and a row: " << line;
+    }
+    for (const char* kept : {"grasp-expert-30", "grasp-expert-300", "push-easy-expert-30", "nav-unimodal-300"}) EXPECT_FALSE(missing.count(kept)) << line;
   }
   // The grasp run of the paper preset is named by the regime whose settings it ran.
   EXPECT_NE(r.out.find("| `grasp-expert-300` | grasp | 300 expert | 500 | 0.896 | 0.948 | 0.0022 | 0.882 | 0.118 | 500 |"), std::string::npos) << r.out;
