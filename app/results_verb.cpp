@@ -150,7 +150,7 @@ void SaveFigures(const std::filesystem::path& out, const std::vector<Row>& rows)
   for (PlotSeries* s : {&prior, &posterior, &guarantee}) s->connect = false;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    by_regime.x_categories.push_back(r.task + "\n" + r.Demos() + "\nN = " + std::to_string(r.n));
+    by_regime.x_categories.push_back(r.regime + "\n" + r.task + "\n" + r.Demos() + "\nN = " + std::to_string(r.n));
     const double x = static_cast<double>(i);
     prior.x.push_back(x - 0.15);
     prior.y.push_back(r.prior);
@@ -160,7 +160,7 @@ void SaveFigures(const std::filesystem::path& out, const std::vector<Row>& rows)
     guarantee.y.push_back(r.guaranteed);
   }
   by_regime.series = {prior, posterior, guarantee};
-  const int width = std::max(900, 190 * static_cast<int>(rows.size()));
+  const int width = std::max(900, 215 * static_cast<int>(rows.size()));  // room for a regime name of 26 characters
   canvas.SavePlots(out / "success_by_regime.png", width, 520, {by_regime});
 
   // Against N: one panel per task, a pair of series per kind of demonstrations.
