@@ -152,7 +152,7 @@ void SamplesFigure(FigureCanvas& canvas, const std::filesystem::path& png, const
 // not name its prior's hash.
 nlohmann::json SamplesKey(const TrainedPosterior& post, const std::string& task, const TaskOptions& options, int scan, int samples,
                           int sample_envs) {
-  const nlohmann::json& m = post.file.at("metadata");
+  const nlohmann::json m = WithHexPriorHash(post.file.at("metadata"));
   if (!m.is_object() || !m.contains("prior_hash")) return nullptr;
   return {{"software", SoftwareVersion()},     {"build_id", BuildId()}, {"task", task},          {"posterior_hash", post.hash},
           {"prior_hash", m.at("prior_hash")},  {"task_options", TaskOptionsJson(options)},

@@ -43,12 +43,12 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   p.hash = PosteriorHash(p.mu, p.log_var);
   p.kl = GaussianKlToStandard(p.mu, p.log_var);
   p.n_envs = p.file.at("config").at("n_envs").get<long long>();
-  const auto& meta = p.file.at("metadata");
+  const nlohmann::json meta = WithHexPriorHash(p.file.at("metadata"));
   p.task = meta.at("task").get<std::string>();
   p.prior_task = meta.value("prior_task", p.task);
   p.prior = PriorOfPosterior(meta.at("prior").get<std::string>(), dir).string();
   if (!task.empty() && task != p.task) throw UsageError("posterior " + dir.string() + " is a " + p.task + " posterior, not " + task);
-  if (HashFile(std::filesystem::path(p.prior) / "prior.pt") != meta.at("prior_hash").get<std::uint64_t>()) {
+  if (HashHex(HashFile(std::filesystem::path(p.prior) / "prior.pt")) != meta.at("prior_hash").get<std::string>()) {
     throw NesError("posterior " + dir.string() + ": its prior " + p.prior + " has changed since fine-tuning (prior.pt's hash differs)");
   }
   try {

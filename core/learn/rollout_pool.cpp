@@ -292,7 +292,7 @@ std::vector<double> RolloutPool::Costs(const std::vector<CostQuery>& queries, co
 nlohmann::json PosteriorMetadata(const RolloutPool& pool, const std::filesystem::path& prior_dir) {
   nlohmann::json j{{"task", pool.task()},
                    {"prior", std::filesystem::absolute(prior_dir).lexically_normal().string()},
-                   {"prior_hash", HashFile(prior_dir / "prior.pt")},
+                   {"prior_hash", HashHex(HashFile(prior_dir / "prior.pt"))},
                    {"latent_dim", pool.latent_dim()},
                    {"train_stream", pool.stream()},
                    {"task_config", TaskOptionsJson(pool.task_options())}};

@@ -65,6 +65,8 @@ void AdamStep(Eigen::VectorXd& x, Eigen::VectorXd& m, Eigen::VectorXd& v, const 
 // (the folder and its prior were copied or moved together); otherwise every
 // key must match.
 bool SameRun(nlohmann::json saved, nlohmann::json given) {
+  saved = WithHexPriorHash(std::move(saved));
+  given = WithHexPriorHash(std::move(given));
   if (saved.is_object() && given.is_object() && saved.contains("prior_hash") && given.contains("prior_hash")) {
     saved.erase("prior");
     given.erase("prior");
@@ -73,6 +75,13 @@ bool SameRun(nlohmann::json saved, nlohmann::json given) {
 }
 
 }  // namespace
+
+nlohmann::json WithHexPriorHash(nlohmann::json metadata) {
+  if (metadata.is_object() && metadata.contains("prior_hash") && metadata.at("prior_hash").is_number_integer()) {
+    metadata["prior_hash"] = HashHex(metadata.at("prior_hash").get<std::uint64_t>());
+  }
+  return metadata;
+}
 
 nlohmann::json NesConfig::ToJson() const {
   return {{"n_envs", n_envs}, {"epochs", epochs}, {"lr_mu", lr_mu}, {"lr_log_var", lr_log_var}, {"delta", delta},
@@ -114,7 +123,7 @@ NesTrainer::NesTrainer(int dim, const NesConfig& config, const std::filesystem::
   }
   // A moved folder's prior has another path but the same hash: the run goes on, naming the prior where it is now.
   const nlohmann::json given = metadata_;
-  metadata_ = j.at("metadata");
+  metadata_ = WithHexPriorHash(j.at("metadata"));
   if (given.is_object() && given.contains("prior")) metadata_["prior"] = given.at("prior");
   if (static_cast<int>(j.at("mu").size()) != dim) throw NesError("posterior " + file.string() + " has another latent dimension");
   epoch_ = IntegerAt<int>(j, "epoch");

@@ -58,6 +58,12 @@ struct NesEpochStats {
   double bound_estimate() const { return 1.0 - maurer; }  // the best epoch is the one with the largest
 };
 
+// A posterior.json's metadata with its prior named as certificates name it:
+// "prior_hash" is prior.pt's HashHex ("fnv1a64:..."). Files written before
+// 2026-12-24 hold the same hash as a number; this turns it into the string,
+// so those files still resume and load. Anything else is returned as it is.
+nlohmann::json WithHexPriorHash(nlohmann::json metadata);
+
 class NesTrainer {
  public:
   // A new run on `dim` latent dimensions, or the one `out_dir` holds (it

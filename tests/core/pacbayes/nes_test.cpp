@@ -155,6 +155,38 @@ TEST(NesTest, AFolderMovedWithItsPriorResumesThere) {
   EXPECT_THROW(NesTrainer(2, c, dir, other_task), UsageError);
 }
 
+// posterior.json names its prior as certificates do ("fnv1a64:" and 16 hex
+// digits). A file written before that held the same hash as a number: it
+// still resumes under today's metadata, from then on names the hash as a
+// string, and still refuses another prior.
+TEST(NesTest, AFileThatNamesItsPriorByANumberResumesAndThenNamesItByString) {
+  NesConfig c;
+  c.n_envs = 10;
+  c.epochs = 3;
+  const auto dir = test::OutputDir("nes_numeric_prior_hash");
+  const std::uint64_t hash = 0x9bbd591d063e5d4dULL;
+  const nlohmann::json old_style{{"prior", "/p/prior"}, {"prior_hash", hash}, {"task", "nav"}};
+  NesTrainer(2, c, dir, old_style).RunEpoch(Quadratic);
+  nlohmann::json written;
+  std::ifstream(dir / "posterior.json") >> written;
+  ASSERT_TRUE(written.at("metadata").at("prior_hash").is_number_unsigned());  // the old form, as such files hold it
+
+  const nlohmann::json today{{"prior", "/p/prior"}, {"prior_hash", "fnv1a64:9bbd591d063e5d4d"}, {"task", "nav"}};
+  NesTrainer resumed(2, c, dir, today);
+  EXPECT_EQ(resumed.epoch(), 1);
+  EXPECT_EQ(resumed.metadata().at("prior_hash"), "fnv1a64:9bbd591d063e5d4d");
+  resumed.RunEpoch(Quadratic);
+  std::ifstream(dir / "posterior.json") >> written;
+  EXPECT_EQ(written.at("metadata").at("prior_hash"), "fnv1a64:9bbd591d063e5d4d");
+  EXPECT_EQ(written.at("epoch"), 2);
+
+  nlohmann::json other = today;
+  other["prior_hash"] = "fnv1a64:9bbd591d063e5d4e";
+  EXPECT_THROW(NesTrainer(2, c, dir, other), UsageError);
+  EXPECT_EQ(WithHexPriorHash(old_style).at("prior_hash"), "fnv1a64:9bbd591d063e5d4d");
+  EXPECT_EQ(WithHexPriorHash(today), today);
+}
+
 }  // namespace
 // A damaged or hand-edited posterior.json is refused naming the file and the
 // field, never half-read (fuzz_posterior found a missing key escaping as a
