@@ -43,12 +43,23 @@ TrainedPosterior LoadTrainedPosterior(const std::filesystem::path& dir, const st
   p.hash = PosteriorHash(p.mu, p.log_var);
   p.kl = GaussianKlToStandard(p.mu, p.log_var);
   p.n_envs = p.file.at("config").at("n_envs").get<long long>();
-  const nlohmann::json meta = WithHexPriorHash(p.file.at("metadata"));
-  p.task = meta.at("task").get<std::string>();
-  p.prior_task = meta.value("prior_task", p.task);
-  p.prior = PriorOfPosterior(meta.at("prior").get<std::string>(), dir).string();
+  // NesTrainer::Read checks the fields every posterior has; the metadata is
+  // what the product wrote beside them, so a hand-edited key of the wrong
+  // kind is refused here, naming the file and the key.
+  std::string prior_hash;
+  try {
+    const nlohmann::json meta = WithHexPriorHash(p.file.at("metadata"));
+    p.task = meta.at("task").get<std::string>();
+    p.prior_task = meta.value("prior_task", p.task);
+    p.prior = meta.at("prior").get<std::string>();
+    prior_hash = meta.at("prior_hash").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw NesError("posterior " + (dir / "posterior.json").string() +
+                   ": its metadata must name the task, the prior and prior_hash as strings (" + e.what() + ")");
+  }
+  p.prior = PriorOfPosterior(p.prior, dir).string();
   if (!task.empty() && task != p.task) throw UsageError("posterior " + dir.string() + " is a " + p.task + " posterior, not " + task);
-  if (HashHex(HashFile(std::filesystem::path(p.prior) / "prior.pt")) != meta.at("prior_hash").get<std::string>()) {
+  if (HashHex(HashFile(std::filesystem::path(p.prior) / "prior.pt")) != prior_hash) {
     throw NesError("posterior " + dir.string() + ": its prior " + p.prior + " has changed since fine-tuning (prior.pt's hash differs)");
   }
   try {

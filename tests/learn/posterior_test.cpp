@@ -6,6 +6,8 @@
 #include <fstream>
 #include <functional>
 #include <set>
+#include <utility>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/test_paths.h"
@@ -375,6 +377,23 @@ TEST(PosteriorTest, BadInputsAreNamed) {
   r = RunPacstudio("train-posterior --checkpoint '" + prior + "' --n-envs 3 --epochs 2 --out '" + d.string() + "'", "env -u DISPLAY");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("other settings"), std::string::npos) << r.err;
+  // Metadata edited by hand into the wrong kind is refused naming the file, for every kind a
+  // reader could meet, and the restored file loads again.
+  const auto saved = ReadJson(d / "posterior.json");
+  for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"prior_hash", true}, {"prior_hash", nullptr}, {"task", 3}, {"prior", nlohmann::json::array()}}) {
+    Edit(d / "posterior.json", [&](nlohmann::json& j) { j["metadata"][key] = value; });
+    r = RunPacstudio("eval --posterior '" + d.string() + "' --envs 0:1", "env -u DISPLAY");
+    EXPECT_EQ(r.exit_code, 1) << key << " = " << value.dump();
+    EXPECT_NE(r.err.find((d / "posterior.json").string() + ": its metadata must name"), std::string::npos) << r.err;
+    std::ofstream(d / "posterior.json") << saved.dump(1);
+  }
+  Edit(d / "posterior.json", [](nlohmann::json& j) { j["metadata"].erase("prior_hash"); });
+  r = RunPacstudio("export --posterior '" + d.string() + "' --out '" + (dir / "bad.pt").string() + "'", "env -u DISPLAY");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("its metadata must name"), std::string::npos) << r.err;
+  std::ofstream(d / "posterior.json") << saved.dump(1);
+  EXPECT_EQ(RunPacstudio("eval --posterior '" + d.string() + "' --envs 0:1", "env -u DISPLAY").exit_code, 0);
 }
 
 }  // namespace
