@@ -384,7 +384,8 @@ int main(int argc, char** argv) {
   auto* hard_envs_cmd = app.add_subcommand("hard-envs", "where the prior fails: K prior and K posterior policies in each test environment, hardest first");
   hard_envs_cmd->add_option("--posterior", hard_envs.posterior, "a train-posterior folder")->required();
   hard_envs_cmd->add_option("--task", hard_envs.task, "the posterior's task (checked)");
-  hard_envs_cmd->add_option("--envs", hard_envs.envs, "test environments A:B of stream 2")->capture_default_str();
+  hard_envs_cmd->add_option("--envs", hard_envs.envs, "environments A:B of the stream --seed names")->capture_default_str();
+  hard_envs_cmd->add_option("--seed", hard_envs.stream, "environment stream: 2, the test stream (default); 3, validation")->capture_default_str();
   hard_envs_cmd->add_option("--samples", hard_envs.samples, "K: policies of each (the Samples view's K)")->check(CLI::Range(1, 1000))->capture_default_str();
   hard_envs_cmd->add_option("--top", hard_envs.top, "rows to print")->check(CLI::Range(1, 1000000))->capture_default_str();
   AddBatchOption(hard_envs_cmd);

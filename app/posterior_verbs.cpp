@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include "app/mpi_job.h"
 #include "app/verbs.h"
@@ -18,6 +19,7 @@
 #include "core/pacbayes/bounds.h"
 #include "core/pacbayes/certificate.h"
 #include "core/pacbayes/estimator.h"
+#include "core/pacbayes/latent_share.h"
 #include "core/pacbayes/nes.h"
 #include "core/pacbayes/paired.h"
 #include "core/util/atomic_file.h"
@@ -452,21 +454,23 @@ int RunEvalVerb(const EvalVerbOptions& o) {
 }
 
 // hard-envs: the Samples view's K prior and K posterior policies in each
-// test environment, the environments hardest for the prior first, with the
-// command that opens one in the studio.
+// environment, the environments hardest for the prior first, with the
+// command that opens one in the studio; and, policy by policy, how much of
+// success is the latent's (LatentShare).
 int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
   const TrainedPosterior p = LoadPosterior(o.posterior, o.task);
   const EnvRange range = ParseEnvRange(o.envs);
   const std::int64_t n = range.end - range.begin;
-  Say("hard-envs: %s posterior %s, %d prior and %d posterior policies in each of test environments %lld..%lld of stream %llu\n",
-               p.task.c_str(), o.posterior.c_str(), o.samples, o.samples, static_cast<long long>(range.begin),
-               static_cast<long long>(range.end - 1), static_cast<unsigned long long>(kTestStream));
+  const std::string where = StreamName(o.stream) + " environments";
+  Say("hard-envs: %s posterior %s, %d prior and %d posterior policies in each of %s %lld..%lld (stream %llu)\n", p.task.c_str(),
+      o.posterior.c_str(), o.samples, o.samples, where.c_str(), static_cast<long long>(range.begin), static_cast<long long>(range.end - 1),
+      static_cast<unsigned long long>(o.stream));
   g_cancel = false;
   const auto previous = std::signal(SIGINT, OnInterrupt);
   std::vector<EnvComparison> envs;
   ProgressLine line;
   try {
-    envs = CompareEnvironments(p, kTestStream, range.begin, range.end, o.samples, o.threads, ReadPriorTaskOptions(p.prior), &g_cancel,
+    envs = CompareEnvironments(p, o.stream, range.begin, range.end, o.samples, o.threads, ReadPriorTaskOptions(p.prior), &g_cancel,
                                [&](std::size_t done, std::size_t total) { line.Update(Sprintf("  %zu / %zu rollouts", done, total), done == total); });
   } catch (const PriorError& e) {
     line.Clear();
@@ -481,17 +485,34 @@ int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
   }
   long long prior_ok = 0, post_ok = 0;
   nlohmann::json rows = nlohmann::json::array();
+  std::vector<std::vector<bool>> prior_outcomes, post_outcomes;
   for (const EnvComparison& e : envs) {
     prior_ok += e.prior_successes;
     post_ok += e.posterior_successes;
-    rows.push_back({{"env", e.env}, {"prior_successes", e.prior_successes}, {"posterior_successes", e.posterior_successes}});
+    rows.push_back({{"env", e.env}, {"prior_successes", e.prior_successes}, {"posterior_successes", e.posterior_successes},
+                    {"prior_outcomes", e.prior_outcomes}, {"posterior_outcomes", e.posterior_outcomes}});
+    prior_outcomes.push_back(e.prior_outcomes);
+    post_outcomes.push_back(e.posterior_outcomes);
+  }
+  // Policy k is the same latent in every environment, so the counts by policy say whether some latents
+  // succeed in more environments than others beyond chance (K >= 2 and a scan of at least one environment).
+  std::optional<LatentShare> prior_share, post_share;
+  if (o.samples >= 2 && !envs.empty()) {
+    prior_share = MeasureLatentShare(prior_outcomes);
+    post_share = MeasureLatentShare(post_outcomes);
   }
   const double total = static_cast<double>(n) * o.samples;
   if (o.json) {
-    std::printf("%s\n", nlohmann::json{{"task", p.task}, {"posterior", o.posterior}, {"test_stream", kTestStream},
-                                       {"test_envs", {range.begin, range.end}}, {"samples", o.samples},
-                                       {"prior_success", static_cast<double>(prior_ok) / total},
-                                       {"posterior_success", static_cast<double>(post_ok) / total}, {"envs", rows}}.dump(2).c_str());
+    nlohmann::json j{{"task", p.task},
+                     {"posterior", o.posterior},
+                     {"stream", o.stream},
+                     {"environments", {range.begin, range.end}},
+                     {"samples", o.samples},
+                     {"prior_success", static_cast<double>(prior_ok) / total},
+                     {"posterior_success", static_cast<double>(post_ok) / total},
+                     {"envs", rows}};
+    if (prior_share) j["latent_share"] = {{"prior", prior_share->ToJson()}, {"posterior", post_share->ToJson()}};
+    std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
   std::printf("| environment | prior successes | posterior successes |\n| --- | --- | --- |\n");
@@ -499,11 +520,21 @@ int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
     std::printf("| %lld | %d / %d | %d / %d |\n", static_cast<long long>(envs[i].env), envs[i].prior_successes, o.samples,
                 envs[i].posterior_successes, o.samples);
   }
-  std::printf("\nOver the %lld environments the prior's %d policies succeed in %.3f of their rollouts, the posterior's in %.3f.\n",
-              static_cast<long long>(n), o.samples, static_cast<double>(prior_ok) / total, static_cast<double>(post_ok) / total);
+  std::printf("\nOver the %lld %s the prior's %d policies succeed in %.3f of their rollouts, the posterior's in %.3f.\n",
+              static_cast<long long>(n), where.c_str(), o.samples, static_cast<double>(prior_ok) / total, static_cast<double>(post_ok) / total);
+  const auto say_share = [&](const char* whose, const LatentShare& s) {
+    const auto [lo, hi] = std::minmax_element(s.successes.begin(), s.successes.end());
+    std::printf("The %s's %d policies, each one latent in every environment, succeed in %lld to %lld of the %lld; their spread is %.2f times "
+                "what chance alone would give if the environment decided (permutation p = %.3g).\n",
+                whose, s.policies, *lo, *hi, s.environments, s.ratio, s.p_value);
+  };
+  if (prior_share) {
+    say_share("prior", *prior_share);
+    say_share("posterior", *post_share);
+  }
   if (!envs.empty()) {
     std::printf("To see environment %lld: pacstudio gui --task %s --seed %llu --env %lld --posterior '%s'\n", static_cast<long long>(envs[0].env),
-                p.task.c_str(), static_cast<unsigned long long>(kTestStream), static_cast<long long>(envs[0].env), o.posterior.c_str());
+                p.task.c_str(), static_cast<unsigned long long>(o.stream), static_cast<long long>(envs[0].env), o.posterior.c_str());
   }
   return 0;
 }

@@ -231,7 +231,8 @@ int RunEvalVerb(const EvalVerbOptions& options);
 
 struct HardEnvsVerbOptions {
   std::string posterior, task;
-  std::string envs = "0:50";  // test environments of stream 2
+  std::string envs = "0:50";  // environments of `stream`
+  std::uint64_t stream = 2;   // the test stream (3: validation)
   int samples = 10;           // K prior and K posterior policies per environment (the Samples view's)
   int top = 10;               // rows printed (--json: every environment)
   int threads = 0;

@@ -15,6 +15,7 @@ add_library(pacstudio_core
   pacbayes/nes.cpp
   pacbayes/estimator.cpp
   pacbayes/paired.cpp
+  pacbayes/latent_share.cpp
   pacbayes/certificate.cpp
   pacbayes/plan.cpp
   tasks/task.cpp

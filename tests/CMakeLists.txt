@@ -63,7 +63,7 @@ endfunction()
 pacstudio_test(core_tests
   SOURCES core/scene/camera_test.cpp core/scene/scene_test.cpp core/sim/world_test.cpp
           core/sim/sim_runner_test.cpp core/render/depth_test.cpp core/util/log_test.cpp core/util/progress_line_test.cpp core/util/thread_priority_test.cpp core/util/version_test.cpp
-          core/robot/robot_test.cpp core/robot/arm_controller_test.cpp core/pacbayes/bounds_test.cpp core/pacbayes/nes_test.cpp core/pacbayes/estimator_test.cpp core/pacbayes/paired_test.cpp core/pacbayes/certificate_test.cpp core/pacbayes/plan_test.cpp
+          core/robot/robot_test.cpp core/robot/arm_controller_test.cpp core/pacbayes/bounds_test.cpp core/pacbayes/nes_test.cpp core/pacbayes/estimator_test.cpp core/pacbayes/paired_test.cpp core/pacbayes/latent_share_test.cpp core/pacbayes/certificate_test.cpp core/pacbayes/plan_test.cpp
   LIBS pacstudio::core)
 pacstudio_test(datasets_tests SOURCES datasets/image_io_test.cpp datasets/hdf5_dataset_test.cpp datasets/recording_test.cpp
   LIBS pacstudio::datasets PkgConfig::HDF5)

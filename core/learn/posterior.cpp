@@ -211,10 +211,12 @@ std::vector<EnvComparison> CompareEnvironments(const TrainedPosterior& p, std::u
   if (cancel != nullptr && *cancel) return {};
   std::vector<EnvComparison> out;
   for (std::int64_t e = begin; e < end; ++e) {
-    EnvComparison c{e, 0, 0};
+    EnvComparison c{e, 0, 0, {}, {}};
     const std::size_t first = static_cast<std::size_t>(e - begin) * 2 * static_cast<std::size_t>(k);
     for (int i = 0; i < 2 * k; ++i) {
-      if (traces[first + static_cast<std::size_t>(i)].success) ++(i < k ? c.prior_successes : c.posterior_successes);
+      const bool won = traces[first + static_cast<std::size_t>(i)].success;
+      (i < k ? c.prior_outcomes : c.posterior_outcomes).push_back(won);
+      if (won) ++(i < k ? c.prior_successes : c.posterior_successes);
     }
     out.push_back(c);
   }

@@ -108,6 +108,7 @@ SampleSet RollOutSamples(const TrainedPosterior& posterior, const EnvSpec& spec,
 struct EnvComparison {
   std::int64_t env = 0;
   int prior_successes = 0, posterior_successes = 0;
+  std::vector<bool> prior_outcomes, posterior_outcomes;  // policy k's success here (the same policy k in every environment)
 };
 
 // Those counts for environments begin..end-1 of `stream`, rolled out on one

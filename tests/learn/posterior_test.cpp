@@ -3,6 +3,7 @@
 // both estimators, eval and its table; and the errors a user can make.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -109,6 +110,21 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
     EXPECT_TRUE(p0 < p || (p0 == p && q0 >= q)) << "not hardest first: " << envs.dump();
   }
   EXPECT_EQ(seen, (std::set<long long>{0, 1, 2, 3}));
+  EXPECT_EQ(hard.at("stream"), 2);
+  // Policy by policy: each row's outcomes are its counts, and each policy's successes over the rows are the latent share's.
+  std::vector<long long> by_policy(3, 0);
+  for (const auto& e : envs) {
+    const auto won = e.at("prior_outcomes").get<std::vector<bool>>();
+    ASSERT_EQ(won.size(), 3u);
+    EXPECT_EQ(std::count(won.begin(), won.end(), true), e.at("prior_successes").get<int>());
+    EXPECT_EQ(e.at("posterior_outcomes").size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) by_policy[k] += won[k] ? 1 : 0;
+  }
+  const auto& share = hard.at("latent_share").at("prior");
+  EXPECT_EQ(share.at("successes").get<std::vector<long long>>(), by_policy);
+  EXPECT_EQ(share.at("environments"), 4);
+  EXPECT_GT(share.at("p_value").get<double>(), 0.0);
+  EXPECT_LE(share.at("p_value").get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(hard.at("prior_success").get<double>(), prior_sum / 12.0);
   EXPECT_DOUBLE_EQ(hard.at("posterior_success").get<double>(), posterior_sum / 12.0);
   r = RunPacstudio("hard-envs --posterior '" + whole.string() + "' --envs 0:4 --samples 3 --top 1", "env -u DISPLAY");
@@ -120,6 +136,12 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
       << r.out;
   EXPECT_EQ(r.out.find("| " + std::to_string(envs[1].at("env").get<long long>()) + " | "), std::string::npos) << "--top 1 printed more rows: " << r.out;
   EXPECT_NE(r.out.find("pacstudio gui --task push-easy --seed 2 --env " + e0 + " --posterior"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("The prior's 3 policies, each one latent in every environment, succeed in "), std::string::npos) << r.out;
+  // On the validation stream (where settings are chosen), and the command that opens its hardest names that stream.
+  r = RunPacstudio("hard-envs --posterior '" + whole.string() + "' --envs 0:2 --samples 2 --seed 3 --top 1", "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Over the 2 validation environments"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pacstudio gui --task push-easy --seed 3 --env "), std::string::npos) << r.out;
 }
 
 // train-posterior on N environments for some epochs, as a user runs it.
