@@ -65,12 +65,9 @@ LatentShare MeasureLatentShare(const std::vector<std::vector<bool>>& outcomes, i
   for (int r = 0; r < permutations; ++r) {
     std::fill(counts.begin(), counts.end(), 0LL);
     for (const int m : per_env) {
-      if (m == 0 || m == static_cast<int>(k)) {
-        if (m != 0) {
-          for (auto& c : counts) ++c;
-        }
-        continue;
-      }
+      // An environment all K succeed in adds one to every count, one none
+      // succeed in adds nothing: neither moves the variance.
+      if (m == 0 || m == static_cast<int>(k)) continue;
       std::iota(slots.begin(), slots.end(), 0);
       for (int j = 0; j < m; ++j) {  // the first m of a partial Fisher-Yates shuffle
         const int pick = rng.UniformInt(j, static_cast<int>(k) - 1);
