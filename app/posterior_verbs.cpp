@@ -524,9 +524,10 @@ int RunHardEnvsVerb(const HardEnvsVerbOptions& o) {
               static_cast<long long>(n), where.c_str(), o.samples, static_cast<double>(prior_ok) / total, static_cast<double>(post_ok) / total);
   const auto say_share = [&](const char* whose, const LatentShare& s) {
     const auto [lo, hi] = std::minmax_element(s.successes.begin(), s.successes.end());
-    std::printf("The %s's %d policies, each one latent in every environment, succeed in %lld to %lld of the %lld; their spread is %.2f times "
+    const std::string counts = *lo == *hi ? "all succeed in " + std::to_string(*lo) : "succeed in " + std::to_string(*lo) + " to " + std::to_string(*hi);
+    std::printf("The %s's %d policies, each one latent in every environment, %s of the %lld; their spread is %.2f times "
                 "what chance alone would give if the environment decided (permutation p = %.3g).\n",
-                whose, s.policies, *lo, *hi, s.environments, s.ratio, s.p_value);
+                whose, s.policies, counts.c_str(), s.environments, s.ratio, s.p_value);
   };
   if (prior_share) {
     say_share("prior", *prior_share);

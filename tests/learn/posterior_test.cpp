@@ -136,7 +136,13 @@ TEST(PosteriorTest, FineTunesResumesBoundsAndEvaluates) {
       << r.out;
   EXPECT_EQ(r.out.find("| " + std::to_string(envs[1].at("env").get<long long>()) + " | "), std::string::npos) << "--top 1 printed more rows: " << r.out;
   EXPECT_NE(r.out.find("pacstudio gui --task push-easy --seed 2 --env " + e0 + " --posterior"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("The prior's 3 policies, each one latent in every environment, succeed in "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("The prior's 3 policies, each one latent in every environment, "), std::string::npos) << r.out;
+  const auto counts = hard.at("latent_share").at("prior").at("successes").get<std::vector<long long>>();
+  const auto [lo, hi] = std::minmax_element(counts.begin(), counts.end());
+  EXPECT_NE(r.out.find(*lo == *hi ? "every environment, all succeed in " + std::to_string(*lo) + " of the 4;"
+                                  : "every environment, succeed in " + std::to_string(*lo) + " to " + std::to_string(*hi) + " of the 4;"),
+            std::string::npos)
+      << r.out;
   // On the validation stream (where settings are chosen), and the command that opens its hardest names that stream.
   r = RunPacstudio("hard-envs --posterior '" + whole.string() + "' --envs 0:2 --samples 2 --seed 3 --top 1", "env -u DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
