@@ -16,7 +16,7 @@ for task in ORDER:
     if not os.path.isdir(tdir) or not os.path.exists(os.path.join(tdir, "preset.json")):
         continue
     runs = {}
-    for name in sorted(os.listdir(tdir)):
+    for name in sorted(os.listdir(tdir), key=lambda f: (f != "preset.json", f)):
         if name.endswith(".json"):
             runs[name[:-5]] = json.load(open(os.path.join(tdir, name)))
     base = {e["index"]: e["success"] for e in runs["preset"]["per_episode"]}
