@@ -160,7 +160,7 @@ void SaveFigures(const std::filesystem::path& out, const std::vector<Row>& rows)
     guarantee.y.push_back(r.guaranteed);
   }
   by_regime.series = {prior, posterior, guarantee};
-  const int width = std::max(900, 215 * static_cast<int>(rows.size()));  // room for a regime name of 26 characters
+  const int width = std::max(900, 240 * static_cast<int>(rows.size()));  // room for two regime names of 26 characters side by side
   canvas.SavePlots(out / "success_by_regime.png", width, 520, {by_regime});
 
   // Against N: one panel per task, a pair of series per kind of demonstrations.
